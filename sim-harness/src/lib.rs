@@ -1,0 +1,1 @@
+//! budge simulation harness.

@@ -1,0 +1,3 @@
+//! budge host adapter: PhoXi point clouds to planned pushes.
+
+pub mod cloud;
