@@ -1,0 +1,401 @@
+//! The clearance checker: is a push executable, and does it push the object it means to?
+//!
+//! The paper checks pushes for collisions with FCL (full state) or an image clearance checker
+//! (point clouds). Here every object is its floor footprint and the pusher is the closed
+//! gripper's rectangle, `thickness` along the push and `width` across it. An object is an
+//! obstacle at push height `z` when its top is above `z`; lower objects pass under the fingers.
+//!
+//! A push from `start` to `end` at height `z` is admissible when
+//! 1. the pusher, lowered vertically at `start`, keeps `collision_margin` from every obstacle
+//!    footprint (the target included) and from the walls,
+//! 2. its whole sweep stays inside the bin by `collision_margin` (the bin is convex and the
+//!    pusher translates along its own axis, so checking both end poses suffices),
+//! 3. it reaches the target and travels at least `min_push_travel` past first contact, and
+//! 4. the first obstacle it meets along the sweep is the target.
+//!
+//! Distances and times of impact come from parry2d's GJK on the footprint [`Hull`]s.
+
+use core::fmt;
+
+use nalgebra::Isometry2;
+use parry2d::query::gjk::{self, GJKResult, VoronoiSimplex};
+use parry2d::shape::{Cuboid, SupportMap};
+
+use crate::config::Config;
+use crate::footprint::Footprint;
+use crate::geometry::{norm, pose, unit, xy, LENGTH_EPS, V2};
+use crate::scene::{Bin, Pusher, Scene};
+
+/// Why a push is not admissible.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+#[non_exhaustive]
+pub enum Inadmissible {
+    /// The target index names no cluster.
+    NoSuchTarget,
+    /// Start and end differ in height, are non-finite, or coincide.
+    NotALinearPush,
+    /// The push height is not below the target's top, or below `min_push_height`.
+    TargetTooLow,
+    /// The lowered pusher is not inside the bin by `collision_margin`.
+    StartOutsideBin,
+    /// The pusher's final pose is not inside the bin by `collision_margin`.
+    EndOutsideBin,
+    /// The lowered pusher comes within `collision_margin` of this cluster's footprint.
+    StartOverlaps {
+        /// The cluster's index.
+        cluster: usize,
+    },
+    /// The sweep never meets the target.
+    MissesTarget,
+    /// The sweep meets the target but ends less than `min_push_travel` past contact.
+    TooShort,
+    /// The sweep meets this cluster before the target.
+    FirstContact {
+        /// The cluster's index.
+        cluster: usize,
+    },
+}
+
+impl fmt::Display for Inadmissible {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Self::NoSuchTarget => f.write_str("the target names no cluster"),
+            Self::NotALinearPush => {
+                f.write_str("start and end are not distinct points at one height")
+            }
+            Self::TargetTooLow => f.write_str("the push height is not below the target's top"),
+            Self::StartOutsideBin => f.write_str("the lowered pusher is not inside the bin"),
+            Self::EndOutsideBin => f.write_str("the pusher leaves the bin"),
+            Self::StartOverlaps { cluster } => {
+                write!(f, "the lowered pusher touches cluster {cluster}")
+            }
+            Self::MissesTarget => f.write_str("the sweep misses the target"),
+            Self::TooShort => f.write_str("the push ends too soon after contact"),
+            Self::FirstContact { cluster } => {
+                write!(f, "the sweep meets cluster {cluster} before the target")
+            }
+        }
+    }
+}
+
+impl core::error::Error for Inadmissible {}
+
+/// How strict a check is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum Strictness {
+    /// Conditions 1-3: the push can be executed and moves the target. The quasi-random
+    /// baseline asks only this, as in the paper, where it is merely clipped to the bin.
+    Executable,
+    /// Conditions 1-4. Every other policy asks this.
+    Full,
+}
+
+/// What an admissible push does.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct Contact {
+    /// Pusher travel from the start to first contact with the target (m).
+    pub travel_to_contact: f32,
+    /// Pusher travel from first contact to the end (m).
+    pub travel_past_contact: f32,
+}
+
+/// The height a target is pushed at: `push_height_fraction` of its top height, clamped to
+/// `min_push_height..=max_push_height`; `None` when that is not at least 2 mm below its top.
+pub fn push_height(footprint: &Footprint, config: &Config) -> Option<f32> {
+    let z = (footprint.top_height * config.push_height_fraction)
+        .clamp(config.min_push_height, config.max_push_height);
+    (z <= footprint.top_height - MIN_FINGER_OVERLAP).then_some(z)
+}
+
+/// The fingers must overlap the target vertically by at least this much (m).
+const MIN_FINGER_OVERLAP: f32 = 0.002;
+
+/// Checks one push (bin frame, metres) against a scene. Work: one GJK distance and one GJK
+/// time of impact per cluster, each at most 100 iterations over `HULL_CAPACITY` vertices.
+pub fn check<const K: usize, const P: usize>(
+    scene: &Scene<K, P>,
+    config: &Config,
+    target: usize,
+    start: [f32; 3],
+    end: [f32; 3],
+    strictness: Strictness,
+) -> Result<Contact, Inadmissible> {
+    let footprints = scene.footprints();
+    let goal = footprints.get(target).ok_or(Inadmissible::NoSuchTarget)?;
+    let z = start[2];
+    if start.iter().chain(&end).any(|v| !v.is_finite()) || start[2] != end[2] {
+        return Err(Inadmissible::NotALinearPush);
+    }
+    if z < config.min_push_height || z > goal.top_height - MIN_FINGER_OVERLAP {
+        return Err(Inadmissible::TargetTooLow);
+    }
+    let (s, e) = (xy(start), xy(end));
+    let length = norm(e - s);
+    let dir = unit(e - s).ok_or(Inadmissible::NotALinearPush)?;
+    let shape = pusher_shape(scene.pusher());
+    let margin = config.collision_margin;
+    if !pusher_inside(scene.bin(), scene.pusher(), s, dir, margin) {
+        return Err(Inadmissible::StartOutsideBin);
+    }
+    if !pusher_inside(scene.bin(), scene.pusher(), e, dir, margin) {
+        return Err(Inadmissible::EndOutsideBin);
+    }
+    let at_start = pose(s, dir);
+    let to_local = at_start.inverse();
+    for (j, f) in footprints.iter().enumerate() {
+        if is_obstacle(f, z) && gap(&to_local, &shape, &f.hull) < margin {
+            return Err(Inadmissible::StartOverlaps { cluster: j });
+        }
+    }
+    // The pusher's local +x is the push direction.
+    let forward = V2::new(1.0, 0.0);
+    let contact = time_of_impact(&to_local, &shape, &goal.hull, forward)
+        .filter(|&t| t <= length)
+        .ok_or(Inadmissible::MissesTarget)?;
+    if length - contact < config.min_push_travel - LENGTH_EPS {
+        return Err(Inadmissible::TooShort);
+    }
+    if strictness == Strictness::Full {
+        for (j, f) in footprints.iter().enumerate() {
+            if j == target || !is_obstacle(f, z) {
+                continue;
+            }
+            if let Some(t) = time_of_impact(&to_local, &shape, &f.hull, forward) {
+                if t <= contact {
+                    return Err(Inadmissible::FirstContact { cluster: j });
+                }
+            }
+        }
+    }
+    Ok(Contact {
+        travel_to_contact: contact,
+        travel_past_contact: length - contact,
+    })
+}
+
+/// Whether a footprint blocks fingers whose tips are at height `z`.
+pub(crate) fn is_obstacle(f: &Footprint, z: f32) -> bool {
+    f.top_height > z
+}
+
+/// The pusher as a parry cuboid, local +x along the push.
+pub(crate) fn pusher_shape(p: &Pusher) -> Cuboid {
+    Cuboid::new(V2::new(0.5 * p.thickness, 0.5 * p.width))
+}
+
+/// True when the pusher centred at `centre`, facing `dir`, is inside the bin by `margin`.
+pub(crate) fn pusher_inside(bin: &Bin, p: &Pusher, centre: V2, dir: V2, margin: f32) -> bool {
+    corners(p, centre, dir)
+        .iter()
+        .all(|q| bin.contains_xy(q.x, q.y, -margin))
+}
+
+fn corners(p: &Pusher, centre: V2, dir: V2) -> [V2; 4] {
+    let along = dir * (0.5 * p.thickness);
+    let across = crate::geometry::perp(dir) * (0.5 * p.width);
+    [
+        centre + along + across,
+        centre + along - across,
+        centre - along + across,
+        centre - along - across,
+    ]
+}
+
+/// Longest travel along `dir` from `centre` that keeps the pusher inside the bin by `margin`.
+pub(crate) fn max_travel(bin: &Bin, p: &Pusher, centre: V2, dir: V2, margin: f32) -> f32 {
+    let mut best = f32::INFINITY;
+    for q in corners(p, centre, dir) {
+        for (axis, lo, hi) in [
+            (0, bin.min[0] + margin, bin.max[0] - margin),
+            (1, bin.min[1] + margin, bin.max[1] - margin),
+        ] {
+            let (qa, da) = if axis == 0 {
+                (q.x, dir.x)
+            } else {
+                (q.y, dir.y)
+            };
+            if da > LENGTH_EPS {
+                best = best.min((hi - qa) / da);
+            } else if da < -LENGTH_EPS {
+                best = best.min((lo - qa) / da);
+            }
+        }
+    }
+    best
+}
+
+/// GJK distance between `g1` (in its local frame) and `g2` placed by `pos12` (m); 0 when
+/// they overlap. Written over `gjk::closest_points` rather than parry's wrapper, whose
+/// "cannot happen" branch is an `unreachable!`.
+pub(crate) fn gap<G1: SupportMap, G2: SupportMap>(pos12: &Isometry2<f32>, g1: &G1, g2: &G2) -> f32 {
+    let mut simplex = VoronoiSimplex::new();
+    let dir = unit(-pos12.translation.vector).unwrap_or_else(|| V2::new(1.0, 0.0));
+    simplex.reset(gjk::CSOPoint::from_shapes(
+        pos12,
+        g1,
+        g2,
+        &nalgebra::Unit::new_unchecked(dir),
+    ));
+    match gjk::closest_points(pos12, g1, g2, f32::MAX, true, &mut simplex) {
+        GJKResult::ClosestPoints(p1, p2, _) => norm(p2 - p1),
+        // Overlap, or no convergence within parry's 100 iterations: treat as touching,
+        // which is the conservative answer for collision checking.
+        _ => 0.0,
+    }
+}
+
+/// Distance `g1` travels along `dir` (unit, `g1`'s local frame) before touching `g2` placed
+/// by `pos12`; 0 when they already overlap, `None` when they never meet.
+pub(crate) fn time_of_impact<G1: SupportMap, G2: SupportMap>(
+    pos12: &Isometry2<f32>,
+    g1: &G1,
+    g2: &G2,
+    dir: V2,
+) -> Option<f32> {
+    let mut simplex = VoronoiSimplex::new();
+    // parry casts its ray on the Minkowski difference g1 - g2, which answers how far g2
+    // travels along the ray before touching g1: moving g1 along `dir` is g2 moving along -dir.
+    gjk::directional_distance(pos12, g1, g2, &-dir, &mut simplex)
+        .map(|(t, _, _, _)| t)
+        .filter(|t| t.is_finite())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::{Bin, Pusher};
+
+    const BIN: Bin = Bin {
+        min: [0.0, 0.0],
+        max: [0.5, 0.4],
+        wall_height: 0.12,
+    };
+
+    fn square(cx: f32, cy: f32, half: f32, top: f32) -> [[f32; 3]; 4] {
+        [
+            [cx - half, cy - half, top],
+            [cx + half, cy - half, top],
+            [cx + half, cy + half, top],
+            [cx - half, cy + half, top],
+        ]
+    }
+
+    fn scene(boxes: &[[[f32; 3]; 4]]) -> Scene<4, 16> {
+        let mut s = Scene::new(BIN, Pusher::default()).unwrap();
+        for b in boxes {
+            s.add_cluster(b).unwrap();
+        }
+        s
+    }
+
+    #[test]
+    fn time_of_impact_is_the_gap_along_the_direction() {
+        let s = scene(&[square(0.25, 0.2, 0.02, 0.04)]);
+        let shape = pusher_shape(s.pusher());
+        // Pusher centred 0.1 m left of the box centre, pushing +x: front face at 0.158,
+        // box face at 0.23.
+        let at = pose(V2::new(0.15, 0.2), V2::new(1.0, 0.0));
+        let t = time_of_impact(&at.inverse(), &shape, &s.footprints()[0].hull, V2::x()).unwrap();
+        assert!((t - (0.23 - 0.158)).abs() < 1e-5, "{t}");
+        // Pushing away never meets it.
+        let away = pose(V2::new(0.15, 0.2), V2::new(-1.0, 0.0));
+        assert!(
+            time_of_impact(&away.inverse(), &shape, &s.footprints()[0].hull, V2::x()).is_none()
+        );
+        let g = gap(&at.inverse(), &shape, &s.footprints()[0].hull);
+        assert!((g - (0.23 - 0.158)).abs() < 1e-5, "{g}");
+    }
+
+    #[test]
+    fn push_through_a_free_box_is_admissible() {
+        let s = scene(&[square(0.25, 0.2, 0.02, 0.04)]);
+        let c = Config::default();
+        let z = push_height(&s.footprints()[0], &c).unwrap();
+        assert_eq!(z, 0.02);
+        let contact = check(&s, &c, 0, [0.15, 0.2, z], [0.25, 0.2, z], Strictness::Full).unwrap();
+        assert!((contact.travel_to_contact - 0.072).abs() < 1e-5);
+    }
+
+    #[test]
+    fn each_reason_is_reported() {
+        let c = Config::default();
+        let s = scene(&[square(0.25, 0.2, 0.02, 0.04), square(0.35, 0.2, 0.02, 0.04)]);
+        let z = 0.02;
+        let full = Strictness::Full;
+        assert_eq!(
+            check(&s, &c, 5, [0.15, 0.2, z], [0.25, 0.2, z], full),
+            Err(Inadmissible::NoSuchTarget)
+        );
+        assert_eq!(
+            check(&s, &c, 0, [0.15, 0.2, z], [0.25, 0.2, 0.03], full),
+            Err(Inadmissible::NotALinearPush)
+        );
+        assert_eq!(
+            check(&s, &c, 0, [0.15, 0.2, 0.039], [0.25, 0.2, 0.039], full),
+            Err(Inadmissible::TargetTooLow)
+        );
+        assert_eq!(
+            check(&s, &c, 0, [0.005, 0.2, z], [0.25, 0.2, z], full),
+            Err(Inadmissible::StartOutsideBin)
+        );
+        assert_eq!(
+            check(&s, &c, 0, [0.15, 0.2, z], [0.499, 0.2, z], full),
+            Err(Inadmissible::EndOutsideBin)
+        );
+        assert_eq!(
+            check(&s, &c, 0, [0.24, 0.2, z], [0.3, 0.2, z], full),
+            Err(Inadmissible::StartOverlaps { cluster: 0 })
+        );
+        assert_eq!(
+            check(&s, &c, 0, [0.15, 0.1, z], [0.3, 0.1, z], full),
+            Err(Inadmissible::MissesTarget)
+        );
+        assert_eq!(
+            check(&s, &c, 0, [0.15, 0.2, z], [0.225, 0.2, z], full),
+            Err(Inadmissible::TooShort)
+        );
+        // Pushing box 0 from the right meets box 1 first.
+        assert_eq!(
+            check(&s, &c, 0, [0.45, 0.2, z], [0.25, 0.2, z], full),
+            Err(Inadmissible::FirstContact { cluster: 1 })
+        );
+        assert!(check(
+            &s,
+            &c,
+            0,
+            [0.45, 0.2, z],
+            [0.25, 0.2, z],
+            Strictness::Executable
+        )
+        .is_ok());
+    }
+
+    #[test]
+    fn low_objects_pass_under_the_fingers() {
+        let c = Config::default();
+        let s = scene(&[
+            square(0.25, 0.2, 0.02, 0.06),
+            square(0.15, 0.2, 0.02, 0.005),
+        ]);
+        // Push height 0.03 for the tall box; the flat one (5 mm) under the start is no obstacle.
+        assert!(check(
+            &s,
+            &c,
+            0,
+            [0.15, 0.2, 0.03],
+            [0.26, 0.2, 0.03],
+            Strictness::Full
+        )
+        .is_ok());
+    }
+
+    #[test]
+    fn max_travel_stops_at_the_wall() {
+        let p = Pusher::default();
+        let t = max_travel(&BIN, &p, V2::new(0.1, 0.2), V2::new(1.0, 0.0), 0.003);
+        assert!((t - (0.5 - 0.003 - 0.008 - 0.1)).abs() < 1e-6, "{t}");
+    }
+}

@@ -1,0 +1,62 @@
+//! Small 2D helpers shared by the planning modules (bin frame, metres).
+
+use nalgebra::{Complex, Isometry2, Point2, Translation2, UnitComplex, Vector2};
+
+pub(crate) type V2 = Vector2<f32>;
+pub(crate) type P2 = Point2<f32>;
+
+/// Lengths below this are treated as zero (metres); far below any sensor resolution.
+pub(crate) const LENGTH_EPS: f32 = 1.0e-6;
+
+pub(crate) fn xy(a: [f32; 3]) -> V2 {
+    V2::new(a[0], a[1])
+}
+
+/// Euclidean length through `libm`, the same bits on every target.
+pub(crate) fn norm(v: V2) -> f32 {
+    libm::sqrtf(v.x * v.x + v.y * v.y)
+}
+
+/// `v / |v|`, or `None` when `v` is shorter than [`LENGTH_EPS`].
+pub(crate) fn unit(v: V2) -> Option<V2> {
+    let n = norm(v);
+    if n > LENGTH_EPS && n.is_finite() {
+        Some(V2::new(v.x / n, v.y / n))
+    } else {
+        None
+    }
+}
+
+/// Counter-clockwise perpendicular.
+pub(crate) fn perp(v: V2) -> V2 {
+    V2::new(-v.y, v.x)
+}
+
+/// Unit vector at `angle` radians from +x, through `libm`.
+pub(crate) fn direction(angle: f32) -> V2 {
+    V2::new(libm::cosf(angle), libm::sinf(angle))
+}
+
+/// Rotates `v` by `angle` radians counter-clockwise.
+pub(crate) fn rotate(v: V2, angle: f32) -> V2 {
+    let (s, c) = (libm::sinf(angle), libm::cosf(angle));
+    V2::new(c * v.x - s * v.y, s * v.x + c * v.y)
+}
+
+/// Pose whose local +x axis is the unit vector `dir`, built without trigonometry.
+pub(crate) fn pose(centre: V2, dir: V2) -> Isometry2<f32> {
+    Isometry2::from_parts(
+        Translation2::new(centre.x, centre.y),
+        UnitComplex::new_unchecked(Complex::new(dir.x, dir.y)),
+    )
+}
+
+/// Pure translation.
+pub(crate) fn shift(by: V2) -> Isometry2<f32> {
+    Isometry2::translation(by.x, by.y)
+}
+
+/// Cosine of the angle between two unit vectors, clamped to [-1, 1].
+pub(crate) fn cosine(a: V2, b: V2) -> f32 {
+    a.dot(&b).clamp(-1.0, 1.0)
+}

@@ -1,0 +1,122 @@
+//! §V-E, cluster diffusion: push an object away from the centre of its cluster.
+//!
+//! 1. Group the objects into clusters of one to `max_cluster_size` (the paper: three) by
+//!    single linkage on footprint gaps below `cluster_link_gap`, smallest gap first; find
+//!    each cluster's centroid m.
+//! 2. For each object c of a cluster of two or more, take the push vector m → c.
+//! 3. Score each push by its cosine similarity with the object's free-space direction and
+//!    return the best admissible one.
+//!
+//! When every object is alone, each is pushed toward its free-space point instead (score 1).
+
+use super::{footprint_gap, Best, Context, PlanError, Policy, PushAction};
+use crate::clearance::Strictness;
+use crate::geometry::{cosine, unit, V2};
+
+/// Work: `n²/2` GJKs for the gaps, at most `n - 1` merge rounds of `n²/2` comparisons, at
+/// most `n` free-space searches, `n` candidates and checks. Stack: an `n x n` gap table of
+/// `K² f32`.
+pub(super) fn plan<const K: usize, const P: usize>(
+    ctx: &Context<'_, K, P>,
+) -> Result<PushAction, PlanError> {
+    let fs = ctx.scene.footprints();
+    let n = fs.len();
+    let mut gaps = [[f32::INFINITY; K]; K];
+    for (i, a) in fs.iter().enumerate() {
+        for (j, b) in fs.iter().enumerate().skip(i + 1) {
+            let g = footprint_gap(a, b);
+            set(&mut gaps, i, j, g);
+            set(&mut gaps, j, i, g);
+        }
+    }
+    // Cluster label of each object: the smallest member index.
+    let mut label = [0usize; K];
+    for (i, l) in label.iter_mut().enumerate() {
+        *l = i;
+    }
+    let max_size = usize::from(ctx.config.max_cluster_size);
+    for _ in 1..n {
+        let mut merge: Option<(usize, usize, f32)> = None;
+        for i in 0..n {
+            for j in (i + 1)..n {
+                let (li, lj) = (at(&label, i), at(&label, j));
+                if li == lj {
+                    continue;
+                }
+                let g = get(&gaps, i, j);
+                let live = label.get(..n).unwrap_or(&[]);
+                let size = members(live, li) + members(live, lj);
+                if g < ctx.config.cluster_link_gap
+                    && size <= max_size
+                    && merge.is_none_or(|(_, _, best)| g < best)
+                {
+                    merge = Some((li.min(lj), li.max(lj), g));
+                }
+            }
+        }
+        let Some((keep, gone, _)) = merge else { break };
+        for l in label.iter_mut().take(n) {
+            if *l == gone {
+                *l = keep;
+            }
+        }
+    }
+
+    let labels = label.get(..n).unwrap_or(&[]);
+    let clustered = (0..n).any(|i| members(labels, at(labels, i)) > 1);
+    let mut best = Best::new(Policy::ClusterDiffusion);
+    for (i, f) in fs.iter().enumerate() {
+        let l = at(labels, i);
+        let free = ctx.free_space_direction(i).map(|(d, _)| d);
+        let (dir, score) = if clustered {
+            if members(labels, l) < 2 {
+                continue;
+            }
+            // Step 1: the cluster's centroid m, mean of its members' centroids.
+            let mut m = V2::zeros();
+            let mut count = 0.0f32;
+            for (k, o) in fs.iter().enumerate() {
+                if at(labels, k) == l {
+                    m += o.centre();
+                    count += 1.0;
+                }
+            }
+            m /= count;
+            // Step 2: m → c; skip an object sitting on its cluster's centroid.
+            let Some(dir) = unit(f.centre() - m) else {
+                continue;
+            };
+            // Step 3: cosine similarity with the free-space direction.
+            (dir, free.map_or(0.0, |fd| cosine(dir, fd)))
+        } else {
+            match free {
+                Some(fd) => (fd, 1.0),
+                None => continue,
+            }
+        };
+        let candidate = ctx.candidate(i, dir, ctx.config.push_length);
+        best.offer(ctx, candidate, score, Strictness::Full);
+    }
+    best.finish()
+}
+
+fn members(labels: &[usize], l: usize) -> usize {
+    labels.iter().filter(|&&x| x == l).count()
+}
+
+fn at(labels: &[usize], i: usize) -> usize {
+    labels.get(i).copied().unwrap_or(usize::MAX)
+}
+
+fn get<const K: usize>(t: &[[f32; K]; K], i: usize, j: usize) -> f32 {
+    t.get(i)
+        .and_then(|r| r.get(j))
+        .copied()
+        .unwrap_or(f32::INFINITY)
+}
+
+fn set<const K: usize>(t: &mut [[f32; K]; K], i: usize, j: usize, v: f32) {
+    if let Some(x) = t.get_mut(i).and_then(|r| r.get_mut(j)) {
+        *x = v;
+    }
+}

@@ -1,0 +1,469 @@
+//! The validated planning input: bin, pusher and footprints. The only place input is checked.
+//!
+//! Raw numbers come in through [`Scene::new`] and [`Scene::add_cluster`]; once inside, every
+//! value is finite and in range, so nothing downstream (parry's GJK asserts on non-finite
+//! floats) ever sees a bad one.
+
+use core::fmt;
+
+use crate::footprint::Footprint;
+
+/// How far (m) a cluster point may lie outside the bin's inner rectangle, or below the floor,
+/// before the cluster is refused: sensor noise and segmentation leave points a few millimetres
+/// into the walls.
+pub const OUTSIDE_TOLERANCE: f32 = 0.005;
+
+/// How far (m) above the walls a cluster point may lie: objects stick out of a full bin, but a
+/// point half a metre above it is a frame or unit error.
+pub const MAX_HEIGHT_ABOVE_WALLS: f32 = 0.5;
+
+/// Largest accepted bin side (m). Beyond this the input is a unit error (millimetres).
+pub const MAX_BIN_SIDE: f32 = 10.0;
+
+/// Smallest accepted bin side and pusher dimension (m).
+pub const MIN_DIMENSION: f32 = 0.001;
+
+/// The bin: its inner rectangle in the bin frame (metres, z up, floor at z = 0) and wall height.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct Bin {
+    /// Inner corner with the smallest x and y (m).
+    pub min: [f32; 2],
+    /// Inner corner with the largest x and y (m).
+    pub max: [f32; 2],
+    /// Height of the walls above the floor (m).
+    pub wall_height: f32,
+}
+
+impl Bin {
+    /// Inner extent along x and y (m).
+    pub fn size(&self) -> [f32; 2] {
+        [self.max[0] - self.min[0], self.max[1] - self.min[1]]
+    }
+
+    /// True when the floor point `(x, y)` lies inside the inner rectangle grown by `margin`.
+    pub fn contains_xy(&self, x: f32, y: f32, margin: f32) -> bool {
+        x >= self.min[0] - margin
+            && x <= self.max[0] + margin
+            && y >= self.min[1] - margin
+            && y <= self.max[1] + margin
+    }
+
+    fn check(&self) -> Result<(), SceneError> {
+        let finite =
+            self.min.iter().chain(&self.max).all(|v| v.is_finite()) && self.wall_height.is_finite();
+        let [sx, sy] = self.size();
+        let sized = [sx, sy]
+            .iter()
+            .all(|&s| (MIN_DIMENSION..=MAX_BIN_SIDE).contains(&s));
+        if finite && sized && self.wall_height > 0.0 && self.wall_height <= MAX_BIN_SIDE {
+            Ok(())
+        } else {
+            Err(SceneError::DegenerateBin)
+        }
+    }
+}
+
+/// The pusher: the closed parallel-jaw gripper's fingers seen from above (metres).
+///
+/// During a push its `width` lies across the push direction and its `thickness` along it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct Pusher {
+    /// Extent across the push direction (m).
+    pub width: f32,
+    /// Extent along the push direction (m).
+    pub thickness: f32,
+    /// Length of the closed fingers below the wrist (m).
+    pub height: f32,
+}
+
+impl Default for Pusher {
+    /// Closed ABB YuMi smart-gripper fingers, the paper's robot: 2.0 x 1.6 cm, 4.5 cm long.
+    fn default() -> Self {
+        Self {
+            width: 0.020,
+            thickness: 0.016,
+            height: 0.045,
+        }
+    }
+}
+
+impl Pusher {
+    fn check(&self, bin: &Bin) -> Result<(), SceneError> {
+        let dims = [self.width, self.thickness, self.height];
+        if !dims
+            .iter()
+            .all(|d| d.is_finite() && (MIN_DIMENSION..=MAX_BIN_SIDE).contains(d))
+        {
+            return Err(SceneError::DegeneratePusher);
+        }
+        let [sx, sy] = bin.size();
+        // The footprint must fit inside the bin in some orientation: its diagonal-free
+        // requirement is that the larger side fits the smaller bin side.
+        if self.width.max(self.thickness) > sx.min(sy) {
+            return Err(SceneError::PusherDoesNotFit);
+        }
+        Ok(())
+    }
+}
+
+/// Why an input was refused. Each variant names the offending cluster and point, where there
+/// is one, by its index in the input.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+#[non_exhaustive]
+pub enum SceneError {
+    /// Bin corners or wall height non-finite, inverted, or outside
+    /// [`MIN_DIMENSION`]..=[`MAX_BIN_SIDE`].
+    DegenerateBin,
+    /// Pusher dimensions non-finite or outside [`MIN_DIMENSION`]..=[`MAX_BIN_SIDE`].
+    DegeneratePusher,
+    /// The pusher is larger than the bin.
+    PusherDoesNotFit,
+    /// More clusters than the scene's capacity `K`.
+    TooManyClusters {
+        /// The scene's `K`.
+        capacity: usize,
+    },
+    /// A cluster with more points than the scene's capacity `P`.
+    TooManyPoints {
+        /// Index the cluster would have had.
+        cluster: usize,
+        /// Points given.
+        given: usize,
+        /// The scene's `P`.
+        capacity: usize,
+    },
+    /// A cluster with no points.
+    EmptyCluster {
+        /// Index the cluster would have had.
+        cluster: usize,
+    },
+    /// A cluster with one point: no footprint.
+    SinglePointCluster {
+        /// Index the cluster would have had.
+        cluster: usize,
+    },
+    /// A NaN or infinite coordinate.
+    NonFiniteCoordinate {
+        /// Index the cluster would have had.
+        cluster: usize,
+        /// Index of the point in the cluster.
+        point: usize,
+    },
+    /// A point farther than [`OUTSIDE_TOLERANCE`] outside the bin, below the floor, or more
+    /// than [`MAX_HEIGHT_ABOVE_WALLS`] above the walls.
+    ClusterOutsideBin {
+        /// Index the cluster would have had.
+        cluster: usize,
+        /// Index of the point in the cluster.
+        point: usize,
+    },
+    /// All points of a cluster project to one floor location: no footprint.
+    DegenerateCluster {
+        /// Index the cluster would have had.
+        cluster: usize,
+    },
+}
+
+impl fmt::Display for SceneError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Self::DegenerateBin => {
+                f.write_str("bin corners or wall height are not finite, inverted, or out of range")
+            }
+            Self::DegeneratePusher => {
+                f.write_str("pusher dimensions are not finite or out of range")
+            }
+            Self::PusherDoesNotFit => f.write_str("pusher is larger than the bin"),
+            Self::TooManyClusters { capacity } => {
+                write!(f, "more than {capacity} clusters")
+            }
+            Self::TooManyPoints {
+                cluster,
+                given,
+                capacity,
+            } => write!(
+                f,
+                "cluster {cluster} has {given} points, more than the capacity of {capacity}"
+            ),
+            Self::EmptyCluster { cluster } => write!(f, "cluster {cluster} has no points"),
+            Self::SinglePointCluster { cluster } => {
+                write!(f, "cluster {cluster} has a single point")
+            }
+            Self::NonFiniteCoordinate { cluster, point } => {
+                write!(
+                    f,
+                    "cluster {cluster} point {point} has a non-finite coordinate"
+                )
+            }
+            Self::ClusterOutsideBin { cluster, point } => {
+                write!(f, "cluster {cluster} point {point} lies outside the bin")
+            }
+            Self::DegenerateCluster { cluster } => write!(
+                f,
+                "cluster {cluster} has all its points over one floor location"
+            ),
+        }
+    }
+}
+
+impl core::error::Error for SceneError {}
+
+/// A validated scene of at most `K` clusters, each built from at most `P` points.
+///
+/// Memory: `K` footprints of [`HULL_CAPACITY`](crate::HULL_CAPACITY) vertices each
+/// (`size_of::<Scene<K, P>>()` is about `K * 300` bytes); `P` only bounds the work per cluster.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct Scene<const K: usize, const P: usize> {
+    bin: Bin,
+    pusher: Pusher,
+    footprints: heapless::Vec<Footprint, K>,
+}
+
+impl<const K: usize, const P: usize> Scene<K, P> {
+    /// An empty scene over a checked bin and pusher.
+    pub fn new(bin: Bin, pusher: Pusher) -> Result<Self, SceneError> {
+        const { assert!(K >= 1, "a scene holds at least one cluster") };
+        const { assert!(K <= u16::MAX as usize, "cluster indices fit in u16") };
+        const { assert!(P >= 2, "a footprint needs at least two points") };
+        bin.check()?;
+        pusher.check(&bin)?;
+        Ok(Self {
+            bin,
+            pusher,
+            footprints: heapless::Vec::new(),
+        })
+    }
+
+    /// Checks one cluster's points (bin frame, metres) and adds its footprint; returns its
+    /// index. On error the scene is unchanged. Work: `O(points * HULL_CAPACITY)`, at most
+    /// `P * (HULL_CAPACITY + 2)` point visits.
+    pub fn add_cluster(&mut self, points: &[[f32; 3]]) -> Result<usize, SceneError> {
+        let cluster = self.footprints.len();
+        if cluster >= K {
+            return Err(SceneError::TooManyClusters { capacity: K });
+        }
+        match points.len() {
+            0 => return Err(SceneError::EmptyCluster { cluster }),
+            1 => return Err(SceneError::SinglePointCluster { cluster }),
+            n if n > P => {
+                return Err(SceneError::TooManyPoints {
+                    cluster,
+                    given: n,
+                    capacity: P,
+                })
+            }
+            _ => {}
+        }
+        let top = self.bin.wall_height + MAX_HEIGHT_ABOVE_WALLS;
+        for (point, p) in points.iter().enumerate() {
+            if !p.iter().all(|v| v.is_finite()) {
+                return Err(SceneError::NonFiniteCoordinate { cluster, point });
+            }
+            if !self.bin.contains_xy(p[0], p[1], OUTSIDE_TOLERANCE)
+                || p[2] < -OUTSIDE_TOLERANCE
+                || p[2] > top
+            {
+                return Err(SceneError::ClusterOutsideBin { cluster, point });
+            }
+        }
+        let footprint =
+            Footprint::from_points(points).ok_or(SceneError::DegenerateCluster { cluster })?;
+        self.footprints
+            .push(footprint)
+            .map_err(|_| SceneError::TooManyClusters { capacity: K })?;
+        trace!("cluster {} added", cluster);
+        Ok(cluster)
+    }
+
+    /// Builds a scene from clusters in order; stops at the first refused cluster.
+    pub fn from_clusters<'a>(
+        bin: Bin,
+        pusher: Pusher,
+        clusters: impl IntoIterator<Item = &'a [[f32; 3]]>,
+    ) -> Result<Self, SceneError> {
+        let mut scene = Self::new(bin, pusher)?;
+        for c in clusters {
+            scene.add_cluster(c)?;
+        }
+        Ok(scene)
+    }
+
+    /// The bin.
+    pub fn bin(&self) -> &Bin {
+        &self.bin
+    }
+
+    /// The pusher.
+    pub fn pusher(&self) -> &Pusher {
+        &self.pusher
+    }
+
+    /// One footprint per accepted cluster, in input order.
+    pub fn footprints(&self) -> &[Footprint] {
+        &self.footprints
+    }
+
+    /// Number of clusters.
+    pub fn len(&self) -> usize {
+        self.footprints.len()
+    }
+
+    /// True when no cluster has been added.
+    pub fn is_empty(&self) -> bool {
+        self.footprints.is_empty()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const BIN: Bin = Bin {
+        min: [0.0, 0.0],
+        max: [0.5, 0.4],
+        wall_height: 0.12,
+    };
+
+    fn scene() -> Scene<2, 8> {
+        Scene::new(BIN, Pusher::default()).unwrap()
+    }
+
+    const BOX: [[f32; 3]; 4] = [
+        [0.10, 0.10, 0.04],
+        [0.14, 0.10, 0.04],
+        [0.14, 0.14, 0.04],
+        [0.10, 0.14, 0.04],
+    ];
+
+    #[test]
+    fn accepts_a_box() {
+        let mut s = scene();
+        assert_eq!(s.add_cluster(&BOX), Ok(0));
+        assert_eq!(s.len(), 1);
+        let c = s.footprints()[0].centroid;
+        assert!((c[0] - 0.12).abs() < 1e-6 && (c[1] - 0.12).abs() < 1e-6 && c[2] == 0.04);
+    }
+
+    #[test]
+    fn every_error_value() {
+        let bad_bin = Bin {
+            max: [0.0, 0.4],
+            ..BIN
+        };
+        assert_eq!(
+            Scene::<2, 8>::new(bad_bin, Pusher::default()),
+            Err(SceneError::DegenerateBin)
+        );
+        let nan_bin = Bin {
+            wall_height: f32::NAN,
+            ..BIN
+        };
+        assert_eq!(
+            Scene::<2, 8>::new(nan_bin, Pusher::default()),
+            Err(SceneError::DegenerateBin)
+        );
+        let mm_bin = Bin {
+            max: [500.0, 400.0],
+            ..BIN
+        };
+        assert_eq!(
+            Scene::<2, 8>::new(mm_bin, Pusher::default()),
+            Err(SceneError::DegenerateBin)
+        );
+        let thin = Pusher {
+            width: 0.0,
+            ..Pusher::default()
+        };
+        assert_eq!(
+            Scene::<2, 8>::new(BIN, thin),
+            Err(SceneError::DegeneratePusher)
+        );
+        let huge = Pusher {
+            width: 0.45,
+            ..Pusher::default()
+        };
+        assert_eq!(
+            Scene::<2, 8>::new(BIN, huge),
+            Err(SceneError::PusherDoesNotFit)
+        );
+
+        let mut s = scene();
+        assert_eq!(
+            s.add_cluster(&[]),
+            Err(SceneError::EmptyCluster { cluster: 0 })
+        );
+        assert_eq!(
+            s.add_cluster(&[[0.1, 0.1, 0.0]]),
+            Err(SceneError::SinglePointCluster { cluster: 0 })
+        );
+        assert_eq!(
+            s.add_cluster(&[[0.1, 0.1, 0.0]; 9]),
+            Err(SceneError::TooManyPoints {
+                cluster: 0,
+                given: 9,
+                capacity: 8
+            })
+        );
+        let mut nan = BOX;
+        nan[2][1] = f32::NAN;
+        assert_eq!(
+            s.add_cluster(&nan),
+            Err(SceneError::NonFiniteCoordinate {
+                cluster: 0,
+                point: 2
+            })
+        );
+        let mut inf = BOX;
+        inf[3][2] = f32::INFINITY;
+        assert_eq!(
+            s.add_cluster(&inf),
+            Err(SceneError::NonFiniteCoordinate {
+                cluster: 0,
+                point: 3
+            })
+        );
+        let mut out = BOX;
+        out[1][0] = 0.52;
+        assert_eq!(
+            s.add_cluster(&out),
+            Err(SceneError::ClusterOutsideBin {
+                cluster: 0,
+                point: 1
+            })
+        );
+        let mut below = BOX;
+        below[0][2] = -0.01;
+        assert_eq!(
+            s.add_cluster(&below),
+            Err(SceneError::ClusterOutsideBin {
+                cluster: 0,
+                point: 0
+            })
+        );
+        assert_eq!(
+            s.add_cluster(&[[0.1, 0.1, 0.0], [0.1, 0.1, 0.03]]),
+            Err(SceneError::DegenerateCluster { cluster: 0 })
+        );
+        // None of the refusals changed the scene.
+        assert!(s.is_empty());
+        s.add_cluster(&BOX).unwrap();
+        s.add_cluster(&BOX).unwrap();
+        assert_eq!(
+            s.add_cluster(&BOX),
+            Err(SceneError::TooManyClusters { capacity: 2 })
+        );
+        assert_eq!(s.len(), 2);
+    }
+
+    #[test]
+    fn points_just_inside_the_tolerance_are_kept() {
+        let mut s = scene();
+        let mut edge = BOX;
+        edge[1][0] = 0.5 + OUTSIDE_TOLERANCE * 0.5;
+        assert_eq!(s.add_cluster(&edge), Ok(0));
+    }
+}
