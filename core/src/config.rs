@@ -65,7 +65,9 @@ impl Default for Config {
     /// are chosen for a tote with 3-10 cm objects and a YuMi-sized gripper: 5 cm pushes (15 cm
     /// toward free space), 1 cm standoff, 3 mm margin, push at half the target's height within
     /// 1-5 cm, a 16 x 16 free-space grid refined twice (about 1 mm resolution in a 0.5 m bin),
-    /// λ = 0.5 /m (moving 10 cm costs 5 mm of clearance), 32 search directions.
+    /// λ = 0.5 /m (moving 10 cm costs 5 mm of clearance), 32 search directions, and clusters
+    /// linked across gaps under 5 cm (wide enough for the pusher to fit between members, so
+    /// diffusion pushes exist).
     fn default() -> Self {
         Self {
             proximity: Proximity::Footprint,
@@ -83,7 +85,7 @@ impl Default for Config {
             clearance_directions: 16,
             search_directions: 32,
             min_backward_clearance: 0.005,
-            cluster_link_gap: 0.02,
+            cluster_link_gap: 0.05,
             max_cluster_size: 3,
             quasi_random_attempts: 64,
         }
