@@ -1,0 +1,57 @@
+//! Planning time per policy on a cluttered 10-object tote (host build).
+//! Run: `cargo bench -p budge --bench plan`.
+
+use budge::{Bin, Config, Planner, Policy, Pusher, Scene};
+
+fn main() {
+    divan::main();
+}
+
+/// Ten boxes of 3-8 cm, some touching, in a 0.5 x 0.4 m tote; each cluster a 16 x 16 grid
+/// of top-face points (256 points, what a PhoXi sees of a 5 cm box at 1032 x 772).
+fn tote() -> Scene<16, 256> {
+    let bin = Bin {
+        min: [0.0, 0.0],
+        max: [0.5, 0.4],
+        wall_height: 0.12,
+    };
+    let boxes: [([f32; 2], [f32; 2], f32, f32); 10] = [
+        ([0.10, 0.10], [0.02, 0.03], 0.3, 0.05),
+        ([0.15, 0.13], [0.015, 0.02], 0.0, 0.04),
+        ([0.26, 0.20], [0.04, 0.02], 1.1, 0.06),
+        ([0.32, 0.22], [0.02, 0.02], 0.2, 0.03),
+        ([0.40, 0.10], [0.03, 0.015], 0.7, 0.07),
+        ([0.44, 0.33], [0.02, 0.02], 0.0, 0.05),
+        ([0.08, 0.32], [0.025, 0.025], 0.5, 0.04),
+        ([0.20, 0.33], [0.02, 0.035], 0.9, 0.08),
+        ([0.33, 0.07], [0.02, 0.02], 0.1, 0.03),
+        ([0.25, 0.10], [0.03, 0.02], 1.4, 0.05),
+    ];
+    let mut scene = Scene::new(bin, Pusher::default()).unwrap();
+    for (c, h, angle, top) in boxes {
+        let (s, co) = angle.sin_cos();
+        let mut pts = Vec::with_capacity(256);
+        for i in 0..16 {
+            for j in 0..16 {
+                let a = (i as f32 / 7.5 - 1.0) * h[0];
+                let b = (j as f32 / 7.5 - 1.0) * h[1];
+                pts.push([c[0] + co * a - s * b, c[1] + s * a + co * b, top]);
+            }
+        }
+        scene.add_cluster(&pts).unwrap();
+    }
+    scene
+}
+
+#[divan::bench(args = Policy::ALL.map(|p| p.name()))]
+fn plan(bencher: divan::Bencher, name: &str) {
+    let scene = tote();
+    let planner = Planner::new(Config::default()).unwrap();
+    let policy = Policy::from_name(name).unwrap();
+    bencher.bench(|| planner.plan(divan::black_box(&scene), policy, 42));
+}
+
+#[divan::bench]
+fn build_scene(bencher: divan::Bencher) {
+    bencher.bench(tote);
+}
