@@ -105,8 +105,11 @@ pub struct Contact {
 /// The height a target is pushed at: `push_height_fraction` of its top height, clamped to
 /// `min_push_height..=max_push_height`; `None` when that is not at least 2 mm below its top.
 pub fn push_height(footprint: &Footprint, config: &Config) -> Option<f32> {
-    let z = (footprint.top_height * config.push_height_fraction)
-        .clamp(config.min_push_height, config.max_push_height);
+    let z = crate::geometry::clamp(
+        footprint.top_height * config.push_height_fraction,
+        config.min_push_height,
+        config.max_push_height,
+    );
     (z <= footprint.top_height - MIN_FINGER_OVERLAP).then_some(z)
 }
 

@@ -30,13 +30,13 @@ impl Hull {
 
     /// Signed area (m²), positive for counter-clockwise vertices; zero for a segment.
     pub fn area(&self) -> f32 {
-        let n = self.vertices.len();
-        let mut twice = 0.0;
-        for (i, a) in self.vertices.iter().enumerate() {
-            if let Some(b) = self.vertices.get((i + 1) % n) {
-                twice += a[0] * b[1] - b[0] * a[1];
-            }
-        }
+        let next = self.vertices.iter().cycle().skip(1);
+        let twice: f32 = self
+            .vertices
+            .iter()
+            .zip(next)
+            .map(|(a, b)| a[0] * b[1] - b[0] * a[1])
+            .sum();
         0.5 * twice
     }
 

@@ -56,7 +56,13 @@ pub(crate) fn shift(by: V2) -> Isometry2<f32> {
     Isometry2::translation(by.x, by.y)
 }
 
-/// Cosine of the angle between two unit vectors, clamped to [-1, 1].
+/// `v` limited to `lo..=hi`. Unlike `f32::clamp` it has no assertion (and so no panic
+/// branch) for `lo > hi`; callers pass checked bounds.
+pub(crate) fn clamp(v: f32, lo: f32, hi: f32) -> f32 {
+    v.max(lo).min(hi)
+}
+
+/// Cosine of the angle between two unit vectors, limited to [-1, 1].
 pub(crate) fn cosine(a: V2, b: V2) -> f32 {
-    a.dot(&b).clamp(-1.0, 1.0)
+    clamp(a.dot(&b), -1.0, 1.0)
 }

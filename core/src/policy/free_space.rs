@@ -12,7 +12,7 @@
 
 use super::{Best, Candidate, Context, PlanError, Policy, PushAction};
 use crate::clearance::Strictness;
-use crate::geometry::{rotate, unit, V2};
+use crate::geometry::{clamp, rotate, unit, V2};
 
 /// Work: `n²/2` distances, 2 free-space searches, at most `2 (search_directions + 1)`
 /// candidates and checks.
@@ -32,7 +32,7 @@ pub(super) fn plan<const K: usize, const P: usize>(
             Some((d, dist)) => (
                 d,
                 dist,
-                dist.clamp(ctx.config.min_push_travel, ctx.config.max_push_length),
+                clamp(dist, ctx.config.min_push_travel, ctx.config.max_push_length),
             ),
             None => {
                 // Already on its free-space point: push it away from its neighbour.

@@ -19,7 +19,7 @@ use core::fmt;
 
 use crate::clearance::{self, Contact, Strictness};
 use crate::config::{Config, ConfigError, Proximity};
-use crate::geometry::{norm, shift, xy, V2};
+use crate::geometry::{clamp, norm, shift, xy, V2};
 use crate::scene::Scene;
 
 /// One of the paper's five policies.
@@ -382,8 +382,8 @@ impl<const K: usize, const P: usize> Context<'_, K, P> {
             for a in -2i16..=2 {
                 for b in -2i16..=2 {
                     let p = V2::new(
-                        (centre.x + f32::from(a) * step_x).clamp(bin.min[0], bin.max[0]),
-                        (centre.y + f32::from(b) * step_y).clamp(bin.min[1], bin.max[1]),
+                        clamp(centre.x + f32::from(a) * step_x, bin.min[0], bin.max[0]),
+                        clamp(centre.y + f32::from(b) * step_y, bin.min[1], bin.max[1]),
                     );
                     let s = self.free_space_score(i, p);
                     if s > best.1 {
