@@ -67,11 +67,11 @@ pub(super) fn plan<const K: usize, const P: usize>(
     let mut best = Best::new(Policy::ClusterDiffusion);
     for (i, f) in fs.iter().enumerate() {
         let l = at(labels, i);
+        if clustered && members(labels, l) < 2 {
+            continue;
+        }
         let free = ctx.free_space_direction(i).map(|(d, _)| d);
         let (dir, score) = if clustered {
-            if members(labels, l) < 2 {
-                continue;
-            }
             // Step 1: the cluster's centroid m, mean of its members' centroids.
             let mut m = V2::zeros();
             let mut count = 0.0f32;
