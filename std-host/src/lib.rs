@@ -1,3 +1,15 @@
 //! budge host adapter: PhoXi point clouds to planned pushes.
+//!
+//! Data flows one way (see the workspace `DESIGN.md`): [`io`] reads a scan into a
+//! [`cloud::Cloud`] (camera frame, metres), [`frame`] moves it to the bin frame (z up, floor
+//! z = 0), [`segment`] crops, removes the floor, optionally downsamples and extracts
+//! Euclidean clusters, [`reduce`] fits each cluster to the core's capacity
+//! ([`capacity`]), and [`plan`] runs the `budge` core's policies. [`scene_file`] is the JSON
+//! form of a segmented scene; [`overlay`] draws a top-down picture of a plan.
 
+pub mod capacity;
+pub mod cli;
 pub mod cloud;
+pub mod io;
+pub mod plan;
+pub mod scene_file;

@@ -1,0 +1,209 @@
+//! File formats: readers from byte slices (fuzzable) with path wrappers that name the file,
+//! and writers for the formats the simulator exports.
+//!
+//! Every reader converts to metres once, here at the edge; nothing past `io` sees millimetres.
+
+pub mod config;
+pub mod pcd;
+pub mod ply;
+pub mod tiff;
+
+use std::path::{Path, PathBuf};
+
+use crate::cloud::Cloud;
+
+/// Length unit of coordinates in a file.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum Units {
+    /// Millimetres (PhoXi exports and depth maps).
+    Millimetres,
+    /// Metres.
+    Metres,
+    /// PhoXi files and depth maps are millimetres; for other files, millimetres when the
+    /// median distance of the valid points from the camera exceeds [`AUTO_MM_THRESHOLD`].
+    #[default]
+    Auto,
+}
+
+/// A scene seen from a bin camera is within a few metres; a median range above this many
+/// file units means the file is in millimetres.
+pub const AUTO_MM_THRESHOLD: f32 = 20.0;
+
+impl Units {
+    /// Scale from file units to metres, resolving `Auto` from the points given.
+    pub(crate) fn scale_for(self, points: impl Iterator<Item = [f32; 3]>) -> f32 {
+        match self {
+            Units::Millimetres => 1e-3,
+            Units::Metres => 1.0,
+            Units::Auto => {
+                let mut ranges: Vec<f32> = points
+                    .map(|p| (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt())
+                    .filter(|r| r.is_finite())
+                    .collect();
+                if ranges.is_empty() {
+                    return 1.0;
+                }
+                let mid = ranges.len() / 2;
+                let (_, median, _) = ranges.select_nth_unstable_by(mid, f32::total_cmp);
+                if *median > AUTO_MM_THRESHOLD {
+                    1e-3
+                } else {
+                    1.0
+                }
+            }
+        }
+    }
+}
+
+/// Why bytes could not be read as a cloud. Each message reads after "FILE: ".
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum ReadError {
+    /// The PLY parser refused the bytes.
+    #[error("malformed PLY: {0}")]
+    Ply(String),
+    /// The PCD parser refused the bytes.
+    #[error("malformed PCD: {0}")]
+    Pcd(String),
+    /// The TIFF decoder refused the bytes.
+    #[error("malformed TIFF: {0}")]
+    Tiff(String),
+    /// The header promises more data than the file holds.
+    #[error("the header declares {declared} bytes of {what} but only {available} bytes follow it (truncated file or a header that lies about its size)")]
+    Truncated {
+        /// What is short.
+        what: String,
+        /// Bytes the header implies.
+        declared: u64,
+        /// Bytes present.
+        available: u64,
+    },
+    /// A required element or property is absent.
+    #[error("missing {0}")]
+    Missing(String),
+    /// The raster size disagrees with the number of points.
+    #[error(
+        "the raster is {width} x {height} = {expected} pixels but the file holds {found} points"
+    )]
+    RasterMismatch {
+        /// Raster width, pixels.
+        width: usize,
+        /// Raster height, pixels.
+        height: usize,
+        /// width * height.
+        expected: u64,
+        /// Points actually declared.
+        found: u64,
+    },
+    /// No valid point at all.
+    #[error("the file holds no valid point")]
+    Empty,
+    /// A feature of the format that this reader does not handle.
+    #[error("unsupported: {0}")]
+    Unsupported(String),
+    /// A value that cannot be right (non-finite intrinsics, zero size...).
+    #[error("invalid value: {0}")]
+    Invalid(String),
+}
+
+/// A reader or writer error with the file it concerns: one sentence naming the file.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum FileError {
+    /// The file could not be opened, read or written.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The OS error.
+        source: std::io::Error,
+    },
+    /// The file's contents are wrong.
+    #[error("{}: {source}", path.display())]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        source: ReadError,
+    },
+}
+
+/// Reads a whole file, naming it in the error.
+pub(crate) fn read_bytes(path: &Path) -> Result<Vec<u8>, FileError> {
+    std::fs::read(path).map_err(|source| FileError::Io {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+/// Attaches a path to a content error.
+pub(crate) fn at(path: &Path) -> impl FnOnce(ReadError) -> FileError + '_ {
+    move |source| FileError::Read {
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
+/// Scan file kinds the host reads, chosen by extension.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ScanFormat {
+    /// `.ply`: PhoXi export or plain point cloud.
+    Ply,
+    /// `.pcd`: PCL point cloud.
+    Pcd,
+    /// `.tif` / `.tiff`: float32 depth map in millimetres (needs intrinsics).
+    DepthTiff,
+}
+
+impl ScanFormat {
+    /// The format of a path by its extension, case-insensitively.
+    pub fn of(path: &Path) -> Option<Self> {
+        let ext = path.extension()?.to_str()?.to_ascii_lowercase();
+        match ext.as_str() {
+            "ply" => Some(Self::Ply),
+            "pcd" => Some(Self::Pcd),
+            "tif" | "tiff" => Some(Self::DepthTiff),
+            _ => None,
+        }
+    }
+}
+
+/// Marks `(0, 0, 0)` (PhoXi's invalid pixel) and non-finite points as missing and scales the
+/// rest to metres.
+pub(crate) fn to_metres(raw: [f32; 3], scale: f32) -> Option<[f32; 3]> {
+    if !(raw[0].is_finite() && raw[1].is_finite() && raw[2].is_finite()) {
+        return None;
+    }
+    if raw == [0.0, 0.0, 0.0] {
+        return None;
+    }
+    Some([raw[0] * scale, raw[1] * scale, raw[2] * scale])
+}
+
+/// Drops missing points from an unorganised cloud (its contract: no `None` entries).
+pub(crate) fn compact_unorganised(cloud: &mut Cloud) {
+    if cloud.height > 1 {
+        return;
+    }
+    let keep: Vec<bool> = cloud.points_cam.iter().map(Option::is_some).collect();
+    let mut i = 0;
+    cloud.points_cam.retain(|_| {
+        i += 1;
+        keep[i - 1]
+    });
+    if let Some(n) = cloud.normals_cam.as_mut() {
+        let mut i = 0;
+        n.retain(|_| {
+            i += 1;
+            keep[i - 1]
+        });
+    }
+    if let Some(c) = cloud.confidence.as_mut() {
+        let mut i = 0;
+        c.retain(|_| {
+            i += 1;
+            keep[i - 1]
+        });
+    }
+    cloud.width = cloud.points_cam.len();
+}

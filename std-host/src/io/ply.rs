@@ -1,0 +1,513 @@
+//! PLY: PhoXi exports (organised raster, millimetres, (0, 0, 0) = no return) and plain
+//! unorganised point clouds, ASCII or binary, through the maintained `ply-rs-bw` crate.
+//!
+//! A PhoXi export is recognised by its header comment
+//! `Photoneo PLY PointCloud ( Width = W; Height = H)` or by a `phoxi_frame_params` element
+//! (`frame_width`, `frame_height`); its vertices are the W x H raster in row order. Vertex
+//! properties read: `x y z` (required), `nx ny nz`, `Confidence32`; others (`red green blue`,
+//! `Texture32`, `Depth32`, ...) are accepted and ignored. `camera_matrix` (`cm0..cm8`,
+//! row-major K) becomes the cloud's intrinsics.
+
+use std::io::Write;
+use std::path::Path;
+
+use ply_rs_bw::parser::{Parser, Reader};
+use ply_rs_bw::ply::{
+    Addable, DefaultElement, ElementDef, Encoding, Header, PropertyAccess, PropertyAccessResult,
+    PropertyDef, PropertyType, ScalarType,
+};
+
+use super::{at, compact_unorganised, read_bytes, to_metres, FileError, ReadError, Units};
+use crate::cloud::{Cloud, Intrinsics};
+
+/// PLY payload encoding for the writer.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PlyEncoding {
+    /// Text, one vertex per line.
+    Ascii,
+    /// Binary little-endian (what PhoXi Control writes by default).
+    BinaryLittleEndian,
+}
+
+/// Marker comment PhoXi Control writes; the reader also parses W and H from it.
+const PHOXI_COMMENT: &str = "Photoneo PLY PointCloud";
+
+#[derive(Clone, Copy, Debug, Default)]
+struct Vertex {
+    p: [f32; 3],
+    n: [f32; 3],
+    conf: f32,
+}
+
+impl Vertex {
+    fn set(&mut self, key: &str, v: f32) -> PropertyAccessResult {
+        match key {
+            "x" => self.p[0] = v,
+            "y" => self.p[1] = v,
+            "z" => self.p[2] = v,
+            "nx" => self.n[0] = v,
+            "ny" => self.n[1] = v,
+            "nz" => self.n[2] = v,
+            "Confidence32" => self.conf = v,
+            _ => return PropertyAccessResult::Ignored,
+        }
+        PropertyAccessResult::Set
+    }
+}
+
+impl PropertyAccess for Vertex {
+    fn new() -> Self {
+        Self::default()
+    }
+    fn set_property(
+        &mut self,
+        key: &str,
+        property: ply_rs_bw::ply::Property,
+    ) -> PropertyAccessResult {
+        match property.to_f32_lossy() {
+            Some(v) => self.set(key, v),
+            None => PropertyAccessResult::Ignored,
+        }
+    }
+    fn set_float(&mut self, key: &str, v: f32) -> PropertyAccessResult {
+        self.set(key, v)
+    }
+    #[allow(clippy::cast_possible_truncation)] // coordinates fit f32 by the Cloud contract
+    fn set_double(&mut self, key: &str, v: f64) -> PropertyAccessResult {
+        self.set(key, v as f32)
+    }
+    fn get_float(&self, key: &str) -> Option<f32> {
+        Some(match key {
+            "x" => self.p[0],
+            "y" => self.p[1],
+            "z" => self.p[2],
+            "nx" => self.n[0],
+            "ny" => self.n[1],
+            "nz" => self.n[2],
+            "Confidence32" => self.conf,
+            _ => return None,
+        })
+    }
+}
+
+/// A one-record element of named scalars (camera_matrix, phoxi_frame_params, ...).
+#[derive(Clone, Debug, Default)]
+struct Record {
+    values: Vec<(String, f64)>,
+}
+
+impl Record {
+    fn get(&self, key: &str) -> Option<f64> {
+        self.values.iter().find(|(k, _)| k == key).map(|(_, v)| *v)
+    }
+}
+
+impl PropertyAccess for Record {
+    fn new() -> Self {
+        Self::default()
+    }
+    fn set_property(
+        &mut self,
+        key: &str,
+        property: ply_rs_bw::ply::Property,
+    ) -> PropertyAccessResult {
+        use ply_rs_bw::ply::Property as P;
+        let v = match property {
+            P::Char(v) => f64::from(v),
+            P::UChar(v) => f64::from(v),
+            P::Short(v) => f64::from(v),
+            P::UShort(v) => f64::from(v),
+            P::Int(v) => f64::from(v),
+            P::UInt(v) => f64::from(v),
+            P::Float(v) => f64::from(v),
+            P::Double(v) => v,
+            _ => return PropertyAccessResult::Ignored,
+        };
+        self.values.push((key.to_owned(), v));
+        PropertyAccessResult::Set
+    }
+    #[allow(clippy::cast_possible_truncation)]
+    fn get_float(&self, key: &str) -> Option<f32> {
+        self.get(key).map(|v| v as f32)
+    }
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+    fn get_uint(&self, key: &str) -> Option<u32> {
+        self.get(key).map(|v| v as u32)
+    }
+}
+
+fn scalar_size(t: &ScalarType) -> u64 {
+    match t {
+        ScalarType::Char | ScalarType::UChar => 1,
+        ScalarType::Short | ScalarType::UShort => 2,
+        ScalarType::Int | ScalarType::UInt | ScalarType::Float => 4,
+        ScalarType::Double => 8,
+    }
+}
+
+/// Bytes one record of a scalar-only element takes in binary; `None` if it has lists.
+fn binary_stride(e: &ElementDef) -> Option<u64> {
+    e.properties
+        .values()
+        .map(|p| match &p.data_type {
+            PropertyType::Scalar(s) => Some(scalar_size(s)),
+            PropertyType::List(..) => None,
+        })
+        .sum()
+}
+
+/// Parses "Photoneo PLY PointCloud ( Width = 2064; Height = 1544)".
+fn parse_phoxi_comment(c: &str) -> Option<(usize, usize)> {
+    if !c.contains(PHOXI_COMMENT) {
+        return None;
+    }
+    let number_after = |key: &str| -> Option<usize> {
+        let rest = &c[c.find(key)? + key.len()..];
+        let rest = rest.trim_start().strip_prefix('=')?.trim_start();
+        let end = rest
+            .find(|ch: char| !ch.is_ascii_digit())
+            .unwrap_or(rest.len());
+        rest[..end].parse().ok()
+    };
+    Some((number_after("Width")?, number_after("Height")?))
+}
+
+fn ply_err(e: impl core::fmt::Display) -> ReadError {
+    // ply-rs messages can span lines; keep the report one sentence.
+    ReadError::Ply(e.to_string().replace(['\n', '\t'], " "))
+}
+
+/// Reads a PLY point cloud from bytes, guessing units (PhoXi exports are millimetres).
+pub fn read_ply(bytes: &[u8]) -> Result<Cloud, ReadError> {
+    read_ply_with_units(bytes, Units::Auto)
+}
+
+/// Reads a PLY point cloud from bytes with the given units.
+///
+/// Organised PhoXi rasters keep every pixel (invalid ones as `None`); plain clouds keep only
+/// valid points. Coordinates come out in metres, camera frame.
+pub fn read_ply_with_units(bytes: &[u8], units: Units) -> Result<Cloud, ReadError> {
+    let mut reader = Reader::new(bytes);
+    let vparser = Parser::<Vertex>::new();
+    let header = vparser.read_header(&mut reader).map_err(ply_err)?;
+
+    // Refuse a header that promises more binary data than follows, before reading any.
+    if header.encoding != Encoding::Ascii {
+        let available = reader.get_ref().len() as u64;
+        let mut declared: u64 = 0;
+        let mut exact = true;
+        for e in header.elements.values() {
+            match binary_stride(e) {
+                Some(s) => {
+                    declared = declared.saturating_add(s.saturating_mul(e.count as u64));
+                }
+                None => exact = false,
+            }
+        }
+        if declared > available {
+            return Err(ReadError::Truncated {
+                what: if exact {
+                    "element data".into()
+                } else {
+                    "fixed-size element data".into()
+                },
+                declared,
+                available,
+            });
+        }
+    }
+
+    let vdef = header
+        .elements
+        .get("vertex")
+        .ok_or_else(|| ReadError::Missing("the `vertex` element".into()))?;
+    for axis in ["x", "y", "z"] {
+        if !vdef.properties.contains_key(axis) {
+            return Err(ReadError::Missing(format!("the vertex property `{axis}`")));
+        }
+    }
+    let has_normals = ["nx", "ny", "nz"]
+        .iter()
+        .all(|k| vdef.properties.contains_key(*k));
+    let has_conf = vdef.properties.contains_key("Confidence32");
+
+    let rparser = Parser::<Record>::new();
+    let dparser = Parser::<DefaultElement>::new();
+    let mut vertices: Vec<Vertex> = Vec::new();
+    let mut camera: Option<Record> = None;
+    let mut frame: Option<Record> = None;
+    for e in header.elements.values() {
+        match e.name.as_str() {
+            "vertex" => {
+                vertices = vparser
+                    .read_payload_for_element(&mut reader, e, &header)
+                    .map_err(ply_err)?;
+            }
+            "camera_matrix" | "phoxi_frame_params" | "distortion_matrix" => {
+                let mut recs = rparser
+                    .read_payload_for_element(&mut reader, e, &header)
+                    .map_err(ply_err)?;
+                let first = if recs.is_empty() {
+                    None
+                } else {
+                    Some(recs.swap_remove(0))
+                };
+                match e.name.as_str() {
+                    "camera_matrix" => camera = first,
+                    "phoxi_frame_params" => frame = first,
+                    _ => {}
+                }
+            }
+            _ => {
+                // Faces or vendor elements: parsed to stay in step with the payload, then dropped.
+                dparser
+                    .read_payload_for_element(&mut reader, e, &header)
+                    .map_err(ply_err)?;
+            }
+        }
+    }
+
+    let raster = header
+        .comments
+        .iter()
+        .find_map(|c| parse_phoxi_comment(c))
+        .or_else(|| {
+            let f = frame.as_ref()?;
+            Some((
+                f64_to_usize(f.get("frame_width")?)?,
+                f64_to_usize(f.get("frame_height")?)?,
+            ))
+        });
+    let phoxi = raster.is_some();
+
+    let (width, height) = match raster {
+        Some((w, h)) => {
+            let expected = (w as u64).saturating_mul(h as u64);
+            if expected != vertices.len() as u64 || w == 0 || h == 0 {
+                return Err(ReadError::RasterMismatch {
+                    width: w,
+                    height: h,
+                    expected,
+                    found: vertices.len() as u64,
+                });
+            }
+            (w, h)
+        }
+        None => (vertices.len(), 1),
+    };
+
+    let units = if phoxi && units == Units::Auto {
+        Units::Millimetres
+    } else {
+        units
+    };
+    let scale = units.scale_for(
+        vertices
+            .iter()
+            .map(|v| v.p)
+            .filter(|p| *p != [0.0, 0.0, 0.0]),
+    );
+
+    let points_cam: Vec<Option<[f32; 3]>> =
+        vertices.iter().map(|v| to_metres(v.p, scale)).collect();
+    let intrinsics = match camera {
+        Some(k) => Some(intrinsics_from_camera_matrix(&k, width, height)?),
+        None => None,
+    };
+    let mut cloud = Cloud {
+        width,
+        height,
+        points_cam,
+        normals_cam: has_normals.then(|| vertices.iter().map(|v| v.n).collect()),
+        confidence: has_conf.then(|| vertices.iter().map(|v| v.conf).collect()),
+        intrinsics,
+    };
+    compact_unorganised(&mut cloud);
+    if cloud.valid_count() == 0 {
+        return Err(ReadError::Empty);
+    }
+    Ok(cloud)
+}
+
+#[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+fn f64_to_usize(v: f64) -> Option<usize> {
+    (v.is_finite() && v >= 0.0 && v <= u32::MAX as f64 && v.fract() == 0.0).then_some(v as usize)
+}
+
+fn intrinsics_from_camera_matrix(
+    k: &Record,
+    width: usize,
+    height: usize,
+) -> Result<Intrinsics, ReadError> {
+    let get = |name: &str| {
+        k.get(name)
+            .ok_or_else(|| ReadError::Missing(format!("the camera_matrix property `{name}`")))
+    };
+    let (fx, fy, cx, cy) = (get("cm0")?, get("cm4")?, get("cm2")?, get("cm5")?);
+    if !(fx.is_finite() && fy.is_finite() && cx.is_finite() && cy.is_finite()) {
+        return Err(ReadError::Invalid("non-finite camera_matrix".into()));
+    }
+    Ok(Intrinsics {
+        width: u32::try_from(width).map_err(|_| ReadError::Invalid("raster too wide".into()))?,
+        height: u32::try_from(height).map_err(|_| ReadError::Invalid("raster too tall".into()))?,
+        fx,
+        fy,
+        cx,
+        cy,
+    })
+}
+
+/// Reads a PLY file, naming it in the error.
+pub fn read_ply_file(path: &Path, units: Units) -> Result<Cloud, FileError> {
+    let bytes = read_bytes(path)?;
+    read_ply_with_units(&bytes, units).map_err(at(path))
+}
+
+fn float_prop(name: &str) -> PropertyDef {
+    PropertyDef::new(name.to_owned(), PropertyType::Scalar(ScalarType::Float))
+}
+
+/// Writes a cloud as a PhoXi-style PLY: coordinates in millimetres, invalid pixels as
+/// (0, 0, 0), the `Photoneo PLY PointCloud` comment and `phoxi_frame_params` for organised
+/// clouds, `nx ny nz` and `Confidence32` when the cloud has them, and `camera_matrix` /
+/// `distortion_matrix` (zeros: the cloud carries no distortion) when it has intrinsics.
+pub fn write_phoxi_ply<W: Write>(
+    mut w: W,
+    cloud: &Cloud,
+    encoding: PlyEncoding,
+) -> std::io::Result<()> {
+    let n = cloud.points_cam.len();
+    if cloud.width.checked_mul(cloud.height) != Some(n) {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            format!(
+                "cloud is {} x {} but holds {n} points",
+                cloud.width, cloud.height
+            ),
+        ));
+    }
+    let normals = cloud.normals_cam.as_ref().filter(|v| v.len() == n);
+    let conf = cloud.confidence.as_ref().filter(|v| v.len() == n);
+
+    let mut header = Header::new();
+    header.encoding = match encoding {
+        PlyEncoding::Ascii => Encoding::Ascii,
+        PlyEncoding::BinaryLittleEndian => Encoding::BinaryLittleEndian,
+    };
+    header.comments.push(format!(
+        "{PHOXI_COMMENT} ( Width = {}; Height = {})",
+        cloud.width, cloud.height
+    ));
+    header
+        .comments
+        .push("units mm, written by budge-host".into());
+    let mut vdef = ElementDef::new("vertex".into());
+    vdef.count = n;
+    for k in ["x", "y", "z"] {
+        vdef.properties.add(float_prop(k));
+    }
+    if normals.is_some() {
+        for k in ["nx", "ny", "nz"] {
+            vdef.properties.add(float_prop(k));
+        }
+    }
+    if conf.is_some() {
+        vdef.properties.add(float_prop("Confidence32"));
+    }
+    header.elements.add(vdef.clone());
+
+    let mut extras: Vec<(ElementDef, Record)> = Vec::new();
+    if let Some(k) = cloud.intrinsics {
+        let mut def = ElementDef::new("camera_matrix".into());
+        def.count = 1;
+        let km = [k.fx, 0.0, k.cx, 0.0, k.fy, k.cy, 0.0, 0.0, 1.0];
+        let mut rec = Record::default();
+        for (i, v) in km.iter().enumerate() {
+            def.properties.add(float_prop(&format!("cm{i}")));
+            rec.values.push((format!("cm{i}"), *v));
+        }
+        extras.push((def, rec));
+        let mut def = ElementDef::new("distortion_matrix".into());
+        def.count = 1;
+        let mut rec = Record::default();
+        for i in 0..14 {
+            def.properties.add(float_prop(&format!("dm{i}")));
+            rec.values.push((format!("dm{i}"), 0.0));
+        }
+        extras.push((def, rec));
+    }
+    if cloud.height > 1 {
+        let mut def = ElementDef::new("phoxi_frame_params".into());
+        def.count = 1;
+        let mut rec = Record::default();
+        for (k, v) in [("frame_width", cloud.width), ("frame_height", cloud.height)] {
+            def.properties.add(PropertyDef::new(
+                k.to_owned(),
+                PropertyType::Scalar(ScalarType::UInt),
+            ));
+            rec.values.push((k.to_owned(), v as f64));
+        }
+        extras.push((def, rec));
+    }
+    for (def, _) in &extras {
+        header.elements.add(def.clone());
+    }
+
+    let mut out = std::io::BufWriter::new(&mut w);
+    let vwriter = ply_rs_bw::writer::Writer::<Vertex>::new();
+    vwriter.write_header(&mut out, &header)?;
+    for i in 0..n {
+        let p = cloud.points_cam[i].map_or([0.0; 3], |p| [p[0] * 1e3, p[1] * 1e3, p[2] * 1e3]);
+        let v = Vertex {
+            p,
+            n: normals.map_or([0.0; 3], |v| v[i]),
+            conf: conf.map_or(0.0, |c| c[i]),
+        };
+        match encoding {
+            PlyEncoding::Ascii => vwriter.write_ascii_element(&mut out, &v, &vdef)?,
+            PlyEncoding::BinaryLittleEndian => {
+                vwriter.write_little_endian_element(&mut out, &v, &vdef)?
+            }
+        };
+    }
+    let rwriter = ply_rs_bw::writer::Writer::<Record>::new();
+    for (def, rec) in &extras {
+        match encoding {
+            PlyEncoding::Ascii => rwriter.write_ascii_element(&mut out, rec, def)?,
+            PlyEncoding::BinaryLittleEndian => {
+                rwriter.write_little_endian_element(&mut out, rec, def)?
+            }
+        };
+    }
+    out.flush()
+}
+
+/// Writes a PhoXi-style PLY file.
+pub fn write_phoxi_ply_file(
+    path: &Path,
+    cloud: &Cloud,
+    encoding: PlyEncoding,
+) -> Result<(), FileError> {
+    let f = std::fs::File::create(path).map_err(|source| FileError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    write_phoxi_ply(f, cloud, encoding).map_err(|source| FileError::Io {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn phoxi_comment_is_parsed() {
+        assert_eq!(
+            parse_phoxi_comment("Photoneo PLY PointCloud ( Width = 2064; Height = 1544)"),
+            Some((2064, 1544))
+        );
+        assert_eq!(parse_phoxi_comment("made by hand"), None);
+    }
+}
