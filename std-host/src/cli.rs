@@ -2,11 +2,24 @@
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::time::Instant;
 
 use clap::{Args, Parser, Subcommand};
+use serde::Serialize;
 
-use crate::plan::{plan_scene, PlanOutput, PolicyChoice};
+use crate::cloud::{CameraToBin, Cloud};
+use crate::io::config::{
+    read_bin_file, read_extrinsics_file, read_intrinsics_file, BinFile, ConfigError,
+};
+use crate::io::tiff::Pinhole;
+use crate::io::{FileError, ScanFormat, Units};
+use crate::overlay::{write_overlay, OverlayError};
+use crate::pipeline::{
+    segment_cloud, ClusterMethod, ClusterSummary, SegmentError, Segmentation, StageTime, Timings,
+};
+use crate::plan::{plan_scene, PlanOutput, PolicyChoice, PushReport};
 use crate::scene_file::{SceneFile, SceneFileError};
+use crate::segment::SegmentParams;
 
 /// Push planning for robot bin picking (Danielczuk et al., linear push policies).
 #[derive(Debug, Parser)]
@@ -20,22 +33,84 @@ pub struct Cli {
 /// The subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Plan pushes for a scene file and print them as JSON.
+    /// Plan pushes for a scene file or a scan and print them.
     Plan(PlanArgs),
+    /// Segment a scan into clusters and write them as a scene JSON file.
+    Segment(SegmentArgs),
+}
+
+/// Where a scan comes from and how to read it.
+#[derive(Debug, Args)]
+pub struct ScanArgs {
+    /// Scan file: PhoXi or plain PLY, PCD, or a float32 depth TIFF in mm (needs intrinsics).
+    #[arg(long, value_name = "SCAN.(ply|pcd|tif)")]
+    pub cloud: Option<PathBuf>,
+    /// Bin geometry (TOML or JSON; bin frame, metres).
+    #[arg(long, value_name = "BIN.toml")]
+    pub bin: Option<PathBuf>,
+    /// Camera-to-bin extrinsics (4x4 matrix, or translation + quaternion); default identity.
+    #[arg(long, value_name = "T.toml")]
+    pub extrinsics: Option<PathBuf>,
+    /// Camera intrinsics file (fx, fy, cx, cy in pixels) for depth TIFFs or organised clouds.
+    #[arg(long, value_name = "I.toml", conflicts_with = "camera")]
+    pub intrinsics: Option<PathBuf>,
+    /// Camera intrinsics on the command line: fx,fy,cx,cy in pixels.
+    #[arg(long, value_name = "FX,FY,CX,CY", value_delimiter = ',', num_args = 4)]
+    pub camera: Option<Vec<f64>>,
+    /// Confidence TIFF of the same size as a depth TIFF; pixels below --min-confidence are dropped.
+    #[arg(long, value_name = "CONF.tif", requires = "min_confidence")]
+    pub confidence: Option<PathBuf>,
+    /// Threshold for --confidence.
+    #[arg(long)]
+    pub min_confidence: Option<f32>,
+    /// Units of PLY/PCD coordinates (PhoXi files and depth TIFFs are millimetres).
+    #[arg(long, value_enum, default_value_t = Units::Auto)]
+    pub units: Units,
+    /// Neighbour search for clustering.
+    #[arg(long, value_enum, default_value_t = ClusterMethod::Auto)]
+    pub method: ClusterMethod,
+    /// Segmentation parameters.
+    #[command(flatten)]
+    pub segment: SegmentParams,
+    /// Draw a top-down picture of the bin, clusters and pushes into this PNG.
+    #[arg(long, value_name = "OUT.png")]
+    pub overlay: Option<PathBuf>,
 }
 
 /// Arguments of `budge plan`.
 #[derive(Debug, Args)]
 pub struct PlanArgs {
     /// Scene JSON (bin, optional pusher, clusters; bin frame, metres).
-    #[arg(long, value_name = "SCENE.json")]
-    pub scene: PathBuf,
+    #[arg(
+        long,
+        value_name = "SCENE.json",
+        conflicts_with = "cloud",
+        required_unless_present = "cloud"
+    )]
+    pub scene: Option<PathBuf>,
+    /// The scan to segment and plan on.
+    #[command(flatten)]
+    pub scan: ScanArgs,
     /// A policy name or `all`.
     #[arg(long, default_value = "all", value_parser = PolicyChoice::parse)]
     pub policy: PolicyChoice,
     /// Seed of the quasi-random policy; same seed, same push.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
+    /// With --cloud: print JSON (pushes, clusters, stage times) instead of a summary.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Arguments of `budge segment`.
+#[derive(Debug, Args)]
+pub struct SegmentArgs {
+    /// The scan to segment.
+    #[command(flatten)]
+    pub scan: ScanArgs,
+    /// Scene JSON to write; standard output if absent.
+    #[arg(long, value_name = "SCENE.json")]
+    pub out: Option<PathBuf>,
 }
 
 /// Why a command failed: one sentence, naming the file where there is one.
@@ -50,6 +125,26 @@ pub enum CliError {
         /// What is wrong.
         source: SceneFileError,
     },
+    /// A scan is unreadable or malformed.
+    #[error(transparent)]
+    Scan(#[from] FileError),
+    /// A bin, extrinsics or intrinsics file is refused.
+    #[error(transparent)]
+    ConfigFile(#[from] ConfigError),
+    /// Segmentation found nothing usable.
+    #[error("{}: {source}", path.display())]
+    Segment {
+        /// The scan.
+        path: PathBuf,
+        /// What went wrong.
+        source: SegmentError,
+    },
+    /// The picture could not be written.
+    #[error(transparent)]
+    Overlay(#[from] OverlayError),
+    /// Arguments that do not go together.
+    #[error("{0}")]
+    Usage(String),
     /// The planner's configuration is refused by the core.
     #[error("planner configuration refused: {0}")]
     Config(budge::ConfigError),
@@ -65,21 +160,268 @@ fn scene_err(path: &Path) -> impl FnOnce(SceneFileError) -> CliError + '_ {
     }
 }
 
-/// Runs a parsed command line, printing results to `out`.
-pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), CliError> {
+/// Runs a parsed command line, printing results to `out` and warnings to `err`.
+pub fn run(cli: Cli, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), CliError> {
     match cli.command {
-        Command::Plan(args) => run_plan(&args, out),
+        Command::Plan(args) => match &args.scene {
+            Some(scene) => run_plan_scene(scene, &args, out),
+            None => run_plan_cloud(&args, out, err),
+        },
+        Command::Segment(args) => run_segment(&args, out, err),
     }
 }
 
-fn run_plan(args: &PlanArgs, out: &mut dyn Write) -> Result<(), CliError> {
-    let file = SceneFile::read(&args.scene).map_err(scene_err(&args.scene))?;
-    let scene = file.to_scene().map_err(scene_err(&args.scene))?;
-    let planner = budge::Planner::new(budge::Config::default()).map_err(CliError::Config)?;
-    let output = PlanOutput {
-        pushes: plan_scene(&planner, &scene, args.policy, args.seed),
+fn planner() -> Result<budge::Planner, CliError> {
+    budge::Planner::new(budge::Config::default()).map_err(CliError::Config)
+}
+
+fn run_plan_scene(path: &Path, args: &PlanArgs, out: &mut dyn Write) -> Result<(), CliError> {
+    let file = SceneFile::read(path).map_err(scene_err(path))?;
+    let scene = file.to_scene().map_err(scene_err(path))?;
+    let pushes = plan_scene(&planner()?, &scene, args.policy, args.seed);
+    if let Some(png) = &args.scan.overlay {
+        let clusters: Vec<Vec<[f32; 3]>> = file.clusters.iter().map(|c| c.points.clone()).collect();
+        write_overlay(png, &file.bin, &clusters, &pushes)?;
+    }
+    write_json(out, &PlanOutput { pushes })
+}
+
+/// A scan read, in the camera frame, with the bin it is of.
+struct LoadedScan {
+    path: PathBuf,
+    cloud: Cloud,
+    camera_to_bin: CameraToBin,
+    bin: BinFile,
+}
+
+fn pinhole(scan: &ScanArgs) -> Result<Option<Pinhole>, CliError> {
+    if let Some(p) = &scan.intrinsics {
+        return Ok(Some(read_intrinsics_file(p)?));
+    }
+    Ok(scan.camera.as_ref().and_then(|v| match v.as_slice() {
+        &[fx, fy, cx, cy] => Some(Pinhole { fx, fy, cx, cy }),
+        _ => None,
+    }))
+}
+
+fn load_scan(scan: &ScanArgs, timings: &mut Timings) -> Result<LoadedScan, CliError> {
+    let path = scan
+        .cloud
+        .clone()
+        .ok_or_else(|| CliError::Usage("give --cloud SCAN (or --scene for `plan`)".into()))?;
+    let bin_path = scan
+        .bin
+        .as_ref()
+        .ok_or_else(|| CliError::Usage("--cloud needs --bin BIN.toml (the bin geometry)".into()))?;
+    let bin = read_bin_file(bin_path)?;
+    let camera_to_bin = match &scan.extrinsics {
+        Some(p) => read_extrinsics_file(p)?,
+        None => CameraToBin::IDENTITY,
     };
-    write_json(out, &output)
+    let pinhole = pinhole(scan)?;
+    let t = Instant::now();
+    let format = ScanFormat::of(&path).ok_or_else(|| {
+        CliError::Usage(format!(
+            "{}: unknown scan format (expected .ply, .pcd, .tif or .tiff)",
+            path.display()
+        ))
+    })?;
+    let mut cloud = match format {
+        ScanFormat::Ply => crate::io::ply::read_ply_file(&path, scan.units)?,
+        ScanFormat::Pcd => crate::io::pcd::read_pcd_file(&path, scan.units)?,
+        ScanFormat::DepthTiff => {
+            let k = pinhole.ok_or_else(|| {
+                CliError::Usage(format!(
+                    "{}: a depth TIFF needs --intrinsics I.toml or --camera fx,fy,cx,cy",
+                    path.display()
+                ))
+            })?;
+            let mut c = crate::io::tiff::read_depth_tiff_file(&path, &k)?;
+            if let (Some(cp), Some(min)) = (&scan.confidence, scan.min_confidence) {
+                let (w, h, conf) = crate::io::tiff::read_confidence_tiff_file(cp)?;
+                crate::io::tiff::apply_confidence(&mut c, w, h, conf, min).map_err(|e| {
+                    CliError::Scan(FileError::Read {
+                        path: cp.clone(),
+                        source: e,
+                    })
+                })?;
+            }
+            c
+        }
+    };
+    if format != ScanFormat::DepthTiff {
+        if let (Some(k), true) = (pinhole, cloud.is_organised()) {
+            cloud.intrinsics = Some(crate::cloud::Intrinsics {
+                width: u32::try_from(cloud.width).unwrap_or(u32::MAX),
+                height: u32::try_from(cloud.height).unwrap_or(u32::MAX),
+                fx: k.fx,
+                fy: k.fy,
+                cx: k.cx,
+                cy: k.cy,
+            });
+        }
+    }
+    timings.lap("read", t);
+    Ok(LoadedScan {
+        path,
+        cloud,
+        camera_to_bin,
+        bin,
+    })
+}
+
+fn segment_scan(
+    scan: &ScanArgs,
+    timings: &mut Timings,
+) -> Result<(LoadedScan, Segmentation), CliError> {
+    let loaded = load_scan(scan, timings)?;
+    let seg = segment_cloud(
+        &loaded.cloud,
+        &loaded.camera_to_bin,
+        &loaded.bin.bin,
+        &scan.segment,
+        scan.method,
+        timings,
+    )
+    .map_err(|source| CliError::Segment {
+        path: loaded.path.clone(),
+        source,
+    })?;
+    Ok((loaded, seg))
+}
+
+/// JSON printed by `budge plan --cloud ... --json`.
+#[derive(Debug, Serialize)]
+struct CloudPlanOutput<'a> {
+    pushes: &'a [PushReport],
+    clusters: &'a [ClusterSummary],
+    dropped: &'a [ClusterSummary],
+    method: &'static str,
+    counts: &'a [(&'static str, usize)],
+    warnings: &'a [String],
+    timings_ms: &'a [StageTime],
+}
+
+fn run_plan_cloud(
+    args: &PlanArgs,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+) -> Result<(), CliError> {
+    let mut timings = Timings::default();
+    let (loaded, seg) = segment_scan(&args.scan, &mut timings)?;
+    for w in &seg.warnings {
+        writeln!(err, "warning: {}: {w}", loaded.path.display())?;
+    }
+    let t = Instant::now();
+    let file = seg.to_scene_file(loaded.bin.bin, loaded.bin.pusher);
+    let scene = file.to_scene().map_err(scene_err(&loaded.path))?;
+    let pushes = plan_scene(&planner()?, &scene, args.policy, args.seed);
+    let t = timings.lap("plan", t);
+    if let Some(png) = &args.scan.overlay {
+        write_overlay(png, &file.bin, &seg.reduced, &pushes)?;
+        timings.lap("overlay", t);
+    }
+    if args.json {
+        write_json(
+            out,
+            &CloudPlanOutput {
+                pushes: &pushes,
+                clusters: &seg.clusters,
+                dropped: &seg.dropped,
+                method: seg.method,
+                counts: &seg.counts,
+                warnings: &seg.warnings,
+                timings_ms: &timings.0,
+            },
+        )
+    } else {
+        write_summary(out, &loaded.path, &seg, &pushes, &timings)
+    }
+}
+
+fn write_summary(
+    out: &mut dyn Write,
+    path: &Path,
+    seg: &Segmentation,
+    pushes: &[PushReport],
+    timings: &Timings,
+) -> Result<(), CliError> {
+    writeln!(
+        out,
+        "{}: {} clusters ({} neighbour search)",
+        path.display(),
+        seg.clusters.len(),
+        seg.method
+    )?;
+    for (i, c) in seg.clusters.iter().enumerate() {
+        writeln!(
+            out,
+            "  cluster {i}: {} points ({} kept), centroid ({:.3}, {:.3}, {:.3}) m, top {:.3} m",
+            c.points, c.kept, c.centroid[0], c.centroid[1], c.centroid[2], c.top
+        )?;
+    }
+    writeln!(out, "pushes (bin frame, m):")?;
+    for p in pushes {
+        match (p.push(), p.target, &p.error) {
+            (Some((s, e)), Some(t), _) => writeln!(
+                out,
+                "  {:<17} cluster {t}: ({:.3}, {:.3}) -> ({:.3}, {:.3}) at z {:.3}",
+                p.policy, s[0], s[1], e[0], e[1], s[2]
+            )?,
+            (_, _, Some(e)) => writeln!(out, "  {:<17} none: {e}", p.policy)?,
+            _ => writeln!(out, "  {:<17} none", p.policy)?,
+        }
+    }
+    let total: f64 = timings.0.iter().map(|s| s.ms).sum();
+    let stages: Vec<String> = timings
+        .0
+        .iter()
+        .map(|s| format!("{} {:.1}", s.stage, s.ms))
+        .collect();
+    writeln!(out, "time (ms): {}; total {total:.1}", stages.join(", "))?;
+    Ok(())
+}
+
+fn run_segment(
+    args: &SegmentArgs,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+) -> Result<(), CliError> {
+    let mut timings = Timings::default();
+    let (loaded, seg) = segment_scan(&args.scan, &mut timings)?;
+    for w in &seg.warnings {
+        writeln!(err, "warning: {}: {w}", loaded.path.display())?;
+    }
+    let file = seg.to_scene_file(loaded.bin.bin, loaded.bin.pusher);
+    // Check the written scene is one the planner accepts, so a replay cannot fail later.
+    file.to_scene().map_err(scene_err(&loaded.path))?;
+    if let Some(png) = &args.scan.overlay {
+        write_overlay(png, &file.bin, &seg.reduced, &[])?;
+    }
+    let json = file.to_json();
+    match &args.out {
+        Some(p) => std::fs::write(p, json + "\n").map_err(|source| {
+            CliError::Scan(FileError::Io {
+                path: p.clone(),
+                source,
+            })
+        })?,
+        None => writeln!(out, "{json}")?,
+    }
+    let stages: Vec<String> = timings
+        .0
+        .iter()
+        .map(|s| format!("{} {:.1}", s.stage, s.ms))
+        .collect();
+    writeln!(
+        err,
+        "{}: {} clusters ({} neighbour search); time (ms): {}",
+        loaded.path.display(),
+        seg.clusters.len(),
+        seg.method,
+        stages.join(", ")
+    )?;
+    Ok(())
 }
 
 fn write_json(out: &mut dyn Write, value: &impl serde::Serialize) -> Result<(), CliError> {

@@ -10,6 +10,13 @@
 pub mod capacity;
 pub mod cli;
 pub mod cloud;
+pub mod cluster;
+pub mod frame;
 pub mod io;
+pub mod overlay;
+pub mod pipeline;
 pub mod plan;
+pub mod reduce;
 pub mod scene_file;
+pub mod segment;
+pub mod synthetic;

@@ -8,7 +8,8 @@ fn main() -> ExitCode {
     let cli = budge_host::cli::Cli::parse();
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
-    match budge_host::cli::run(cli, &mut out) {
+    let mut err = std::io::stderr();
+    match budge_host::cli::run(cli, &mut out, &mut err) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e}");

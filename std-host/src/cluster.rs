@@ -1,0 +1,238 @@
+//! Euclidean cluster extraction with PCL's semantics (`pcl::EuclideanClusterExtraction`):
+//! clusters are the connected components of the graph joining points at most `tolerance`
+//! apart; components smaller than `min_size` or larger than `max_size` are dropped (not
+//! split); the rest come largest first.
+//!
+//! Two ways to find the same components:
+//! - [`kdtree_clusters`]: radius queries on a kd-tree (kiddo), as PCL does; any cloud.
+//! - [`organised_clusters`]: for an organised scan, every point within `tolerance` of a
+//!   pixel's point lies inside an image window whose half-size follows from the pinhole
+//!   model (see [`window_half_size`]), so candidates are read off the raster with no tree.
+//!   The window is widened by the measured reprojection error of the scan, so it never
+//!   misses a neighbour, and the two functions return identical clusters (tested).
+
+use kiddo::{ImmutableKdTree, SquaredEuclidean};
+
+use crate::cloud::{Cloud, Intrinsics};
+use crate::frame::BinPoints;
+
+/// Clusters as sorted point indices (into the `BinPoints` given), largest first; ties by
+/// smallest member index, so the order is a pure function of the input.
+pub type ClusterList = Vec<Vec<u32>>;
+
+fn dist2(a: &[f32; 3], b: &[f32; 3]) -> f32 {
+    let d = [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+    d[0] * d[0] + d[1] * d[1] + d[2] * d[2]
+}
+
+/// Keeps components within the size limits, each sorted, largest first.
+fn finish(mut clusters: ClusterList, min_size: usize, max_size: usize) -> ClusterList {
+    clusters.retain(|c| c.len() >= min_size && c.len() <= max_size);
+    for c in &mut clusters {
+        c.sort_unstable();
+    }
+    clusters.sort_by(|a, b| b.len().cmp(&a.len()).then(a[0].cmp(&b[0])));
+    clusters
+}
+
+/// PCL's breadth-first extraction over kiddo radius queries. `O(n log n)` build plus one
+/// radius query per point.
+#[allow(clippy::cast_possible_truncation)]
+pub fn kdtree_clusters(
+    points: &[[f32; 3]],
+    tolerance: f32,
+    min_size: usize,
+    max_size: usize,
+) -> ClusterList {
+    if points.is_empty() {
+        return Vec::new();
+    }
+    let Ok(tree) = ImmutableKdTree::<f32, 3>::new_from_slice(points) else {
+        return Vec::new();
+    };
+    let r2 = tolerance * tolerance;
+    let mut processed = vec![false; points.len()];
+    let mut clusters = Vec::new();
+    let mut queue: Vec<u32> = Vec::new();
+    for seed in 0..points.len() {
+        if processed[seed] {
+            continue;
+        }
+        processed[seed] = true;
+        queue.clear();
+        queue.push(seed as u32);
+        let mut head = 0;
+        while head < queue.len() {
+            let p = points[queue[head] as usize];
+            head += 1;
+            let found = tree
+                .query(&p)
+                .within::<SquaredEuclidean<f32>>(r2)
+                .unsorted()
+                .execute();
+            for n in found {
+                let j = n.item as usize;
+                if let Some(done) = processed.get_mut(j) {
+                    if !*done {
+                        *done = true;
+                        queue.push(n.item);
+                    }
+                }
+            }
+        }
+        clusters.push(queue.clone());
+    }
+    finish(clusters, min_size, max_size)
+}
+
+/// Disjoint sets with path halving and union by size. Hand-written: twenty lines, and the
+/// crates that offer it (petgraph, disjoint-sets) would add a dependency for this alone.
+struct Dsu {
+    parent: Vec<u32>,
+    size: Vec<u32>,
+}
+
+impl Dsu {
+    #[allow(clippy::cast_possible_truncation)]
+    fn new(n: usize) -> Self {
+        Self {
+            parent: (0..n as u32).collect(),
+            size: vec![1; n],
+        }
+    }
+    fn find(&mut self, mut x: u32) -> u32 {
+        while self.parent[x as usize] != x {
+            let g = self.parent[self.parent[x as usize] as usize];
+            self.parent[x as usize] = g;
+            x = g;
+        }
+        x
+    }
+    fn union(&mut self, a: u32, b: u32) {
+        let (mut a, mut b) = (self.find(a), self.find(b));
+        if a == b {
+            return;
+        }
+        if self.size[a as usize] < self.size[b as usize] {
+            core::mem::swap(&mut a, &mut b);
+        }
+        self.parent[b as usize] = a;
+        self.size[a as usize] += self.size[b as usize];
+    }
+}
+
+/// Image-window half-sizes (columns, rows) that contain every pixel whose point lies within
+/// `tol` of the point `p_cam` seen at pixel (u, v).
+///
+/// For Q = P + d with |d| <= tol: |u(Q) - u(P)| = fx |dx Z - X dz| / (Z (Z + dz))
+/// <= tol (fx + |X/Z| fx) / (Z - tol), and |X/Z| fx = |u(P) - cx|. `slack` adds the scan's
+/// reprojection error (twice: once for each end) plus one pixel for rounding.
+#[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+pub fn window_half_size(
+    p_cam: [f32; 3],
+    u: f64,
+    v: f64,
+    k: &Intrinsics,
+    tol: f64,
+    reproj_error: f64,
+) -> Option<(usize, usize)> {
+    let z = f64::from(p_cam[2]);
+    if z - tol <= 0.0 {
+        return None;
+    }
+    let slack = 2.0 * reproj_error + 1.0;
+    let ru = tol * (k.fx + (u - k.cx).abs() + reproj_error) / (z - tol) + slack;
+    let rv = tol * (k.fy + (v - k.cy).abs() + reproj_error) / (z - tol) + slack;
+    // A window wider than the raster means "look everywhere": the caller falls back.
+    (ru.is_finite() && rv.is_finite() && ru < 1e5 && rv < 1e5)
+        .then(|| (ru.ceil() as usize, rv.ceil() as usize))
+}
+
+/// Largest distance, pixels, between a kept point's projection and its raster position.
+fn reprojection_error(points: &BinPoints, cloud: &Cloud, k: &Intrinsics) -> Option<f64> {
+    let mut worst: f64 = 0.0;
+    for &pix in &points.pixel {
+        let p = (*cloud.points_cam.get(pix as usize)?)?;
+        let z = f64::from(p[2]);
+        if z <= 0.0 {
+            return None;
+        }
+        let u = k.fx * f64::from(p[0]) / z + k.cx;
+        let v = k.fy * f64::from(p[1]) / z + k.cy;
+        let (pu, pv) = (
+            f64::from(pix % points.width as u32),
+            f64::from(pix / points.width as u32),
+        );
+        worst = worst.max((u - pu).abs()).max((v - pv).abs());
+    }
+    Some(worst)
+}
+
+/// Most reprojection error (pixels) for which the organised path is used; a larger error
+/// means the intrinsics do not describe this raster.
+pub const MAX_REPROJECTION_ERROR: f64 = 2.0;
+
+/// Euclidean clusters of an organised scan through image-space windows; `None` when the
+/// scan is not organised, has no intrinsics, or its points do not follow its intrinsics
+/// (then use [`kdtree_clusters`]). `points` must come from `cloud` (same raster).
+#[allow(clippy::cast_possible_truncation, clippy::cast_precision_loss)]
+pub fn organised_clusters(
+    points: &BinPoints,
+    cloud: &Cloud,
+    tolerance: f32,
+    min_size: usize,
+    max_size: usize,
+) -> Option<ClusterList> {
+    let k = cloud.intrinsics.as_ref()?;
+    let (w, h) = (points.width, points.height);
+    if h <= 1 || w == 0 || cloud.width != w || cloud.height != h || w * h > u32::MAX as usize {
+        return None;
+    }
+    let err = reprojection_error(points, cloud, k)?;
+    if err > MAX_REPROJECTION_ERROR {
+        return None;
+    }
+    const NONE: u32 = u32::MAX;
+    let mut at = vec![NONE; w * h];
+    for (i, &pix) in points.pixel.iter().enumerate() {
+        *at.get_mut(pix as usize)? = i as u32;
+    }
+    let tol = f64::from(tolerance);
+    let r2 = tolerance * tolerance;
+    let mut dsu = Dsu::new(points.len());
+    for (i, &pix) in points.pixel.iter().enumerate() {
+        let (u, v) = (pix as usize % w, pix as usize / w);
+        let p_cam = (*cloud.points_cam.get(pix as usize)?)?;
+        let (ru, rv) = window_half_size(p_cam, u as f64, v as f64, k, tol, err)?;
+        let p = points.points_bin[i];
+        let i = i as u32;
+        // Half window: rows above, and the left part of this row. Each pair is seen once,
+        // from whichever end comes later in raster order.
+        let u0 = u.saturating_sub(ru);
+        let u1 = (u + ru).min(w - 1);
+        for vv in v.saturating_sub(rv)..=v {
+            let row = vv * w;
+            let end = if vv == v { u } else { u1 + 1 };
+            for uu in u0..end {
+                let j = at[row + uu];
+                if j == NONE {
+                    continue;
+                }
+                if dist2(&p, &points.points_bin[j as usize]) <= r2 {
+                    dsu.union(i, j);
+                }
+            }
+        }
+    }
+    let mut by_root: Vec<u32> = vec![NONE; points.len()];
+    let mut clusters: ClusterList = Vec::new();
+    for i in 0..points.len() as u32 {
+        let r = dsu.find(i) as usize;
+        if by_root[r] == NONE {
+            by_root[r] = clusters.len() as u32;
+            clusters.push(Vec::new());
+        }
+        clusters[by_root[r] as usize].push(i);
+    }
+    Some(finish(clusters, min_size, max_size))
+}

@@ -1,0 +1,159 @@
+//! Deterministic reduction of a cluster to the core's fixed point capacity.
+//!
+//! The core keeps, per cluster, the convex hull of the points on the floor, the top height
+//! and the centroid (§III: the centroid estimates the centre of mass). A reduced cluster
+//! keeps, in this order:
+//! 1. every vertex of the exact floor hull (so the core's footprint is unchanged; if the hull
+//!    alone has more than half the capacity, evenly spaced hull vertices, which shrinks the
+//!    footprint by at most the sagitta between kept vertices),
+//! 2. the highest point (so the top height is unchanged),
+//! 3. an evenly spaced sample over the cluster's point order (raster order for scans) for the
+//!    rest, so the centroid of the kept points tracks the full centroid; the end-to-end test
+//!    measures the shift.
+//!
+//! The kept points come out in their original order. Same input, same output.
+
+/// Indices of the convex hull of `points` projected on the floor, counter-clockwise,
+/// without collinear points. Andrew's monotone chain, hand-written because the core's
+/// footprint needs the input's own points back (indices), which hull crates do not return.
+pub fn hull_indices(points: &[[f32; 3]]) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..points.len()).collect();
+    order.sort_by(|&a, &b| {
+        points[a][0]
+            .total_cmp(&points[b][0])
+            .then(points[a][1].total_cmp(&points[b][1]))
+            .then(a.cmp(&b))
+    });
+    order.dedup_by(|a, b| points[*a][0] == points[*b][0] && points[*a][1] == points[*b][1]);
+    if order.len() < 3 {
+        return order;
+    }
+    let cross = |o: usize, a: usize, b: usize| -> f64 {
+        let (o, a, b) = (points[o], points[a], points[b]);
+        (f64::from(a[0]) - f64::from(o[0])) * (f64::from(b[1]) - f64::from(o[1]))
+            - (f64::from(a[1]) - f64::from(o[1])) * (f64::from(b[0]) - f64::from(o[0]))
+    };
+    let mut hull: Vec<usize> = Vec::with_capacity(2 * order.len());
+    for pass in 0..2 {
+        let start = hull.len();
+        let iter: Box<dyn Iterator<Item = &usize>> = if pass == 0 {
+            Box::new(order.iter())
+        } else {
+            Box::new(order.iter().rev())
+        };
+        for &p in iter {
+            while hull.len() >= start + 2
+                && cross(hull[hull.len() - 2], hull[hull.len() - 1], p) <= 0.0
+            {
+                hull.pop();
+            }
+            hull.push(p);
+        }
+        hull.pop();
+    }
+    hull
+}
+
+/// Reduces `points` to at most `capacity` points as the module doc describes.
+/// A cluster that already fits is returned unchanged.
+pub fn reduce_cluster(points: &[[f32; 3]], capacity: usize) -> Vec<[f32; 3]> {
+    let n = points.len();
+    if n <= capacity {
+        return points.to_vec();
+    }
+    if capacity < 4 {
+        // No room for a hull and a top point: a degenerate capacity gets a plain prefix.
+        return points[..capacity].to_vec();
+    }
+    let mut keep = vec![false; n];
+    let mut count = 0;
+    let mark = |i: usize, keep: &mut Vec<bool>, count: &mut usize| {
+        if !keep[i] {
+            keep[i] = true;
+            *count += 1;
+        }
+    };
+    let hull = hull_indices(points);
+    let hull_budget = capacity / 2;
+    if hull.len() <= hull_budget {
+        for &i in &hull {
+            mark(i, &mut keep, &mut count);
+        }
+    } else {
+        for k in 0..hull_budget {
+            mark(hull[k * hull.len() / hull_budget], &mut keep, &mut count);
+        }
+    }
+    let top = (0..n)
+        .max_by(|&a, &b| points[a][2].total_cmp(&points[b][2]).then(b.cmp(&a)))
+        .unwrap_or(0);
+    mark(top, &mut keep, &mut count);
+    let rest = capacity - count;
+    for k in 0..rest {
+        // Centre of the k-th of `rest` equal strata, then the next free index after it.
+        let mut i = ((2 * k + 1) * n) / (2 * rest);
+        while keep[i] {
+            i = (i + 1) % n;
+        }
+        mark(i, &mut keep, &mut count);
+    }
+    points
+        .iter()
+        .zip(&keep)
+        .filter_map(|(p, k)| k.then_some(*p))
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn grid(nx: usize, ny: usize) -> Vec<[f32; 3]> {
+        let mut v = Vec::new();
+        for j in 0..ny {
+            for i in 0..nx {
+                let z = 0.01 + 0.0001 * ((i * 7 + j * 3) % 11) as f32;
+                v.push([0.1 + 0.001 * i as f32, 0.2 + 0.001 * j as f32, z]);
+            }
+        }
+        v
+    }
+
+    #[test]
+    fn hull_of_a_grid_is_its_four_corners() {
+        let g = grid(5, 4);
+        let mut h = hull_indices(&g);
+        h.sort_unstable();
+        assert_eq!(h, vec![0, 4, 15, 19]);
+    }
+
+    #[test]
+    fn reduction_keeps_hull_top_and_centroid() {
+        let g = grid(60, 50);
+        let r = reduce_cluster(&g, 1024);
+        assert_eq!(r.len(), 1024);
+        let top = g.iter().map(|p| p[2]).fold(f32::MIN, f32::max);
+        assert_eq!(r.iter().map(|p| p[2]).fold(f32::MIN, f32::max), top);
+        for &i in &hull_indices(&g) {
+            assert!(r.contains(&g[i]), "hull vertex {i} lost");
+        }
+        let mean = |v: &[[f32; 3]]| {
+            let s = v.iter().fold([0.0f64; 2], |a, p| {
+                [a[0] + f64::from(p[0]), a[1] + f64::from(p[1])]
+            });
+            [s[0] / v.len() as f64, s[1] / v.len() as f64]
+        };
+        let (a, b) = (mean(&g), mean(&r));
+        assert!(
+            (a[0] - b[0]).abs() < 5e-4 && (a[1] - b[1]).abs() < 5e-4,
+            "{a:?} vs {b:?}"
+        );
+        assert_eq!(r, reduce_cluster(&g, 1024), "deterministic");
+    }
+
+    #[test]
+    fn small_clusters_pass_through() {
+        let g = grid(10, 10);
+        assert_eq!(reduce_cluster(&g, 1024), g);
+    }
+}

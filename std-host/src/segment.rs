@@ -1,0 +1,166 @@
+//! Crop, floor removal and optional voxel downsampling, bin frame, metres.
+//!
+//! Floor removal is a height threshold against z = 0, not a RANSAC plane fit: the bin frame
+//! is defined by the calibrated extrinsics to have its floor at z = 0, and the planner works
+//! in that same frame, so a fitted plane would silently paper over a calibration error that
+//! would also misplace every push. Instead [`floor_offset`] estimates where the floor
+//! actually is and the pipeline warns when it is more than a tolerance away from z = 0.
+
+use crate::frame::BinPoints;
+use crate::scene_file::BinSpec;
+
+/// Segmentation parameters (metres unless stated), with defaults for a PhoXi M frame of a bin
+/// seen from about 1 m.
+#[derive(Clone, Copy, Debug, PartialEq, clap::Args, serde::Serialize)]
+pub struct SegmentParams {
+    /// Band along the inner walls that is cropped away (wall points, rim, mixed pixels), m.
+    #[arg(long, default_value_t = 0.005)]
+    pub wall_margin: f32,
+    /// Points at most this high above z = 0 are floor, m.
+    #[arg(long, default_value_t = 0.004)]
+    pub floor_tolerance: f32,
+    /// Points higher than this above the wall top are dropped (robot, noise), m.
+    #[arg(long, default_value_t = 0.3)]
+    pub above_walls: f32,
+    /// Voxel leaf size for downsampling before clustering, m; 0 disables it.
+    #[arg(long, default_value_t = 0.0)]
+    pub voxel: f32,
+    /// Euclidean cluster tolerance (PCL `setClusterTolerance`), m.
+    #[arg(long, default_value_t = 0.004)]
+    pub cluster_tolerance: f32,
+    /// Smallest cluster kept, points (PCL `setMinClusterSize`).
+    #[arg(long, default_value_t = 100)]
+    pub min_cluster_size: usize,
+    /// Largest cluster kept, points (PCL `setMaxClusterSize`); larger ones are dropped.
+    #[arg(long, default_value_t = 10_000_000)]
+    pub max_cluster_size: usize,
+}
+
+impl Default for SegmentParams {
+    fn default() -> Self {
+        Self {
+            wall_margin: 0.005,
+            floor_tolerance: 0.004,
+            above_walls: 0.3,
+            voxel: 0.0,
+            cluster_tolerance: 0.004,
+            min_cluster_size: 100,
+            max_cluster_size: 10_000_000,
+        }
+    }
+}
+
+impl SegmentParams {
+    /// Refuses values that cannot be right (negative, non-finite, zero tolerance).
+    pub fn check(&self) -> Result<(), String> {
+        let lengths = [
+            ("wall margin", self.wall_margin),
+            ("floor tolerance", self.floor_tolerance),
+            ("height above walls", self.above_walls),
+            ("voxel size", self.voxel),
+        ];
+        for (name, v) in lengths {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(format!(
+                    "the {name} must be a finite length >= 0 m, not {v}"
+                ));
+            }
+        }
+        if !(self.cluster_tolerance.is_finite() && self.cluster_tolerance > 0.0) {
+            return Err(format!(
+                "the cluster tolerance must be a positive length, not {}",
+                self.cluster_tolerance
+            ));
+        }
+        if self.min_cluster_size < 2 || self.min_cluster_size > self.max_cluster_size {
+            return Err(format!(
+                "cluster sizes must satisfy 2 <= min ({}) <= max ({})",
+                self.min_cluster_size, self.max_cluster_size
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Keeps the points inside the bin interior shrunk by the wall margin, from below the floor
+/// tolerance band up to `above_walls` over the wall top. Returns how many were dropped.
+pub fn crop(points: &mut BinPoints, bin: &BinSpec, params: &SegmentParams) -> usize {
+    let before = points.len();
+    let m = params.wall_margin;
+    let (x0, x1) = (bin.min[0] + m, bin.max[0] - m);
+    let (y0, y1) = (bin.min[1] + m, bin.max[1] - m);
+    let z1 = bin.wall_height + params.above_walls;
+    // Points well below the floor are sensor artefacts (multipath); a band of 5 cm keeps a
+    // slightly low calibration visible to `floor_offset` instead of cutting it away.
+    let z0 = -0.05;
+    points.retain(|p| {
+        p[0] >= x0 && p[0] <= x1 && p[1] >= y0 && p[1] <= y1 && p[2] >= z0 && p[2] <= z1
+    });
+    before - points.len()
+}
+
+/// Where the floor seems to be: the 5th percentile of heights, m. Bin floors are mostly
+/// visible in a PhoXi frame of a picking bin, so the low tail of heights is floor.
+pub fn floor_offset(points: &BinPoints) -> Option<f32> {
+    if points.is_empty() {
+        return None;
+    }
+    let mut z: Vec<f32> = points.points_bin.iter().map(|p| p[2]).collect();
+    let k = z.len() / 20;
+    let (_, v, _) = z.select_nth_unstable_by(k, f32::total_cmp);
+    Some(*v)
+}
+
+/// Drops floor points (z <= floor tolerance). Returns how many were dropped.
+pub fn remove_floor(points: &mut BinPoints, params: &SegmentParams) -> usize {
+    let before = points.len();
+    let t = params.floor_tolerance;
+    points.retain(|p| p[2] > t);
+    before - points.len()
+}
+
+/// Voxel-grid downsampling (PCL `VoxelGrid` semantics: one point per occupied cube of side
+/// `leaf`, at the mean of its points). Deterministic: voxels come out in (x, y, z) key order.
+/// The result is unorganised (raster indices are those of each voxel's first point).
+#[allow(clippy::cast_possible_truncation, clippy::cast_precision_loss)]
+pub fn voxel_downsample(points: &BinPoints, leaf: f32) -> BinPoints {
+    let key = |p: &[f32; 3]| -> (i32, i32, i32) {
+        // Saturating float-to-int casts: a bin is at most 10 m, far inside i32 at mm leaves.
+        (
+            (p[0] / leaf).floor() as i32,
+            (p[1] / leaf).floor() as i32,
+            (p[2] / leaf).floor() as i32,
+        )
+    };
+    let mut order: Vec<u32> = (0..points.len() as u32).collect();
+    order.sort_by_key(|&i| (key(&points.points_bin[i as usize]), i));
+    let mut out = BinPoints {
+        width: 0,
+        height: 1,
+        points_bin: Vec::new(),
+        pixel: Vec::new(),
+    };
+    let mut run_start = 0;
+    while run_start < order.len() {
+        let k = key(&points.points_bin[order[run_start] as usize]);
+        let mut sum = [0.0f64; 3];
+        let mut run_end = run_start;
+        while run_end < order.len() && key(&points.points_bin[order[run_end] as usize]) == k {
+            let p = points.points_bin[order[run_end] as usize];
+            for a in 0..3 {
+                sum[a] += f64::from(p[a]);
+            }
+            run_end += 1;
+        }
+        let n = (run_end - run_start) as f64;
+        out.points_bin.push([
+            (sum[0] / n) as f32,
+            (sum[1] / n) as f32,
+            (sum[2] / n) as f32,
+        ]);
+        out.pixel.push(points.pixel[order[run_start] as usize]);
+        run_start = run_end;
+    }
+    out.width = out.points_bin.len();
+    out
+}

@@ -1,0 +1,156 @@
+//! A synthetic organised scan of ten known boxes, rendered from the geometry, goes through
+//! the whole host path: it must segment into ten clusters with the right centroids, the
+//! organised and kd-tree searches must agree, and the core must plan admissible pushes.
+
+use budge_host::cluster::{kdtree_clusters, organised_clusters};
+use budge_host::frame::to_bin_frame;
+use budge_host::pipeline::{segment_cloud, ClusterMethod, Timings};
+use budge_host::plan::{plan_scene, PolicyChoice};
+use budge_host::segment::{crop, remove_floor, SegmentParams};
+use budge_host::synthetic::{render, ten_boxes, SyntheticScan, BIN};
+
+/// Half a PhoXi M frame (516 x 386, f = 561 px) from 1 m: about 1.8 mm between pixels.
+fn scan() -> SyntheticScan {
+    render(&ten_boxes(), BIN, 516, 386, 561.0, 1.0, 0.0002, 7)
+}
+
+#[test]
+fn ten_boxes_give_ten_clusters_at_the_right_centroids() {
+    let s = scan();
+    let params = SegmentParams::default();
+    let mut timings = Timings::default();
+    let seg = segment_cloud(
+        &s.cloud,
+        &s.camera_to_bin,
+        &BIN,
+        &params,
+        ClusterMethod::Auto,
+        &mut timings,
+    )
+    .unwrap();
+    assert_eq!(seg.method, "organised");
+    assert_eq!(seg.clusters.len(), 10, "{:?}", seg.clusters);
+    assert!(seg.dropped.is_empty());
+    let stages: Vec<&str> = timings.0.iter().map(|t| t.stage).collect();
+    assert_eq!(stages, ["frame", "crop", "floor", "cluster", "reduce"]);
+
+    let boxes = ten_boxes();
+    let mut matched = vec![false; boxes.len()];
+    for c in &seg.clusters {
+        // The nearest box by footprint centre.
+        let (b, d) = boxes
+            .iter()
+            .enumerate()
+            .map(|(i, b)| {
+                let dx = f64::from(c.centroid[0]) - b.centre[0];
+                let dy = f64::from(c.centroid[1]) - b.centre[1];
+                (i, (dx * dx + dy * dy).sqrt())
+            })
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .unwrap();
+        // Stated tolerance: 1 cm in x and y from the footprint centre. The visible top and
+        // the outer sides the camera sees pull the centroid of visible points off-centre.
+        assert!(
+            d < 0.01,
+            "cluster at {:?} is {d} m from box {b}",
+            c.centroid
+        );
+        assert!(!matched[b], "box {b} matched twice");
+        matched[b] = true;
+        assert!(
+            (f64::from(c.top) - boxes[b].height).abs() < 0.001,
+            "top {} vs {}",
+            c.top,
+            boxes[b].height
+        );
+    }
+
+    // Reduction keeps the centroid within 2 mm and the top exactly.
+    for (c, r) in seg.clusters.iter().zip(&seg.reduced) {
+        assert!(r.len() <= budge_host::capacity::MAX_POINTS);
+        let n = r.len() as f32;
+        let m = r.iter().fold([0.0f32; 3], |s, p| {
+            [s[0] + p[0] / n, s[1] + p[1] / n, s[2] + p[2] / n]
+        });
+        for a in 0..2 {
+            assert!(
+                (m[a] - c.centroid[a]).abs() < 0.002,
+                "reduced centroid {m:?} vs {:?}",
+                c.centroid
+            );
+        }
+        assert_eq!(r.iter().map(|p| p[2]).fold(f32::MIN, f32::max), c.top);
+    }
+
+    // The core plans on the segmented scene; every push it returns lies inside the bin.
+    let scene = seg.to_scene_file(BIN, None).to_scene().unwrap();
+    let planner = budge::Planner::new(budge::Config::default()).unwrap();
+    let pushes = plan_scene(&planner, &scene, PolicyChoice::All, 3);
+    assert_eq!(pushes.len(), 5);
+    let found = pushes.iter().filter(|p| p.push().is_some()).count();
+    assert!(found >= 3, "{pushes:?}");
+    for p in &pushes {
+        if let Some((a, b)) = p.push() {
+            for q in [a, b] {
+                assert!(
+                    q[0] >= BIN.min[0]
+                        && q[0] <= BIN.max[0]
+                        && q[1] >= BIN.min[1]
+                        && q[1] <= BIN.max[1],
+                    "{p:?}"
+                );
+            }
+            assert_eq!(a[2], b[2]);
+            assert!(p.target.unwrap() < 10);
+        }
+    }
+    assert_eq!(
+        pushes,
+        plan_scene(&planner, &scene, PolicyChoice::All, 3),
+        "same seed, same bits"
+    );
+}
+
+#[test]
+fn organised_and_kdtree_searches_find_identical_clusters() {
+    let s = scan();
+    let params = SegmentParams::default();
+    let mut pts = to_bin_frame(&s.cloud, &s.camera_to_bin);
+    crop(&mut pts, &BIN, &params);
+    remove_floor(&mut pts, &params);
+    let t = params.cluster_tolerance;
+    let a = organised_clusters(&pts, &s.cloud, t, 2, usize::MAX).unwrap();
+    let b = kdtree_clusters(&pts.points_bin, t, 2, usize::MAX);
+    assert_eq!(a, b);
+    // Every cluster is pure: all its pixels saw the same box (steep box sides break into
+    // fragments at this pixel spacing, as they do for PCL, but never mix boxes).
+    for c in &a {
+        let first = s.hit[pts.pixel[c[0] as usize] as usize];
+        assert!(first.is_some());
+        assert!(c
+            .iter()
+            .all(|&i| s.hit[pts.pixel[i as usize] as usize] == first));
+    }
+    // A tolerance well above the pixel spacing joins the boxes that are close together.
+    let a = organised_clusters(&pts, &s.cloud, 0.06, 100, usize::MAX).unwrap();
+    let b = kdtree_clusters(&pts.points_bin, 0.06, 100, usize::MAX);
+    assert_eq!(a, b);
+    assert!(a.len() < 10, "{}", a.len());
+}
+
+#[test]
+fn cluster_size_limits_drop_not_split() {
+    let s = scan();
+    let params = SegmentParams::default();
+    let mut pts = to_bin_frame(&s.cloud, &s.camera_to_bin);
+    crop(&mut pts, &BIN, &params);
+    remove_floor(&mut pts, &params);
+    let all = kdtree_clusters(&pts.points_bin, 0.004, 2, usize::MAX);
+    let sizes: Vec<usize> = all.iter().map(Vec::len).collect();
+    let cut = sizes[4];
+    let some = kdtree_clusters(&pts.points_bin, 0.004, 2, cut);
+    assert_eq!(
+        some.iter().map(Vec::len).collect::<Vec<_>>(),
+        sizes[4..].to_vec()
+    );
+}
