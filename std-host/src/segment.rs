@@ -28,8 +28,10 @@ pub struct SegmentParams {
     /// Euclidean cluster tolerance (PCL `setClusterTolerance`), m.
     #[arg(long, default_value_t = 0.004)]
     pub cluster_tolerance: f32,
-    /// Smallest cluster kept, points (PCL `setMinClusterSize`).
-    #[arg(long, default_value_t = 100)]
+    /// Smallest cluster kept, points (PCL `setMinClusterSize`). 500 points are about 4 cm²
+    /// of surface in a 1032 x 772 PhoXi frame from 1 m: smaller clusters are the fragments
+    /// that steep object sides break into, not objects.
+    #[arg(long, default_value_t = 500)]
     pub min_cluster_size: usize,
     /// Largest cluster kept, points (PCL `setMaxClusterSize`); larger ones are dropped.
     #[arg(long, default_value_t = 10_000_000)]
@@ -44,7 +46,7 @@ impl Default for SegmentParams {
             above_walls: 0.3,
             voxel: 0.0,
             cluster_tolerance: 0.004,
-            min_cluster_size: 100,
+            min_cluster_size: 500,
             max_cluster_size: 10_000_000,
         }
     }
