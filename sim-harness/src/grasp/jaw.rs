@@ -1,0 +1,249 @@
+//! Parallel-jaw grasps (Dex-Net 2.0): antipodal sampling, contacts, soft-finger wrench.
+
+use parry3d::math::{Point, Vector};
+use rand::Rng;
+use rand_pcg::Pcg64;
+use serde::{Deserialize, Serialize};
+
+use super::collision::jaw_collides;
+use super::config::{ContactConfig, GraspConfig, JawConfig};
+use super::geometry::{complete_frame, PreparedObject, SurfaceHit};
+use super::robust::Perturbation;
+use super::wrench::{Limit, WrenchProblem};
+use super::GraspScene;
+
+/// Contacts closer than this (metres) are a degenerate grasp (a sliver or an edge).
+const MIN_WIDTH: f32 = 1e-3;
+
+/// A parallel-jaw grasp, world (bin) frame, metres.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct JawGrasp {
+    /// Grasp centre: midpoint between the contacts.
+    pub centre: [f32; 3],
+    /// Unit jaw axis (the line the fingers close along).
+    pub axis: [f32; 3],
+    /// Unit approach direction, perpendicular to the axis, pointing into the object.
+    pub approach: [f32; 3],
+}
+
+impl JawGrasp {
+    /// The grasp at `centre` along `axis` approached as steeply downward as the axis
+    /// allows (the approach is world −z projected perpendicular to the axis). `None` if
+    /// the input is not finite or the axis is within 1e-3 rad of vertical.
+    pub fn top_down(centre: [f32; 3], axis: [f32; 3]) -> Option<Self> {
+        let c = Point::from(centre);
+        let a = Vector::from(axis);
+        if !(c.coords.iter().all(|v| v.is_finite()) && a.iter().all(|v| v.is_finite())) {
+            return None;
+        }
+        let a = a.try_normalize(1e-9)?;
+        let approach = top_down_approach(&a)?;
+        Some(Self {
+            centre,
+            axis: a.into(),
+            approach: approach.into(),
+        })
+    }
+
+    /// Angle between the approach and world −z, radians.
+    pub fn tilt(&self) -> f32 {
+        (-self.approach[2]).clamp(-1.0, 1.0).acos()
+    }
+}
+
+fn top_down_approach(axis: &Vector<f32>) -> Option<Vector<f32>> {
+    let down = -Vector::z();
+    (down - axis * axis.dot(&down)).try_normalize(1e-3)
+}
+
+/// The two contacts of jaws closing along `axis` through `centre` from the fully open
+/// width, on the object's own (unperturbed) mesh: `None` if either jaw misses the object,
+/// starts inside it (the object is wider than the opening there) or the contacts cross.
+pub(crate) fn close_jaws(
+    obj: &PreparedObject,
+    centre: &Point<f32>,
+    axis: &Vector<f32>,
+    max_opening: f32,
+) -> Option<[SurfaceHit; 2]> {
+    let half = 0.5 * max_opening;
+    let mut hits = [None, None];
+    for (slot, sign) in hits.iter_mut().zip([1.0_f32, -1.0]) {
+        let dir = axis * sign;
+        let start = centre - dir * half;
+        let hit = obj.cast(start, dir, max_opening, true)?;
+        // A surface left before the first one entered: the jaw starts inside the object.
+        if obj.cast(start, dir, hit.toi, false).is_some() {
+            return None;
+        }
+        *slot = Some(hit);
+    }
+    let [a, b] = hits;
+    let (a, b) = (a?, b?);
+    if a.toi + b.toi > max_opening {
+        return None;
+    }
+    Some([a, b])
+}
+
+/// The soft-finger contact-force problem of two contacts (`hits`, outward normals) on
+/// an object whose gravity points along `gravity` (unit, object frame).
+pub(crate) fn jaw_problem(
+    obj: &PreparedObject,
+    hits: &[SurfaceHit; 2],
+    gravity: &Vector<f32>,
+    friction: f32,
+    contact: &ContactConfig,
+    jaw: &JawConfig,
+) -> WrenchProblem {
+    let s = 1.0 / f64::from(obj.length_scale);
+    let mu = f64::from(friction);
+    let faces = contact.cone_faces;
+    // Soft finger: |τ_n| ≤ γ f_n with γ = (2/3)·a·μ (uniform pressure on a disc of radius a).
+    let gamma = 2.0 / 3.0 * f64::from(contact.patch_radius) * mu;
+    let com = obj.com.coords.cast::<f64>();
+    let mut columns = Vec::with_capacity(2 * (faces + 2));
+    let mut limits = Vec::with_capacity(2 * (faces + 4));
+    for hit in hits {
+        let n_in = -hit.normal;
+        let (t1, t2) = complete_frame(&n_in);
+        let (n, t1, t2) = (n_in.cast::<f64>(), t1.cast::<f64>(), t2.cast::<f64>());
+        let r = hit.point.coords.cast::<f64>() - com;
+        let first = columns.len();
+        for i in 0..faces {
+            let th = core::f64::consts::TAU * i as f64 / faces as f64;
+            let f = n + (t1 * th.cos() + t2 * th.sin()) * mu;
+            let tau = r.cross(&f) * s;
+            columns.push([f.x, f.y, f.z, tau.x, tau.y, tau.z]);
+        }
+        for sign in [1.0, -1.0] {
+            let tau = n * (sign * gamma * s);
+            columns.push([0.0, 0.0, 0.0, tau.x, tau.y, tau.z]);
+        }
+        let cone: Vec<usize> = (first..first + faces).collect();
+        let tors = [first + faces, first + faces + 1];
+        for j in first..first + faces + 2 {
+            limits.push(Limit {
+                terms: vec![(j, -1.0)],
+                bound: 0.0,
+            });
+        }
+        // Torsion weights bounded by the normal force Σα (each cone generator has unit normal part).
+        let mut t: Vec<(usize, f64)> = tors.iter().map(|&j| (j, 1.0)).collect();
+        t.extend(cone.iter().map(|&j| (j, -1.0)));
+        limits.push(Limit {
+            terms: t,
+            bound: 0.0,
+        });
+        limits.push(Limit {
+            terms: cone.iter().map(|&j| (j, 1.0)).collect(),
+            bound: f64::from(jaw.finger_force_limit),
+        });
+    }
+    let weight = f64::from(obj.mass) * f64::from(contact.gravity);
+    let g = gravity.cast::<f64>() * weight;
+    WrenchProblem {
+        columns,
+        limits,
+        target: [-g.x, -g.y, -g.z, 0.0, 0.0, 0.0],
+    }
+}
+
+/// Outcome of one perturbed evaluation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Trial {
+    Resists,
+    Fails,
+    SolverFailed,
+}
+
+/// Whether the grasp holds object `obj` in one perturbed world.
+pub(crate) fn jaw_trial(
+    obj: &PreparedObject,
+    grasp: &JawGrasp,
+    pert: &Perturbation,
+    cfg: &GraspConfig,
+) -> Trial {
+    let centre = Point::from(grasp.centre);
+    let axis = Vector::from(grasp.axis);
+    let (c, [axis_o, _], gravity) = pert.apply(&centre, [axis, axis], &obj.com);
+    let Some(hits) = close_jaws(obj, &c, &axis_o, cfg.jaw.max_opening) else {
+        return Trial::Fails;
+    };
+    let prob = jaw_problem(obj, &hits, &gravity, pert.friction, &cfg.contact, &cfg.jaw);
+    let tol = cfg.contact.residual_tolerance * f64::from(obj.mass) * f64::from(cfg.contact.gravity);
+    match prob.min_residual() {
+        Some(r) if r <= tol => Trial::Resists,
+        Some(_) => Trial::Fails,
+        None => Trial::SolverFailed,
+    }
+}
+
+/// A unit direction within `half_angle` of the unit vector `axis`, uniform in angle and
+/// azimuth (Dex-Net 2.0 samples grasp axes inside the friction cone this way).
+fn sample_cone(rng: &mut Pcg64, axis: &Vector<f32>, half_angle: f32) -> Vector<f32> {
+    let (t1, t2) = complete_frame(axis);
+    let th = rng.random::<f32>() * half_angle;
+    let az = rng.random::<f32>() * core::f32::consts::TAU;
+    (axis * th.cos() + (t1 * az.cos() + t2 * az.sin()) * th.sin()).normalize()
+}
+
+/// Up to `grasps_per_object` antipodal candidates on object `index` and how many surface
+/// points were tried. Worst case `grasps_per_object × attempts_per_grasp` ray pairs.
+pub(crate) fn sample_jaw_grasps(
+    scene: &GraspScene,
+    index: usize,
+    cfg: &GraspConfig,
+    rng: &mut Pcg64,
+) -> Vec<JawGrasp> {
+    let obj = &scene.objects[index];
+    let jaw = &cfg.jaw;
+    let half_cone = cfg.contact.friction.atan();
+    let max_axis_z = jaw.tilt_limit.sin();
+    let mut out = Vec::with_capacity(jaw.grasps_per_object);
+    for _ in 0..jaw.grasps_per_object * jaw.attempts_per_grasp {
+        if out.len() >= jaw.grasps_per_object {
+            break;
+        }
+        let (p1, n1) = obj.sample_surface(rng);
+        let v = sample_cone(rng, &-n1, half_cone);
+        // The opposite contact: where the ray through the object leaves it.
+        let Some(exit) = obj.cast(p1 + v * 1e-5, v, jaw.max_opening, false) else {
+            continue;
+        };
+        let d = exit.point - p1;
+        let width = d.norm();
+        if !(MIN_WIDTH..=jaw.max_opening).contains(&width) {
+            continue;
+        }
+        let axis = d / width;
+        // Both contacts inside their friction cones about the line between them.
+        if axis.dot(&-n1) < half_cone.cos() || axis.dot(&exit.normal) < half_cone.cos() {
+            continue;
+        }
+        if axis.z.abs() > max_axis_z {
+            continue;
+        }
+        let Some(approach) = top_down_approach(&axis) else {
+            continue;
+        };
+        let centre = p1 + d * 0.5;
+        out.push(JawGrasp {
+            centre: centre.into(),
+            axis: axis.into(),
+            approach: approach.into(),
+        });
+    }
+    out
+}
+
+/// Whether the open gripper collides at this grasp or along its approach.
+pub(crate) fn jaw_grasp_collides(scene: &GraspScene, grasp: &JawGrasp, cfg: &JawConfig) -> bool {
+    jaw_collides(
+        &Point::from(grasp.centre),
+        &Vector::from(grasp.axis),
+        &Vector::from(grasp.approach),
+        cfg,
+        &scene.bin_shapes,
+        &scene.objects,
+    )
+}
