@@ -1,1 +1,26 @@
-//! budge simulation harness.
+//! budge simulation harness: the paper's §VI study rig on rapier3d.
+//!
+//! A bin ([`state::BinSpec`]) is filled by [`heap::sample_heap`] with meshes and procedural shapes
+//! ([`objects`]), dropped and settled in a rapier [`world::World`]. The settled [`state::HeapState`]
+//! saves to a versioned file that restores to the same bits. [`push::execute_push`] runs any
+//! `budge::PushAction` with a kinematic closed-gripper pusher; [`camera`] renders the heap as the
+//! overhead depth camera sees it (the host's [`budge_host::cloud::Cloud`] plus per-pixel ids);
+//! [`truth`] turns a heap into the core's clusters; [`picture`] draws states and pushes.
+//!
+//! Frames and units: bin frame, metres, z up, floor at z = 0.
+
+extern crate alloc;
+
+pub mod camera;
+pub mod cli;
+pub mod error;
+pub mod exact;
+pub mod heap;
+pub mod objects;
+pub mod picture;
+pub mod push;
+pub mod state;
+pub mod truth;
+pub mod world;
+
+pub use error::SimError;

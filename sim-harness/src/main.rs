@@ -1,0 +1,47 @@
+//! The `budge-sim` binary: parses arguments and hands each subcommand to its library function
+//! in [`budge_sim::cli`].
+
+use std::process::ExitCode;
+
+use budge_sim::cli;
+use clap::{Parser, Subcommand};
+
+/// Simulated heaps in a bin for the budge push planner (rapier3d).
+#[derive(Debug, Parser)]
+#[command(name = "budge-sim", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Sample, drop and settle one heap; write it as a heap file.
+    Heap(cli::HeapArgs),
+    /// Plan each policy's push on a saved heap, execute it from the identical state, write the
+    /// resulting states.
+    Push(cli::PushArgs),
+    /// Render a heap with the overhead depth camera; write a PhoXi-style PLY or a depth TIFF.
+    Scan(cli::ScanArgs),
+    /// Draw a heap (top and side views), a push arrow and the state after it.
+    Render(cli::RenderArgs),
+}
+
+fn main() -> ExitCode {
+    let args = Cli::parse();
+    let stdout = std::io::stdout();
+    let mut out = stdout.lock();
+    let result = match &args.command {
+        Command::Heap(a) => cli::run_heap(a, &mut out),
+        Command::Push(a) => cli::run_push(a, &mut out),
+        Command::Scan(a) => cli::run_scan(a, &mut out),
+        Command::Render(a) => cli::run_render(a, &mut out),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

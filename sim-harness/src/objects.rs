@@ -1,0 +1,389 @@
+//! Objects: meshes from `assets/` split into convex pieces, and procedural boxes and cylinders.
+//!
+//! Every shape has a local frame (metres) whose origin is the centre of its bounding box. Meshes
+//! are normalised once to a unit longest side; an instance is that mesh scaled by its sampled size.
+//! The convex pieces are computed once per mesh ([`Library`] caches them) and the rapier shape
+//! is built once per (mesh, size) and shared ([`SharedShape`] is an `Arc`).
+
+use alloc::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use parry3d::math::Point;
+use parry3d::shape::SharedShape;
+use serde::{Deserialize, Serialize};
+
+use crate::error::SimError;
+
+/// What an object is made of, as saved in a heap file.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum ShapeSpec {
+    /// A mesh of the library, by name (`random/011`, `named/duck_vhacd`), scaled so that the
+    /// longest side of its bounding box is `size` metres.
+    Mesh {
+        /// Library name: the path under `assets/` without `.obj`.
+        name: String,
+        /// Longest bounding-box side, metres.
+        #[serde(with = "crate::exact::scalar")]
+        size: f32,
+    },
+    /// A box with these half extents, metres, along its local x, y, z.
+    Cuboid {
+        /// Half extents, metres.
+        #[serde(with = "crate::exact::array")]
+        half_extents: [f32; 3],
+    },
+    /// A solid cylinder whose axis is its local z.
+    Cylinder {
+        /// Radius, metres.
+        #[serde(with = "crate::exact::scalar")]
+        radius: f32,
+        /// Half of the length along the axis, metres.
+        #[serde(with = "crate::exact::scalar")]
+        half_height: f32,
+    },
+}
+
+impl ShapeSpec {
+    /// A short human name for reports.
+    pub fn label(&self) -> String {
+        match self {
+            Self::Mesh { name, size } => format!("{name} ({:.1} cm)", size * 100.0),
+            Self::Cuboid { half_extents: h } => format!(
+                "box {:.1}x{:.1}x{:.1} cm",
+                h[0] * 200.0,
+                h[1] * 200.0,
+                h[2] * 200.0
+            ),
+            Self::Cylinder {
+                radius,
+                half_height,
+            } => format!(
+                "cylinder r {:.1} cm, h {:.1} cm",
+                radius * 100.0,
+                half_height * 200.0
+            ),
+        }
+    }
+
+    fn check(&self) -> Result<(), SimError> {
+        let ok = |v: f32| v.is_finite() && v > 1e-4 && v < 2.0;
+        let good = match self {
+            Self::Mesh { size, .. } => ok(*size),
+            Self::Cuboid { half_extents } => half_extents.iter().all(|v| ok(*v)),
+            Self::Cylinder {
+                radius,
+                half_height,
+            } => ok(*radius) && ok(*half_height),
+        };
+        if good {
+            Ok(())
+        } else {
+            Err(SimError::InvalidShape(format!(
+                "{self:?}: every length must be finite and between 0.1 mm and 2 m"
+            )))
+        }
+    }
+}
+
+/// One object's geometry in its local frame (metres): convex pieces, each with its hull's
+/// vertices and triangles (outward, counter-clockwise), and the rapier shapes built from them.
+#[derive(Clone)]
+pub struct ObjectShape {
+    /// The whole shape for queries (ray casts): the single part, or a compound of the parts.
+    pub shape: SharedShape,
+    /// The physics colliders, one per convex part, in the local frame. One rapier collider per
+    /// part rather than one compound collider: on this rapier (0.31) a compound resting on the
+    /// floor stays sunk by up to ~8 mm, separate colliders on one body by < 0.5 mm.
+    pub parts: Vec<(parry3d::math::Isometry<f32>, SharedShape)>,
+    /// Convex pieces: hull vertices (metres, local frame).
+    pub pieces: Vec<Vec<[f32; 3]>>,
+    /// Triangles of each piece's hull, indices into that piece's vertices.
+    pub piece_triangles: Vec<Vec<[u32; 3]>>,
+}
+
+impl core::fmt::Debug for ObjectShape {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("ObjectShape")
+            .field("pieces", &self.pieces.len())
+            .finish_non_exhaustive()
+    }
+}
+
+/// A mesh of the library, normalised: bounding box centred on the origin, longest side 1.
+#[derive(Clone, Debug)]
+struct UnitMesh {
+    pieces: Vec<Vec<[f32; 3]>>,
+}
+
+/// The meshes of an assets folder, loaded and split into convex pieces once.
+#[derive(Debug)]
+pub struct Library {
+    root: PathBuf,
+    names: Vec<String>,
+    meshes: std::sync::Mutex<BTreeMap<String, UnitMesh>>,
+}
+
+/// Side length range used when sampling mesh sizes, metres (longest bounding-box side).
+///
+/// 4-8 cm: the objects of the paper's benchmark heaps, and with the pieces' shortest sides mostly
+/// under 5 cm, most fit the YuMi's 5 cm parallel-jaw opening.
+pub const DEFAULT_SIZE_RANGE: [f32; 2] = [0.04, 0.08];
+
+impl Library {
+    /// The assets shipped with this crate (`sim-harness/assets`).
+    pub fn bundled() -> Result<Self, SimError> {
+        Self::open(&Path::new(env!("CARGO_MANIFEST_DIR")).join("assets"))
+    }
+
+    /// Opens an assets folder: every `random/*.obj` and `named/*.obj` below it is a mesh.
+    pub fn open(root: &Path) -> Result<Self, SimError> {
+        let mut names = Vec::new();
+        for sub in ["random", "named"] {
+            let dir = root.join(sub);
+            let entries = std::fs::read_dir(&dir).map_err(|source| SimError::Io {
+                path: dir.clone(),
+                source,
+            })?;
+            for e in entries {
+                let e = e.map_err(|source| SimError::Io {
+                    path: dir.clone(),
+                    source,
+                })?;
+                let p = e.path();
+                if p.extension().is_some_and(|x| x == "obj") {
+                    if let Some(stem) = p.file_stem().and_then(|s| s.to_str()) {
+                        names.push(format!("{sub}/{stem}"));
+                    }
+                }
+            }
+        }
+        // Sorted so that a seed picks the same mesh whatever order the OS lists files in.
+        names.sort();
+        if names.is_empty() {
+            return Err(SimError::InvalidShape(format!(
+                "{}: no meshes under random/ or named/",
+                root.display()
+            )));
+        }
+        Ok(Self {
+            root: root.to_path_buf(),
+            names,
+            meshes: std::sync::Mutex::new(BTreeMap::new()),
+        })
+    }
+
+    /// Mesh names, sorted.
+    pub fn names(&self) -> &[String] {
+        &self.names
+    }
+
+    fn unit_mesh(&self, name: &str) -> Result<UnitMesh, SimError> {
+        let mut cache = self
+            .meshes
+            .lock()
+            .map_err(|_| SimError::Internal("mesh cache lock poisoned".into()))?;
+        if let Some(m) = cache.get(name) {
+            return Ok(m.clone());
+        }
+        if !self.names.iter().any(|n| n == name) {
+            return Err(SimError::InvalidShape(format!(
+                "no mesh named `{name}` in {}",
+                self.root.display()
+            )));
+        }
+        let path = self.root.join(format!("{name}.obj"));
+        let m = load_unit_mesh(&path)?;
+        cache.insert(name.to_owned(), m.clone());
+        Ok(m)
+    }
+
+    /// Builds the geometry and collider of a shape (metres, local frame).
+    pub fn build(&self, spec: &ShapeSpec) -> Result<ObjectShape, SimError> {
+        spec.check()?;
+        match spec {
+            ShapeSpec::Mesh { name, size } => {
+                let unit = self.unit_mesh(name)?;
+                let mut pieces = Vec::new();
+                let mut piece_triangles = Vec::new();
+                let mut parts = Vec::new();
+                for piece in &unit.pieces {
+                    let pts: Vec<Point<f32>> = piece
+                        .iter()
+                        .map(|p| Point::new(p[0] * size, p[1] * size, p[2] * size))
+                        .collect();
+                    let Some(hull) = SharedShape::convex_hull(&pts) else {
+                        continue; // a flat or degenerate piece has no volume to collide with
+                    };
+                    let (v, t) = hull_mesh(&hull)?;
+                    pieces.push(v);
+                    piece_triangles.push(t);
+                    parts.push((parry3d::math::Isometry::identity(), hull));
+                }
+                if parts.is_empty() {
+                    return Err(SimError::InvalidShape(format!(
+                        "mesh `{name}` has no piece with volume"
+                    )));
+                }
+                let shape = if parts.len() == 1 {
+                    parts[0].1.clone()
+                } else {
+                    SharedShape::compound(parts.clone())
+                };
+                Ok(ObjectShape {
+                    shape,
+                    parts,
+                    pieces,
+                    piece_triangles,
+                })
+            }
+            ShapeSpec::Cuboid { half_extents: h } => {
+                let cuboid = parry3d::shape::Cuboid::new([h[0], h[1], h[2]].into());
+                let (v, t) = cuboid.to_trimesh();
+                let shape = SharedShape::new(cuboid);
+                Ok(ObjectShape {
+                    parts: vec![(parry3d::math::Isometry::identity(), shape.clone())],
+                    shape,
+                    pieces: vec![v.iter().map(|p| [p.x, p.y, p.z]).collect()],
+                    piece_triangles: vec![t],
+                })
+            }
+            ShapeSpec::Cylinder {
+                radius,
+                half_height,
+            } => {
+                // parry's cylinder axis is local y; it is rotated so the saved axis is local z,
+                // which keeps "standing on the floor" the identity rotation.
+                let rot = parry3d::math::Isometry::rotation(
+                    parry3d::math::Vector::x() * core::f32::consts::FRAC_PI_2,
+                );
+                let cyl = parry3d::shape::Cylinder::new(*half_height, *radius);
+                let (v, t) = cyl.to_trimesh(32);
+                let v: Vec<[f32; 3]> = v
+                    .iter()
+                    .map(|p| {
+                        let q = rot * p;
+                        [q.x, q.y, q.z]
+                    })
+                    .collect();
+                let part = SharedShape::new(cyl);
+                Ok(ObjectShape {
+                    shape: SharedShape::compound(vec![(rot, part.clone())]),
+                    parts: vec![(rot, part)],
+                    pieces: vec![v],
+                    piece_triangles: vec![t],
+                })
+            }
+        }
+    }
+}
+
+/// A piece's hull: vertices and triangles.
+type HullMesh = (Vec<[f32; 3]>, Vec<[u32; 3]>);
+
+fn hull_mesh(shape: &SharedShape) -> Result<HullMesh, SimError> {
+    let poly = shape
+        .as_convex_polyhedron()
+        .ok_or_else(|| SimError::Internal("convex hull is not a polyhedron".into()))?;
+    let (v, t) = poly.to_trimesh();
+    Ok((v.iter().map(|p| [p.x, p.y, p.z]).collect(), t))
+}
+
+/// Loads an OBJ whose `o`/`g` groups are convex pieces, centres its bounding box on the origin
+/// and scales its longest side to 1.
+fn load_unit_mesh(path: &Path) -> Result<UnitMesh, SimError> {
+    let opts = tobj::LoadOptions {
+        single_index: true,
+        triangulate: true,
+        ignore_points: true,
+        ignore_lines: true,
+    };
+    let (models, _materials) = tobj::load_obj(path, &opts).map_err(|e| SimError::Mesh {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })?;
+    let mut pieces: Vec<Vec<[f32; 3]>> = models
+        .iter()
+        .map(|m| {
+            m.mesh
+                .positions
+                .chunks_exact(3)
+                .map(|c| [c[0], c[1], c[2]])
+                .collect::<Vec<_>>()
+        })
+        .filter(|p| p.len() >= 4)
+        .collect();
+    let mut lo = [f32::INFINITY; 3];
+    let mut hi = [f32::NEG_INFINITY; 3];
+    for p in pieces.iter().flatten() {
+        for k in 0..3 {
+            if !p[k].is_finite() {
+                return Err(SimError::Mesh {
+                    path: path.to_path_buf(),
+                    message: "a vertex is not finite".into(),
+                });
+            }
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    let longest = (0..3).map(|k| hi[k] - lo[k]).fold(0.0f32, f32::max);
+    if pieces.is_empty() || longest.partial_cmp(&0.0) != Some(core::cmp::Ordering::Greater) {
+        return Err(SimError::Mesh {
+            path: path.to_path_buf(),
+            message: "no piece with at least 4 vertices and a non-zero extent".into(),
+        });
+    }
+    let centre = [
+        0.5 * (lo[0] + hi[0]),
+        0.5 * (lo[1] + hi[1]),
+        0.5 * (lo[2] + hi[2]),
+    ];
+    for p in pieces.iter_mut().flatten() {
+        for k in 0..3 {
+            p[k] = (p[k] - centre[k]) / longest;
+        }
+    }
+    Ok(UnitMesh { pieces })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_bundled_mesh_loads_with_unit_longest_side() {
+        let lib = Library::bundled().unwrap();
+        assert!(lib.names().len() >= 80);
+        for name in lib.names() {
+            let s = lib
+                .build(&ShapeSpec::Mesh {
+                    name: name.clone(),
+                    size: 0.06,
+                })
+                .unwrap();
+            let aabb = s.shape.compute_local_aabb();
+            let ext = aabb.extents();
+            let longest = ext.x.max(ext.y).max(ext.z);
+            assert!((longest - 0.06).abs() < 1e-3, "{name}: longest {longest}");
+        }
+    }
+
+    #[test]
+    fn bad_sizes_are_refused() {
+        let lib = Library::bundled().unwrap();
+        for size in [0.0, -1.0, f32::NAN, f32::INFINITY] {
+            let r = lib.build(&ShapeSpec::Mesh {
+                name: "named/cube".into(),
+                size,
+            });
+            assert!(matches!(r, Err(SimError::InvalidShape(_))));
+        }
+        assert!(lib
+            .build(&ShapeSpec::Mesh {
+                name: "nope".into(),
+                size: 0.05
+            })
+            .is_err());
+    }
+}

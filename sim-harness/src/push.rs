@@ -1,0 +1,220 @@
+//! Executing a push: a kinematic box shaped like the closed parallel-jaw gripper is lowered to
+//! the push height at the start point, moved along the segment at a set speed, raised, and then
+//! the heap settles again (paper §III-B: a push is a segment at constant height).
+//!
+//! The push height is the fingertips' height above the floor (bin frame, metres), as the core
+//! plans it; the box spans `z .. z + pusher.height`, `pusher.thickness` along the push and
+//! `pusher.width` across it. Walls are static colliders: an object pushed into a wall stops.
+
+use rapier3d::prelude::*;
+
+use crate::error::SimError;
+use crate::heap::{classify, HeapReport};
+use crate::objects::ObjectShape;
+use crate::state::HeapState;
+use crate::world::{SimParams, World};
+
+/// How a push is executed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PushParams {
+    /// Speed along the segment, m/s.
+    pub speed: f32,
+    /// Speed when lowering and raising, m/s.
+    pub vertical_speed: f32,
+    /// The pusher starts and ends this far above the higher of the wall tops and the heap, metres.
+    pub clearance: f32,
+    /// Friction of the pusher's surface.
+    pub friction: f32,
+    /// Physics settings.
+    pub sim: SimParams,
+}
+
+impl Default for PushParams {
+    /// 10 cm/s along the push, 20 cm/s up and down, 1 cm above everything, friction 0.5.
+    fn default() -> Self {
+        Self {
+            speed: 0.10,
+            vertical_speed: 0.20,
+            clearance: 0.01,
+            friction: 0.5,
+            sim: SimParams::default(),
+        }
+    }
+}
+
+/// A push segment, bin frame, metres: fingertips at `start`, then moved to `end` (same z).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Segment {
+    /// Where the closed gripper is lowered to.
+    pub start: [f32; 3],
+    /// Where it stops before it is raised.
+    pub end: [f32; 3],
+}
+
+impl From<&budge::PushAction> for Segment {
+    fn from(p: &budge::PushAction) -> Self {
+        Self {
+            start: p.start,
+            end: p.end,
+        }
+    }
+}
+
+/// What a push did.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PushOutcome {
+    /// The state after the push and settling (escaped or sunk objects removed).
+    pub state: HeapState,
+    /// Steps of the pusher's motion (lower, push, raise).
+    pub motion_steps: usize,
+    /// Settling after the pusher left: steps, escapes, objects still moving.
+    pub report: HeapReport,
+    /// Horizontal displacement of each object that stayed, (id, metres).
+    pub displacement: Vec<(u32, f32)>,
+    /// True when the pusher box's path crossed a wall (the wall does not stop the kinematic
+    /// pusher; the core's clipped pushes should never do this).
+    pub pusher_crossed_wall: bool,
+}
+
+fn pose(centre: [f32; 3], yaw: f32) -> Isometry<Real> {
+    Isometry::new(
+        vector![centre[0], centre[1], centre[2]],
+        vector![0.0, 0.0, yaw],
+    )
+}
+
+/// Runs `segment` with `pusher` on the heap `state` (whose shapes are `shapes`) and settles.
+pub fn execute_push(
+    state: &HeapState,
+    shapes: &[ObjectShape],
+    segment: Segment,
+    pusher: &budge::Pusher,
+    params: &PushParams,
+) -> Result<PushOutcome, SimError> {
+    let vals = segment.start.iter().chain(&segment.end);
+    let dims = [pusher.width, pusher.thickness, pusher.height];
+    let positive = |v: f32| v.is_finite() && v > 0.0;
+    let ok = vals.into_iter().all(|v| v.is_finite())
+        && dims.iter().all(|v| positive(*v))
+        && positive(params.speed)
+        && positive(params.vertical_speed)
+        && params.clearance.is_finite()
+        && params.clearance >= 0.0;
+    if !ok {
+        return Err(SimError::InvalidParameter(format!(
+            "push {segment:?} with pusher {pusher:?} and {params:?}: values must be finite, \
+             pusher sizes and speeds positive"
+        )));
+    }
+    if segment.start[2] < 0.0 {
+        return Err(SimError::InvalidParameter(format!(
+            "push height {} m is below the floor",
+            segment.start[2]
+        )));
+    }
+    let mut world = World::from_state(state, shapes, params.sim)?;
+    let dt = params.sim.dt;
+    let before: Vec<(u32, [f32; 3])> = state
+        .objects
+        .iter()
+        .map(|o| (o.id, o.translation))
+        .collect();
+
+    let [sx, sy, z] = segment.start;
+    let [ex, ey, _] = segment.end;
+    let (dx, dy) = (ex - sx, ey - sy);
+    let length = (dx * dx + dy * dy).sqrt();
+    let yaw = if length > 0.0 { dy.atan2(dx) } else { 0.0 };
+    let half = [
+        0.5 * pusher.thickness,
+        0.5 * pusher.width,
+        0.5 * pusher.height,
+    ];
+    let top = world
+        .object_states()
+        .iter()
+        .map(|(_, a)| a.maxs.z)
+        .fold(state.bin.wall_height, f32::max);
+    // Centre heights: fingertips at z while pushing, fully above everything when travelling.
+    let zc_push = z + half[2];
+    let zc_high = (top + params.clearance + half[2]).max(zc_push);
+    let pusher_h = world.add_kinematic_box(pose([sx, sy, zc_high], yaw), half, params.friction);
+
+    let mut motion_steps = 0usize;
+    let mut waypoint = |world: &mut World, from: [f32; 3], to: [f32; 3], speed: f32| {
+        let d = ((to[0] - from[0]).powi(2) + (to[1] - from[1]).powi(2) + (to[2] - from[2]).powi(2))
+            .sqrt();
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        let n = ((d / (speed * dt)).ceil() as usize).max(1);
+        for k in 1..=n {
+            let t = k as f32 / n as f32;
+            let p = [
+                from[0] + t * (to[0] - from[0]),
+                from[1] + t * (to[1] - from[1]),
+                from[2] + t * (to[2] - from[2]),
+            ];
+            world.set_kinematic_target(pusher_h, pose(p, yaw));
+            world.step();
+        }
+        motion_steps += n;
+    };
+    waypoint(
+        &mut world,
+        [sx, sy, zc_high],
+        [sx, sy, zc_push],
+        params.vertical_speed,
+    );
+    waypoint(
+        &mut world,
+        [sx, sy, zc_push],
+        [ex, ey, zc_push],
+        params.speed,
+    );
+    waypoint(
+        &mut world,
+        [ex, ey, zc_push],
+        [ex, ey, zc_high],
+        params.vertical_speed,
+    );
+    world.remove_body(pusher_h);
+
+    let settled = world.settle();
+    let (escaped, sunk) = classify(&world);
+    let mut gone: Vec<u32> = escaped.iter().chain(&sunk).copied().collect();
+    gone.sort_unstable();
+    world.remove_objects(&gone);
+    let after = world.state();
+    let displacement = after
+        .objects
+        .iter()
+        .filter_map(|o| {
+            let (_, p0) = before.iter().find(|(id, _)| *id == o.id)?;
+            let d =
+                ((o.translation[0] - p0[0]).powi(2) + (o.translation[1] - p0[1]).powi(2)).sqrt();
+            Some((o.id, d))
+        })
+        .collect();
+    let bin = state.bin;
+    // The box's footprint reaches `r` from the segment: half thickness along, half width across.
+    let r = half[0].max(half[1]);
+    let below_top = z < bin.wall_height;
+    let outside = |x: f32, y: f32| {
+        x - r < bin.min[0] || x + r > bin.max[0] || y - r < bin.min[1] || y + r > bin.max[1]
+    };
+    let pusher_crossed_wall = below_top && (outside(sx, sy) || outside(ex, ey));
+    Ok(PushOutcome {
+        state: after,
+        motion_steps,
+        report: HeapReport {
+            dropped: state.objects.len(),
+            steps: settled.steps,
+            settled: settled.at_rest,
+            escaped,
+            moving: settled.moving,
+            sunk,
+            friction: state.objects.first().map_or(0.0, |o| o.friction),
+        },
+        displacement,
+        pusher_crossed_wall,
+    })
+}

@@ -1,0 +1,240 @@
+//! The heap state: bin, objects and their poses, as a value and as a versioned JSON file.
+//!
+//! Bin frame throughout: metres, z up, floor at z = 0, the bin's inner rectangle `min..max` in
+//! x and y. Floats are stored so that `load(save(s)) == s` bit for bit ([`crate::exact`]).
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::SimError;
+use crate::objects::ShapeSpec;
+
+/// Name written in every heap file, so a reader can tell it from other JSON.
+pub const HEAP_FORMAT: &str = "budge-sim-heap";
+/// Version of the heap file layout; a reader refuses any other.
+pub const HEAP_FORMAT_VERSION: u32 = 1;
+
+/// The bin: inner rectangle, wall height and thickness, metres, bin frame.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BinSpec {
+    /// Inner rectangle, lower corner (x, y), metres.
+    #[serde(with = "crate::exact::array")]
+    pub min: [f32; 2],
+    /// Inner rectangle, upper corner (x, y), metres.
+    #[serde(with = "crate::exact::array")]
+    pub max: [f32; 2],
+    /// Wall height above the floor, metres.
+    #[serde(with = "crate::exact::scalar")]
+    pub wall_height: f32,
+    /// Wall thickness, metres (outside the inner rectangle).
+    #[serde(with = "crate::exact::scalar")]
+    pub wall_thickness: f32,
+}
+
+impl Default for BinSpec {
+    /// A picking tote: 0.50 x 0.40 m inside, 0.12 m walls.
+    fn default() -> Self {
+        Self {
+            min: [0.0, 0.0],
+            max: [0.50, 0.40],
+            wall_height: 0.12,
+            wall_thickness: 0.02,
+        }
+    }
+}
+
+impl BinSpec {
+    /// Checks that every length is finite and the rectangle is not empty.
+    pub fn check(&self) -> Result<(), SimError> {
+        let all = [
+            self.min[0],
+            self.min[1],
+            self.max[0],
+            self.max[1],
+            self.wall_height,
+            self.wall_thickness,
+        ];
+        if all.iter().all(|v| v.is_finite())
+            && self.max[0] - self.min[0] > 0.02
+            && self.max[1] - self.min[1] > 0.02
+            && self.wall_height > 0.0
+            && self.wall_thickness > 0.0
+        {
+            Ok(())
+        } else {
+            Err(SimError::InvalidParameter(format!(
+                "bin {self:?}: lengths must be finite, the inner rectangle wider than 2 cm, \
+                 walls positive"
+            )))
+        }
+    }
+
+    /// Centre of the floor, bin frame, metres.
+    pub fn centre(&self) -> [f32; 3] {
+        [
+            0.5 * (self.min[0] + self.max[0]),
+            0.5 * (self.min[1] + self.max[1]),
+            0.0,
+        ]
+    }
+
+    /// The core's view of this bin.
+    pub fn to_core(&self) -> budge::Bin {
+        budge::Bin {
+            min: self.min,
+            max: self.max,
+            wall_height: self.wall_height,
+        }
+    }
+}
+
+/// One object of a heap: what it is, what it is made of, where it is and how it moves.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ObjectState {
+    /// Stable id within the heap (kept across pushes; the camera's labels use it).
+    pub id: u32,
+    /// Geometry.
+    pub shape: ShapeSpec,
+    /// Density, kg/m^3.
+    #[serde(with = "crate::exact::scalar")]
+    pub density: f32,
+    /// Coulomb friction coefficient.
+    #[serde(with = "crate::exact::scalar")]
+    pub friction: f32,
+    /// Position of the local frame's origin, bin frame, metres.
+    #[serde(with = "crate::exact::array")]
+    pub translation: [f32; 3],
+    /// Orientation, unit quaternion (x, y, z, w), local to bin frame.
+    #[serde(with = "crate::exact::array")]
+    pub rotation: [f32; 4],
+    /// Linear velocity, bin frame, m/s.
+    #[serde(with = "crate::exact::array")]
+    pub linvel: [f32; 3],
+    /// Angular velocity, bin frame, rad/s.
+    #[serde(with = "crate::exact::array")]
+    pub angvel: [f32; 3],
+}
+
+impl ObjectState {
+    fn check(&self) -> Result<(), String> {
+        let finite = self
+            .translation
+            .iter()
+            .chain(&self.rotation)
+            .chain(&self.linvel)
+            .chain(&self.angvel)
+            .chain([&self.density, &self.friction])
+            .all(|v| v.is_finite());
+        let q = self.rotation;
+        let norm = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]).sqrt();
+        if !finite {
+            Err(format!("object {}: a value is not finite", self.id))
+        } else if (norm - 1.0).abs() > 1e-3 {
+            Err(format!(
+                "object {}: rotation quaternion has norm {norm}, not 1",
+                self.id
+            ))
+        } else if self.density.partial_cmp(&0.0) != Some(core::cmp::Ordering::Greater)
+            || !(0.0..=2.0).contains(&self.friction)
+        {
+            Err(format!(
+                "object {}: density must be > 0 kg/m^3 and friction within 0..2",
+                self.id
+            ))
+        } else {
+            Ok(())
+        }
+    }
+}
+
+/// A heap: the bin and its objects at one instant (normally settled).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct HeapState {
+    /// Always [`HEAP_FORMAT`].
+    pub format: String,
+    /// Always [`HEAP_FORMAT_VERSION`] when written by this program.
+    pub version: u32,
+    /// The seed the heap was sampled from (kept for provenance).
+    pub seed: u64,
+    /// The bin.
+    pub bin: BinSpec,
+    /// Objects inside the bin, in id order.
+    pub objects: Vec<ObjectState>,
+}
+
+impl HeapState {
+    /// An empty heap in `bin`.
+    pub fn new(bin: BinSpec, seed: u64) -> Self {
+        Self {
+            format: HEAP_FORMAT.into(),
+            version: HEAP_FORMAT_VERSION,
+            seed,
+            bin,
+            objects: Vec::new(),
+        }
+    }
+
+    /// Checks the bin and every object (finite values, unit quaternions, unique ids).
+    pub fn check(&self) -> Result<(), String> {
+        self.bin.check().map_err(|e| e.to_string())?;
+        let mut ids: Vec<u32> = self.objects.iter().map(|o| o.id).collect();
+        ids.sort_unstable();
+        if ids.windows(2).any(|w| w[0] == w[1]) {
+            return Err("two objects share an id".into());
+        }
+        self.objects.iter().try_for_each(ObjectState::check)
+    }
+
+    /// The JSON text of the file.
+    pub fn to_json(&self) -> Result<String, SimError> {
+        serde_json::to_string_pretty(self).map_err(|e| SimError::Internal(e.to_string()))
+    }
+
+    /// Parses a heap file's text; refuses another format or version.
+    pub fn from_json(text: &str, path: &Path) -> Result<Self, SimError> {
+        let bad = |message: String| SimError::BadFile {
+            path: path.to_path_buf(),
+            message,
+        };
+        // Read the version first so an old or new file gets that message, not a field error.
+        #[derive(Deserialize)]
+        struct Head {
+            format: Option<String>,
+            version: Option<u32>,
+        }
+        let head: Head = serde_json::from_str(text).map_err(|e| bad(format!("not JSON: {e}")))?;
+        if head.format.as_deref() != Some(HEAP_FORMAT) {
+            return Err(bad(format!(
+                "not a heap file (format is not `{HEAP_FORMAT}`)"
+            )));
+        }
+        if head.version != Some(HEAP_FORMAT_VERSION) {
+            return Err(bad(format!(
+                "heap file version {:?}, this program reads version {HEAP_FORMAT_VERSION}",
+                head.version
+            )));
+        }
+        let state: Self = serde_json::from_str(text).map_err(|e| bad(e.to_string()))?;
+        state.check().map_err(bad)?;
+        Ok(state)
+    }
+
+    /// Writes the heap file.
+    pub fn save(&self, path: &Path) -> Result<(), SimError> {
+        let text = self.to_json()?;
+        std::fs::write(path, text).map_err(|source| SimError::Io {
+            path: path.to_path_buf(),
+            source,
+        })
+    }
+
+    /// Reads a heap file.
+    pub fn load(path: &Path) -> Result<Self, SimError> {
+        let text = std::fs::read_to_string(path).map_err(|source| SimError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::from_json(&text, path)
+    }
+}

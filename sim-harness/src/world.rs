@@ -1,0 +1,406 @@
+//! The rapier world: static floor and walls, one dynamic body per object, stepping and settling.
+//!
+//! Solver settings (checked on this machine for cm-sized objects being pushed): Coulomb friction,
+//! dt = 1/240 s, 10 solver iterations, 0.2 mm allowed penetration. rapier is built with
+//! `enhanced-determinism`, so a world built from the same state steps to the same bits.
+
+use rapier3d::prelude::*;
+
+use crate::error::SimError;
+use crate::objects::ObjectShape;
+use crate::state::{BinSpec, HeapState, ObjectState};
+
+/// Physics settings. Defaults as stated in the module doc.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SimParams {
+    /// Time step, seconds.
+    pub dt: f32,
+    /// Solver iterations per step.
+    pub solver_iterations: usize,
+    /// Penetration the solver leaves uncorrected, metres.
+    pub allowed_linear_error: f32,
+    /// Gravity along -z, m/s^2.
+    pub gravity: f32,
+    /// Friction of floor and walls (combined with an object's by averaging).
+    pub bin_friction: f32,
+    /// An object is at rest below this speed, m/s ...
+    pub rest_linear_speed: f32,
+    /// ... and this angular speed, rad/s.
+    pub rest_angular_speed: f32,
+    /// Settled: every object at rest (or asleep) for this many consecutive steps.
+    pub rest_steps: usize,
+    /// Cap on steps when settling, after which objects still moving are reported.
+    pub max_settle_steps: usize,
+}
+
+impl Default for SimParams {
+    fn default() -> Self {
+        Self {
+            dt: 1.0 / 240.0,
+            solver_iterations: 10,
+            allowed_linear_error: 2e-4,
+            gravity: 9.81,
+            bin_friction: 0.5,
+            rest_linear_speed: 5e-3,
+            rest_angular_speed: 5e-2,
+            rest_steps: 12,
+            max_settle_steps: 240 * 6,
+        }
+    }
+}
+
+impl SimParams {
+    /// Checks ranges (positive time step and thresholds, at least one iteration).
+    pub fn check(&self) -> Result<(), SimError> {
+        let pos = |v: f32| v.is_finite() && v > 0.0;
+        if pos(self.dt)
+            && self.dt <= 0.05
+            && self.solver_iterations >= 1
+            && pos(self.allowed_linear_error)
+            && self.gravity.is_finite()
+            && self.bin_friction.is_finite()
+            && self.bin_friction >= 0.0
+            && pos(self.rest_linear_speed)
+            && pos(self.rest_angular_speed)
+        {
+            Ok(())
+        } else {
+            Err(SimError::InvalidParameter(format!(
+                "{self:?}: dt must be in (0, 0.05] s, iterations >= 1, thresholds > 0"
+            )))
+        }
+    }
+
+    fn integration(&self) -> IntegrationParameters {
+        IntegrationParameters {
+            dt: self.dt,
+            num_solver_iterations: self.solver_iterations,
+            normalized_allowed_linear_error: self.allowed_linear_error,
+            friction_model: FrictionModel::Coulomb,
+            ..IntegrationParameters::default()
+        }
+    }
+}
+
+/// A live simulation of one heap.
+pub struct World {
+    params: SimParams,
+    integration: IntegrationParameters,
+    pipeline: PhysicsPipeline,
+    islands: IslandManager,
+    broad_phase: DefaultBroadPhase,
+    narrow_phase: NarrowPhase,
+    /// Rigid bodies (objects, bin, pusher).
+    pub(crate) bodies: RigidBodySet,
+    /// Colliders.
+    pub(crate) colliders: ColliderSet,
+    impulse_joints: ImpulseJointSet,
+    multibody_joints: MultibodyJointSet,
+    ccd: CCDSolver,
+    bin: BinSpec,
+    seed: u64,
+    /// Per object: its saved state (shape, material) and its body.
+    objects: Vec<(ObjectState, RigidBodyHandle)>,
+    steps: usize,
+}
+
+impl core::fmt::Debug for World {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("World")
+            .field("objects", &self.objects.len())
+            .field("steps", &self.steps)
+            .finish_non_exhaustive()
+    }
+}
+
+/// Result of settling.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Settled {
+    /// Steps taken.
+    pub steps: usize,
+    /// True when every object came to rest before the cap.
+    pub at_rest: bool,
+    /// Ids of the objects still moving at the cap.
+    pub moving: Vec<u32>,
+}
+
+impl World {
+    /// An empty bin.
+    pub fn new(bin: BinSpec, seed: u64, params: SimParams) -> Result<Self, SimError> {
+        bin.check()?;
+        params.check()?;
+        let mut w = Self {
+            params,
+            integration: params.integration(),
+            pipeline: PhysicsPipeline::new(),
+            islands: IslandManager::new(),
+            broad_phase: DefaultBroadPhase::new(),
+            narrow_phase: NarrowPhase::new(),
+            bodies: RigidBodySet::new(),
+            colliders: ColliderSet::new(),
+            impulse_joints: ImpulseJointSet::new(),
+            multibody_joints: MultibodyJointSet::new(),
+            ccd: CCDSolver::new(),
+            bin,
+            seed,
+            objects: Vec::new(),
+            steps: 0,
+        };
+        for (iso, half) in bin_boxes(&bin) {
+            let c = ColliderBuilder::cuboid(half[0], half[1], half[2])
+                .position(iso)
+                .friction(params.bin_friction)
+                .build();
+            w.colliders.insert(c);
+        }
+        Ok(w)
+    }
+
+    /// A world holding `state`, with `shapes[i]` the built shape of `state.objects[i]`.
+    pub fn from_state(
+        state: &HeapState,
+        shapes: &[ObjectShape],
+        params: SimParams,
+    ) -> Result<Self, SimError> {
+        state.check().map_err(SimError::InvalidParameter)?;
+        if shapes.len() != state.objects.len() {
+            return Err(SimError::InvalidParameter(format!(
+                "{} shapes for {} objects",
+                shapes.len(),
+                state.objects.len()
+            )));
+        }
+        let mut w = Self::new(state.bin, state.seed, params)?;
+        for (o, s) in state.objects.iter().zip(shapes) {
+            w.add_object(o.clone(), s)?;
+        }
+        Ok(w)
+    }
+
+    /// Adds a dynamic object at its saved pose and velocity.
+    pub fn add_object(&mut self, o: ObjectState, shape: &ObjectShape) -> Result<(), SimError> {
+        let q = o.rotation;
+        let rot = rapier3d::na::UnitQuaternion::new_normalize(rapier3d::na::Quaternion::new(
+            q[3], q[0], q[1], q[2],
+        ));
+        let iso = Isometry::from_parts(o.translation.into(), rot);
+        let body = RigidBodyBuilder::dynamic()
+            .pose(iso)
+            .linvel(o.linvel.into())
+            .angvel(o.angvel.into())
+            .build();
+        let h = self.bodies.insert(body);
+        for (iso, part) in &shape.parts {
+            let c = ColliderBuilder::new(part.clone())
+                .position(*iso)
+                .density(o.density)
+                .friction(o.friction)
+                .build();
+            self.colliders.insert_with_parent(c, h, &mut self.bodies);
+        }
+        self.objects.push((o, h));
+        Ok(())
+    }
+
+    /// Inserts a kinematic (position-based) body with one cuboid collider of these half extents.
+    pub(crate) fn add_kinematic_box(
+        &mut self,
+        pose: Isometry<Real>,
+        half: [f32; 3],
+        friction: f32,
+    ) -> RigidBodyHandle {
+        let body = RigidBodyBuilder::kinematic_position_based()
+            .pose(pose)
+            .build();
+        let h = self.bodies.insert(body);
+        let c = ColliderBuilder::cuboid(half[0], half[1], half[2])
+            .friction(friction)
+            .build();
+        self.colliders.insert_with_parent(c, h, &mut self.bodies);
+        h
+    }
+
+    /// Removes a body and its colliders.
+    pub(crate) fn remove_body(&mut self, h: RigidBodyHandle) {
+        self.bodies.remove(
+            h,
+            &mut self.islands,
+            &mut self.colliders,
+            &mut self.impulse_joints,
+            &mut self.multibody_joints,
+            true,
+        );
+    }
+
+    /// Sets the pose a kinematic body reaches at the end of the next step.
+    pub(crate) fn set_kinematic_target(&mut self, h: RigidBodyHandle, pose: Isometry<Real>) {
+        if let Some(b) = self.bodies.get_mut(h) {
+            b.set_next_kinematic_position(pose);
+        }
+    }
+
+    /// The physics settings.
+    pub fn params(&self) -> &SimParams {
+        &self.params
+    }
+
+    /// The bin.
+    pub fn bin(&self) -> &BinSpec {
+        &self.bin
+    }
+
+    /// Steps taken since the world was built.
+    pub fn steps(&self) -> usize {
+        self.steps
+    }
+
+    /// One time step.
+    pub fn step(&mut self) {
+        let gravity = vector![0.0, 0.0, -self.params.gravity];
+        self.pipeline.step(
+            &gravity,
+            &self.integration,
+            &mut self.islands,
+            &mut self.broad_phase,
+            &mut self.narrow_phase,
+            &mut self.bodies,
+            &mut self.colliders,
+            &mut self.impulse_joints,
+            &mut self.multibody_joints,
+            &mut self.ccd,
+            &(),
+            &(),
+        );
+        self.steps += 1;
+    }
+
+    fn moving_ids(&self) -> Vec<u32> {
+        self.objects
+            .iter()
+            .filter(|(_, h)| {
+                self.bodies.get(*h).is_some_and(|b| {
+                    !b.is_sleeping()
+                        && (b.linvel().norm() >= self.params.rest_linear_speed
+                            || b.angvel().norm() >= self.params.rest_angular_speed)
+                })
+            })
+            .map(|(o, _)| o.id)
+            .collect()
+    }
+
+    /// Steps until every object has been at rest for `rest_steps` consecutive steps, or the cap.
+    pub fn settle(&mut self) -> Settled {
+        let start = self.steps;
+        let mut quiet = 0;
+        while self.steps - start < self.params.max_settle_steps {
+            self.step();
+            if self.moving_ids().is_empty() {
+                quiet += 1;
+                if quiet >= self.params.rest_steps {
+                    return Settled {
+                        steps: self.steps - start,
+                        at_rest: true,
+                        moving: Vec::new(),
+                    };
+                }
+            } else {
+                quiet = 0;
+            }
+        }
+        Settled {
+            steps: self.steps - start,
+            at_rest: false,
+            moving: self.moving_ids(),
+        }
+    }
+
+    /// Current pose of each object, in id order: (state with the live pose and velocity,
+    /// world-frame AABB of its collider).
+    pub fn object_states(&self) -> Vec<(ObjectState, Aabb)> {
+        let mut out = Vec::with_capacity(self.objects.len());
+        for (o, h) in &self.objects {
+            let Some(b) = self.bodies.get(*h) else {
+                continue;
+            };
+            let mut s = o.clone();
+            let p = b.position();
+            s.translation = [p.translation.x, p.translation.y, p.translation.z];
+            let q = p.rotation.quaternion();
+            s.rotation = [q.i, q.j, q.k, q.w];
+            s.linvel = [b.linvel().x, b.linvel().y, b.linvel().z];
+            s.angvel = [b.angvel().x, b.angvel().y, b.angvel().z];
+            let mut aabb = Aabb::new_invalid();
+            for c in b.colliders() {
+                if let Some(c) = self.colliders.get(*c) {
+                    aabb.merge(&c.compute_aabb());
+                }
+            }
+            out.push((s, aabb));
+        }
+        out
+    }
+
+    /// The heap as a state value (every object still in the world).
+    pub fn state(&self) -> HeapState {
+        let mut s = HeapState::new(self.bin, self.seed);
+        s.objects = self.object_states().into_iter().map(|(o, _)| o).collect();
+        s
+    }
+
+    /// Mass (kg) and centre of mass (bin frame, metres) of an object's body.
+    pub fn mass_properties(&self, id: u32) -> Option<(f32, [f32; 3])> {
+        let (_, h) = self.objects.iter().find(|(o, _)| o.id == id)?;
+        let b = self.bodies.get(*h)?;
+        let c = b.center_of_mass();
+        Some((b.mass(), [c.x, c.y, c.z]))
+    }
+
+    /// Removes the objects with these ids (escaped ones), returning how many went.
+    pub fn remove_objects(&mut self, ids: &[u32]) -> usize {
+        let (gone, keep): (Vec<_>, Vec<_>) = self
+            .objects
+            .drain(..)
+            .partition(|(o, _)| ids.contains(&o.id));
+        self.objects = keep;
+        let n = gone.len();
+        for (_, h) in gone {
+            self.remove_body(h);
+        }
+        n
+    }
+}
+
+/// Floor and four walls as (pose, half extents), bin frame. The floor's top face is z = 0.
+pub fn bin_boxes(bin: &BinSpec) -> Vec<(Isometry<Real>, [f32; 3])> {
+    let [x0, y0] = bin.min;
+    let [x1, y1] = bin.max;
+    let t = bin.wall_thickness;
+    let h = bin.wall_height;
+    let cx = 0.5 * (x0 + x1);
+    let cy = 0.5 * (y0 + y1);
+    let hx = 0.5 * (x1 - x0) + t;
+    let hy = 0.5 * (y1 - y0) + t;
+    let floor_half = 0.05;
+    vec![
+        (
+            Isometry::translation(cx, cy, -floor_half),
+            [hx, hy, floor_half],
+        ),
+        (
+            Isometry::translation(x0 - 0.5 * t, cy, 0.5 * h),
+            [0.5 * t, hy, 0.5 * h],
+        ),
+        (
+            Isometry::translation(x1 + 0.5 * t, cy, 0.5 * h),
+            [0.5 * t, hy, 0.5 * h],
+        ),
+        (
+            Isometry::translation(cx, y0 - 0.5 * t, 0.5 * h),
+            [hx, 0.5 * t, 0.5 * h],
+        ),
+        (
+            Isometry::translation(cx, y1 + 0.5 * t, 0.5 * h),
+            [hx, 0.5 * t, 0.5 * h],
+        ),
+    ]
+}
