@@ -14,9 +14,10 @@ use crate::scene_file::BinSpec;
 /// Pixels per metre of the picture.
 pub const PIXELS_PER_METRE: f32 = 1500.0;
 const MARGIN: f32 = 40.0;
-const LEGEND: f32 = 180.0;
+const LEGEND: f32 = 250.0;
 
-const CLUSTER_COLOURS: [(u8, u8, u8); 8] = [
+/// One colour per cluster up to the host's 16 (tab10 then darker variants).
+const CLUSTER_COLOURS: [(u8, u8, u8); 16] = [
     (31, 119, 180),
     (255, 127, 14),
     (44, 160, 44),
@@ -25,6 +26,14 @@ const CLUSTER_COLOURS: [(u8, u8, u8); 8] = [
     (140, 86, 75),
     (227, 119, 194),
     (23, 190, 207),
+    (188, 189, 34),
+    (127, 127, 127),
+    (16, 60, 90),
+    (128, 64, 7),
+    (22, 80, 22),
+    (107, 20, 20),
+    (74, 52, 95),
+    (12, 95, 104),
 ];
 
 fn policy_colour(name: &str) -> (u8, u8, u8) {
