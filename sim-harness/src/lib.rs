@@ -15,6 +15,7 @@ pub mod camera;
 pub mod cli;
 pub mod error;
 pub mod exact;
+pub mod grasp;
 pub mod heap;
 pub mod objects;
 pub mod picture;

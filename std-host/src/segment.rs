@@ -166,3 +166,59 @@ pub fn voxel_downsample(points: &BinPoints, leaf: f32) -> BinPoints {
     out.width = out.points_bin.len();
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn voxels_average_their_points_in_key_order() {
+        let pts = BinPoints {
+            width: 4,
+            height: 1,
+            points_bin: vec![
+                [0.011, 0.001, 0.001],
+                [0.001, 0.001, 0.001],
+                [0.003, 0.003, 0.003],
+                [0.019, 0.009, 0.009],
+            ],
+            pixel: vec![0, 1, 2, 3],
+        };
+        let v = voxel_downsample(&pts, 0.01);
+        assert_eq!(v.len(), 2);
+        assert!((v.points_bin[0][0] - 0.002).abs() < 1e-7);
+        assert!((v.points_bin[1][0] - 0.015).abs() < 1e-7);
+        assert_eq!(v.pixel, vec![1, 0]);
+    }
+
+    #[test]
+    fn crop_keeps_the_interior_and_floor_removal_the_objects() {
+        let bin = BinSpec {
+            min: [0.0, 0.0],
+            max: [0.5, 0.4],
+            wall_height: 0.1,
+        };
+        let params = SegmentParams::default();
+        let mut pts = BinPoints {
+            width: 5,
+            height: 1,
+            points_bin: vec![
+                [0.25, 0.2, 0.0],   // floor
+                [0.25, 0.2, 0.03],  // object
+                [0.002, 0.2, 0.05], // inside the wall margin
+                [0.25, 0.2, 0.5],   // above walls + 0.3 m
+                [0.25, 0.45, 0.02], // outside
+            ],
+            pixel: vec![0, 1, 2, 3, 4],
+        };
+        assert_eq!(crop(&mut pts, &bin, &params), 3);
+        assert_eq!(remove_floor(&mut pts, &params), 1);
+        assert_eq!(pts.pixel, vec![1]);
+        assert!(params.check().is_ok());
+        let bad = SegmentParams {
+            cluster_tolerance: 0.0,
+            ..params
+        };
+        assert!(bad.check().is_err());
+    }
+}

@@ -258,3 +258,33 @@ fn bad_intrinsics_are_refused() {
         Err(ReadError::Invalid(_))
     ));
 }
+
+#[test]
+fn confidence_map_drops_weak_pixels() {
+    use budge_host::io::tiff::{apply_confidence, read_gray_tiff, write_gray_f32_tiff};
+    let mut c = organised();
+    let (w, h) = (c.width, c.height);
+    let conf: Vec<f32> = (0..w * h)
+        .map(|i| if i % 5 == 0 { 0.1 } else { 0.9 })
+        .collect();
+    let mut buf = Cursor::new(Vec::new());
+    write_gray_f32_tiff(&mut buf, w, h, &conf).unwrap();
+    let (rw, rh, back) = read_gray_tiff(buf.get_ref()).unwrap();
+    assert_eq!((rw, rh), (w, h));
+    assert_eq!(back, conf);
+    let valid_weak = c
+        .points_cam
+        .iter()
+        .enumerate()
+        .filter(|(i, p)| p.is_some() && i % 5 == 0)
+        .count();
+    let before = c.valid_count();
+    let dropped = apply_confidence(&mut c, rw, rh, back, 0.5).unwrap();
+    assert_eq!(dropped, valid_weak);
+    assert_eq!(c.valid_count(), before - valid_weak);
+    let mut small = organised();
+    assert!(matches!(
+        apply_confidence(&mut small, 3, 3, vec![1.0; 9], 0.5),
+        Err(ReadError::RasterMismatch { .. })
+    ));
+}

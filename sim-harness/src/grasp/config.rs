@@ -123,7 +123,7 @@ impl Default for SuctionConfig {
     fn default() -> Self {
         Self {
             cup_radius: 0.0075,
-            cup_height: 0.01,
+            cup_height: 0.015,
             rim_points: 8,
             max_stretch: 0.10,
             vacuum_force: 250.0,

@@ -174,6 +174,38 @@ impl PreparedObject {
     }
 }
 
+impl PreparedObject {
+    /// First hit of a ray on any face, and whether the ray enters the object there
+    /// (`false`: it leaves, so the origin is inside). `dir` must be unit length.
+    pub fn cast_any(
+        &self,
+        origin: Point<f32>,
+        dir: Vector<f32>,
+        max_toi: f32,
+    ) -> Option<(SurfaceHit, bool)> {
+        use parry3d::query::RayCast;
+        let ray = Ray::new(origin, dir);
+        let hit = self
+            .mesh
+            .cast_local_ray_and_get_normal(&ray, max_toi, false)?;
+        let n = self.normals.len();
+        let parry3d::shape::FeatureId::Face(f) = hit.feature else {
+            return None;
+        };
+        let (tri, front) = (f as usize % n, (f as usize) < n);
+        let normal = self.normals[tri];
+        if normal == Vector::zeros() {
+            return None;
+        }
+        let hit = SurfaceHit {
+            toi: hit.time_of_impact,
+            point: ray.point_at(hit.time_of_impact),
+            normal,
+        };
+        Some((hit, front))
+    }
+}
+
 /// Two unit vectors completing `z` to a right-handed orthonormal frame (x, y, z),
 /// chosen by a fixed rule so the same `z` always gives the same frame.
 pub(crate) fn complete_frame(z: &Vector<f32>) -> (Vector<f32>, Vector<f32>) {

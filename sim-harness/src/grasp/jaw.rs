@@ -70,9 +70,9 @@ pub(crate) fn close_jaws(
     for (slot, sign) in hits.iter_mut().zip([1.0_f32, -1.0]) {
         let dir = axis * sign;
         let start = centre - dir * half;
-        let hit = obj.cast(start, dir, max_opening, true)?;
-        // A surface left before the first one entered: the jaw starts inside the object.
-        if obj.cast(start, dir, hit.toi, false).is_some() {
+        let (hit, enters) = obj.cast_any(start, dir, max_opening)?;
+        // The first surface is left, not entered: the jaw starts inside the object.
+        if !enters {
             return None;
         }
         *slot = Some(hit);
@@ -148,6 +148,84 @@ pub(crate) fn jaw_problem(
     }
 }
 
+/// A certificate that the grasp resists, found without the QP: the minimum-norm contact
+/// forces and torsions that balance gravity exactly, plus a squeeze along the line between
+/// the contacts (which adds no net wrench), searched over the squeeze for one that meets
+/// every cone face, torsion and force limit of [`jaw_problem`]. `true` is exact (the point
+/// is admissible for the same polyhedral model); `false` proves nothing and the caller
+/// falls back to the QP.
+pub(crate) fn squeeze_certificate(
+    obj: &PreparedObject,
+    hits: &[SurfaceHit; 2],
+    gravity: &Vector<f32>,
+    friction: f32,
+    contact: &ContactConfig,
+    jaw: &JawConfig,
+) -> bool {
+    use parry3d::na::{Matrix6, SMatrix, Vector3, Vector6};
+    let com = obj.com.coords.cast::<f64>();
+    let p = hits.map(|h| h.point.coords.cast::<f64>());
+    let n = hits.map(|h| (-h.normal).cast::<f64>());
+    let Some(u) = (p[1] - p[0]).try_normalize(1e-12) else {
+        return false;
+    };
+    // Columns: f1 (3), f2 (3), torsion τ1 about n1, τ2 about n2.
+    let mut a = SMatrix::<f64, 6, 8>::zeros();
+    for k in 0..2 {
+        let r = p[k] - com;
+        for i in 0..3 {
+            let e = Vector3::ith(i, 1.0);
+            let tau = r.cross(&e);
+            a.fixed_view_mut::<3, 1>(0, 3 * k + i).copy_from(&e);
+            a.fixed_view_mut::<3, 1>(3, 3 * k + i).copy_from(&tau);
+        }
+        a.fixed_view_mut::<3, 1>(3, 6 + k).copy_from(&n[k]);
+    }
+    let weight = f64::from(obj.mass) * f64::from(contact.gravity);
+    let g = gravity.cast::<f64>() * weight;
+    let t = Vector6::new(-g.x, -g.y, -g.z, 0.0, 0.0, 0.0);
+    let aat: Matrix6<f64> = a * a.transpose();
+    let Some(y) = aat.lu().solve(&t) else {
+        return false;
+    };
+    let x = a.transpose() * y;
+    let mu = f64::from(friction);
+    let faces = contact.cone_faces;
+    let gamma = 2.0 / 3.0 * f64::from(contact.patch_radius) * mu;
+    let inscribed = mu * (core::f64::consts::PI / faces as f64).cos();
+    let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
+    // Adds the constraint c0 + c1·s ≤ 0 on the squeeze s (newtons).
+    let mut add = |c0: f64, c1: f64| {
+        let slack = 1e-12 * (1.0 + weight);
+        if c1.abs() < 1e-15 {
+            if c0 > slack {
+                hi = f64::NEG_INFINITY;
+            }
+        } else if c1 > 0.0 {
+            hi = hi.min((slack - c0) / c1);
+        } else {
+            lo = lo.max((slack - c0) / c1);
+        }
+    };
+    for k in 0..2 {
+        let f0 = Vector3::new(x[3 * k], x[3 * k + 1], x[3 * k + 2]);
+        let d = if k == 0 { u } else { -u };
+        let (t1, t2) = complete_frame(&hits[k].normal.map(|v| -v));
+        let (t1, t2) = (t1.cast::<f64>(), t2.cast::<f64>());
+        let (a0, a1) = (f0.dot(&n[k]), d.dot(&n[k]));
+        for e in 0..faces {
+            let phi = core::f64::consts::TAU * (e as f64 + 0.5) / faces as f64;
+            let c = t1 * phi.cos() + t2 * phi.sin();
+            // Tangential part on the face normal within the polygon's inscribed radius.
+            add(f0.dot(&c) - inscribed * a0, d.dot(&c) - inscribed * a1);
+        }
+        let tau = x[6 + k];
+        add(tau.abs() - gamma * a0, -gamma * a1);
+        add(a0 - f64::from(jaw.finger_force_limit), a1);
+    }
+    lo <= hi
+}
+
 /// Outcome of one perturbed evaluation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Trial {
@@ -169,6 +247,9 @@ pub(crate) fn jaw_trial(
     let Some(hits) = close_jaws(obj, &c, &axis_o, cfg.jaw.max_opening) else {
         return Trial::Fails;
     };
+    if squeeze_certificate(obj, &hits, &gravity, pert.friction, &cfg.contact, &cfg.jaw) {
+        return Trial::Resists;
+    }
     let prob = jaw_problem(obj, &hits, &gravity, pert.friction, &cfg.contact, &cfg.jaw);
     let tol = cfg.contact.residual_tolerance * f64::from(obj.mass) * f64::from(cfg.contact.gravity);
     match prob.min_residual() {
@@ -246,4 +327,78 @@ pub(crate) fn jaw_grasp_collides(scene: &GraspScene, grasp: &JawGrasp, cfg: &Jaw
         &scene.bin_shapes,
         &scene.objects,
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::grasp::robust::{rng_for, Stream};
+    use crate::grasp::shapes::{cuboid, cylinder};
+    use crate::grasp::{BinBox, GraspScene};
+
+    /// The squeeze certificate never claims a grasp the QP rejects, and it decides most
+    /// resisting trials of good grasps (which is what makes it worth having).
+    #[test]
+    fn squeeze_certificate_agrees_with_the_qp() {
+        let bin = BinBox {
+            min: [0.0, 0.0],
+            max: [0.4, 0.3],
+            wall_height: 0.12,
+        };
+        let objs = [
+            cuboid(1, [0.1, 0.1, 0.02], [0.02, 0.015, 0.02], 0.3, 1000.0),
+            cylinder(
+                2,
+                [0.25, 0.15, 0.02],
+                0.02,
+                0.04,
+                [1.0, 1.0, 0.0],
+                32,
+                1000.0,
+            ),
+        ];
+        let scene = GraspScene::new(&objs, bin).unwrap();
+        let cfg = GraspConfig::default();
+        let (mut both, mut qp_only, mut trials) = (0, 0, 0);
+        for index in 0..scene.len() {
+            let obj = &scene.objects[index];
+            let mut rng = rng_for(3, Stream::JawSampling, index, 0);
+            for g in sample_jaw_grasps(&scene, index, &cfg, &mut rng)
+                .iter()
+                .take(40)
+            {
+                let mut rng = rng_for(3, Stream::JawRobust, index, 0);
+                for _ in 0..10 {
+                    let pert = Perturbation::sample(&mut rng, &cfg.robust, &cfg.contact);
+                    let (c, [axis, _], gravity) =
+                        pert.apply(&Point::from(g.centre), [Vector::from(g.axis); 2], &obj.com);
+                    let Some(hits) = close_jaws(obj, &c, &axis, cfg.jaw.max_opening) else {
+                        continue;
+                    };
+                    trials += 1;
+                    let cert = squeeze_certificate(
+                        obj,
+                        &hits,
+                        &gravity,
+                        pert.friction,
+                        &cfg.contact,
+                        &cfg.jaw,
+                    );
+                    let prob =
+                        jaw_problem(obj, &hits, &gravity, pert.friction, &cfg.contact, &cfg.jaw);
+                    let r = prob.min_residual().unwrap();
+                    let tol = cfg.contact.residual_tolerance * f64::from(obj.mass) * 9.81;
+                    if cert {
+                        assert!(r <= 1e-6, "certificate but QP residual {r}");
+                        both += 1;
+                    } else if r <= tol {
+                        qp_only += 1;
+                    }
+                }
+            }
+        }
+        eprintln!("{trials} trials: certificate {both}, QP only {qp_only}");
+        assert!(trials > 200, "{trials}");
+        assert!(both > 4 * qp_only, "certificate {both}, QP only {qp_only}");
+    }
 }

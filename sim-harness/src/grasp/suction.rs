@@ -47,11 +47,8 @@ pub(crate) fn seal(
     let k = 1.0 + cfg.max_stretch;
     let back = h + r;
     let axis_origin = target - approach * back;
-    let axis_hit = obj.cast(axis_origin, *approach, 2.0 * back, true)?;
-    if obj
-        .cast(axis_origin, *approach, axis_hit.toi, false)
-        .is_some()
-    {
+    let (axis_hit, enters) = obj.cast_any(axis_origin, *approach, 2.0 * back)?;
+    if !enters {
         return None;
     }
     let q = axis_hit.point;
@@ -64,8 +61,8 @@ pub(crate) fn seal(
     for i in 0..2 * n {
         let th = core::f32::consts::PI * i as f32 / n as f32;
         let o = apex + (x * th.cos() + y * th.sin()) * r;
-        let hit = obj.cast(o, *approach, depth_max, true)?;
-        if obj.cast(o, *approach, hit.toi, false).is_some() {
+        let (hit, enters) = obj.cast_any(o, *approach, depth_max)?;
+        if !enters {
             return None;
         }
         rim.push(hit.point);
@@ -193,11 +190,23 @@ pub(crate) fn suction_trial(
     // needed (exact, and much faster than the interior-point solve).
     let w = Matrix6::from_fn(|i, j| prob.columns[j][i]);
     if let Some(x) = w.lu().solve(&Vector6::from_column_slice(&prob.target)) {
-        if prob.admits(
-            x.as_slice(),
-            1e-9 * (1.0 + f64::from(cfg.suction.vacuum_force)),
-        ) {
+        let slack = 1e-9 * (1.0 + f64::from(cfg.suction.vacuum_force));
+        if prob.admits(x.as_slice(), slack) {
             return Trial::Resists;
+        }
+        // Exact rejection: an admissible x is at least (violation / ‖row‖) from the
+        // unique solution, so its residual is at least σ_min(W) times that.
+        let worst = prob
+            .limits
+            .iter()
+            .map(|l| {
+                let v: f64 = l.terms.iter().map(|&(i, c)| c * x[i]).sum();
+                let norm = l.terms.iter().map(|&(_, c)| c * c).sum::<f64>().sqrt();
+                (v - l.bound) / norm
+            })
+            .fold(0.0_f64, f64::max);
+        if w.singular_values().min() * worst > 2.0 * tol {
+            return Trial::Fails;
         }
     }
     match prob.min_residual() {

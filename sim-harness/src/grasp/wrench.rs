@@ -99,8 +99,15 @@ impl WrenchProblem {
         b.extend_from_slice(&self.target);
         b.extend(self.limits.iter().map(|l| l.bound));
         let cones = [ZeroConeT(6), NonnegativeConeT(m)];
+        // Gap and feasibility tolerances of 1e-7 instead of 1e-8: the decision compares the
+        // residual with 1e-3·m·g, so the last digits only cost iterations. No presolve:
+        // there are no infinite bounds to drop.
         let settings = DefaultSettings {
             verbose: false,
+            presolve_enable: false,
+            tol_gap_abs: 1e-7,
+            tol_gap_rel: 1e-7,
+            tol_feas: 1e-7,
             ..DefaultSettings::default()
         };
         let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings).ok()?;
