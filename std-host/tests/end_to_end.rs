@@ -154,3 +154,50 @@ fn cluster_size_limits_drop_not_split() {
         sizes[4..].to_vec()
     );
 }
+
+#[test]
+fn segmentation_is_deterministic_and_search_independent() {
+    let s = scan();
+    let params = SegmentParams::default();
+    let run = |method| {
+        let mut t = Timings::default();
+        segment_cloud(&s.cloud, &s.camera_to_bin, &BIN, &params, method, &mut t).unwrap()
+    };
+    let a = run(ClusterMethod::Auto);
+    let b = run(ClusterMethod::Auto);
+    assert_eq!(a, b);
+    let mut k = run(ClusterMethod::Kdtree);
+    assert_eq!(k.method, "kdtree");
+    k.method = a.method;
+    assert_eq!(
+        a, k,
+        "organised and kd-tree searches must give the same scene"
+    );
+}
+
+#[test]
+fn voxel_downsampling_keeps_the_ten_boxes() {
+    let s = scan();
+    let params = SegmentParams {
+        voxel: 0.004,
+        cluster_tolerance: 0.007,
+        min_cluster_size: 150,
+        ..SegmentParams::default()
+    };
+    let mut t = Timings::default();
+    let seg = segment_cloud(
+        &s.cloud,
+        &s.camera_to_bin,
+        &BIN,
+        &params,
+        ClusterMethod::Auto,
+        &mut t,
+    )
+    .unwrap();
+    assert_eq!(seg.method, "kdtree");
+    assert_eq!(seg.clusters.len(), 10, "{:?}", seg.clusters);
+    assert!(t.0.iter().any(|s| s.stage == "voxel"));
+    let voxels = seg.counts.iter().find(|c| c.0 == "voxels").unwrap().1;
+    let above = seg.counts.iter().find(|c| c.0 == "above_floor").unwrap().1;
+    assert!(voxels < above, "{voxels} voxels from {above} points");
+}
