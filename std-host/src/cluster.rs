@@ -108,16 +108,17 @@ impl Dsu {
         }
         x
     }
-    fn union(&mut self, a: u32, b: u32) {
-        let (mut a, mut b) = (self.find(a), self.find(b));
+    /// Joins two roots; returns the root of the union.
+    fn link(&mut self, mut a: u32, mut b: u32) -> u32 {
         if a == b {
-            return;
+            return a;
         }
         if self.size[a as usize] < self.size[b as usize] {
             core::mem::swap(&mut a, &mut b);
         }
         self.parent[b as usize] = a;
         self.size[a as usize] += self.size[b as usize];
+        a
     }
 }
 
@@ -205,7 +206,8 @@ pub fn organised_clusters(
         let p_cam = (*cloud.points_cam.get(pix as usize)?)?;
         let (ru, rv) = window_half_size(p_cam, u as f64, v as f64, k, tol, err)?;
         let p = points.points_bin[i];
-        let i = i as u32;
+        // The root of i's set, kept current so each neighbour costs one find.
+        let mut root = dsu.find(i as u32);
         // Half window: rows above, and the left part of this row. Each pair is seen once,
         // from whichever end comes later in raster order.
         let u0 = u.saturating_sub(ru);
@@ -219,7 +221,8 @@ pub fn organised_clusters(
                     continue;
                 }
                 if dist2(&p, &points.points_bin[j as usize]) <= r2 {
-                    dsu.union(i, j);
+                    let rj = dsu.find(j);
+                    root = dsu.link(root, rj);
                 }
             }
         }
