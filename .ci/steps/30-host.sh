@@ -7,7 +7,7 @@ cd "$(dirname "$0")/../.."
 export CARGO_TERM_COLOR=never
 
 cargo build --release -p budge-host --bin budge --example synthetic_scan
-target_dir="$(cargo metadata --format-version 1 --no-deps | python3 -c 'import json,sys; print(json.load(sys.stdin)["target_directory"])')"
+target_dir="${CARGO_TARGET_DIR:-$PWD/target}"
 budge="$target_dir/release/budge"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT

@@ -7,7 +7,7 @@ cd "$(dirname "$0")/../.."
 runs="${1:-5}"
 command -v pcl_cluster_extraction >/dev/null || { echo "pcl_cluster_extraction not found (apt-get install pcl-tools)"; exit 1; }
 cargo build --release -p budge-host --bin budge --example synthetic_scan >/dev/null
-target_dir="$(cargo metadata --format-version 1 --no-deps | python3 -c 'import json,sys; print(json.load(sys.stdin)["target_directory"])')"
+target_dir="${CARGO_TARGET_DIR:-$PWD/target}"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 median() { sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
