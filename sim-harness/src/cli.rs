@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 use crate::camera::{write_scan, Camera};
 use crate::error::SimError;
 use crate::heap::{build_shapes, sample_heap, HeapParams, ObjectSet};
-use crate::objects::Library;
+use crate::objects::{Library, ObjectShape};
 use crate::picture::{render_pair, render_state, Arrow};
 use crate::push::{execute_push, PushParams, Segment};
 use crate::state::HeapState;
@@ -210,14 +210,13 @@ pub struct PolicyRun {
 
 /// Plans `policy` on the ground-truth clusters of `state` and executes its push.
 pub fn plan_and_push(
-    lib: &Library,
     state: &HeapState,
+    shapes: &[ObjectShape],
     policy: budge::Policy,
     seed: u64,
     params: &PushParams,
 ) -> Result<PolicyRun, SimError> {
-    let shapes = build_shapes(lib, state)?;
-    let clusters = vertex_clusters(state, &shapes);
+    let clusters = vertex_clusters(state, shapes);
     let pusher = budge::Pusher::default();
     let (scene, ids) = core_scene(state, &clusters, pusher)?;
     let planner =
@@ -228,7 +227,7 @@ pub fn plan_and_push(
     let target_id = *ids
         .get(action.target)
         .ok_or_else(|| SimError::Internal("planner target out of range".into()))?;
-    let outcome = execute_push(state, &shapes, Segment::from(&action), &pusher, params)?;
+    let outcome = execute_push(state, shapes, Segment::from(&action), &pusher, params)?;
     Ok(PolicyRun {
         policy,
         push: PushFile {
@@ -256,10 +255,12 @@ pub fn run_push(args: &PushArgs, out: &mut dyn Write) -> Result<(), SimError> {
     });
     std::fs::create_dir_all(&dir).map_err(io_err(&dir))?;
     let seed = args.seed.unwrap_or(state.seed);
+    // Built once, shared by every policy's run.
+    let shapes = build_shapes(&lib, &state)?;
     let mut panels = Vec::new();
     for policy in selected {
         let name = policy.name();
-        match plan_and_push(&lib, &state, policy, seed, &PushParams::default()) {
+        match plan_and_push(&state, &shapes, policy, seed, &PushParams::default()) {
             Ok(run) => {
                 let heap_path = dir.join(format!("{name}.heap.json"));
                 let push_path = dir.join(format!("{name}.push.json"));

@@ -5,7 +5,8 @@
 //! saves to a versioned file that restores to the same bits. [`push::execute_push`] runs any
 //! `budge::PushAction` with a kinematic closed-gripper pusher; [`camera`] renders the heap as the
 //! overhead depth camera sees it (the host's [`budge_host::cloud::Cloud`] plus per-pixel ids);
-//! [`truth`] turns a heap into the core's clusters; [`picture`] draws states and pushes.
+//! [`truth`] turns a heap into the core's clusters; [`picture`] draws states and pushes;
+//! [`geometry`] gives the grasp oracle per-object world-frame geometry.
 //!
 //! Frames and units: bin frame, metres, z up, floor at z = 0.
 
@@ -15,6 +16,7 @@ pub mod camera;
 pub mod cli;
 pub mod error;
 pub mod exact;
+pub mod geometry;
 pub mod grasp;
 pub mod heap;
 pub mod objects;

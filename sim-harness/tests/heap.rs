@@ -1,0 +1,140 @@
+//! Heaps: same seed same bits, every object settled inside the bin, exact save/restore.
+
+use budge_sim::heap::{sample_heap, HeapParams, ObjectSet};
+use budge_sim::objects::Library;
+use budge_sim::state::{HeapState, HEAP_FORMAT_VERSION};
+
+fn params(n: usize) -> HeapParams {
+    HeapParams {
+        count: Some(n),
+        ..HeapParams::default()
+    }
+}
+
+#[test]
+fn same_seed_same_heap_bits_and_another_seed_differs() {
+    let lib = Library::bundled().unwrap();
+    let a = sample_heap(&lib, &params(5), 42).unwrap();
+    let b = sample_heap(&lib, &params(5), 42).unwrap();
+    let c = sample_heap(&lib, &params(5), 43).unwrap();
+    assert_eq!(a.state.to_json().unwrap(), b.state.to_json().unwrap());
+    assert_eq!(a.report, b.report);
+    assert_ne!(a.state, c.state);
+}
+
+#[test]
+fn a_heap_of_n_objects_settles_with_all_n_inside_the_bin() {
+    let lib = Library::bundled().unwrap();
+    for (seed, set) in [(7, ObjectSet::Library), (8, ObjectSet::Procedural)] {
+        let p = HeapParams {
+            objects: set,
+            ..params(8)
+        };
+        let h = sample_heap(&lib, &p, seed).unwrap();
+        assert!(h.report.settled, "{}", h.report);
+        assert!(
+            h.report.escaped.is_empty() && h.report.sunk.is_empty(),
+            "{}",
+            h.report
+        );
+        assert_eq!(h.state.objects.len(), 8);
+        let bin = h.state.bin;
+        for o in &h.state.objects {
+            let [x, y, z] = o.translation;
+            assert!(x > bin.min[0] && x < bin.max[0] && y > bin.min[1] && y < bin.max[1]);
+            assert!(z > 0.0 && z < bin.wall_height, "object {} at z = {z}", o.id);
+            let v = o.linvel.iter().map(|v| v * v).sum::<f32>().sqrt();
+            assert!(v < 0.01, "object {} still moving at {v} m/s", o.id);
+        }
+    }
+}
+
+#[test]
+fn save_and_restore_round_trip_is_exact() {
+    let lib = Library::bundled().unwrap();
+    let h = sample_heap(&lib, &params(4), 9).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("heap.json");
+    h.state.save(&path).unwrap();
+    let back = HeapState::load(&path).unwrap();
+    assert_eq!(back, h.state);
+    for (a, b) in back.objects.iter().zip(&h.state.objects) {
+        let bits = |o: &budge_sim::state::ObjectState| {
+            o.translation
+                .iter()
+                .chain(&o.rotation)
+                .chain(&o.linvel)
+                .chain(&o.angvel)
+                .map(|v| v.to_bits())
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(bits(a), bits(b));
+    }
+}
+
+#[test]
+fn a_file_of_another_version_or_kind_is_refused() {
+    let lib = Library::bundled().unwrap();
+    let h = sample_heap(&lib, &params(3), 1).unwrap();
+    let text = h.state.to_json().unwrap();
+    let p = std::path::Path::new("heap.json");
+    let newer = text.replace(
+        &format!("\"version\": {HEAP_FORMAT_VERSION}"),
+        "\"version\": 99",
+    );
+    let e = HeapState::from_json(&newer, p).unwrap_err().to_string();
+    assert!(e.contains("version"), "{e}");
+    assert!(HeapState::from_json("{\"format\": \"other\"}", p).is_err());
+    assert!(HeapState::from_json("not json", p).is_err());
+    let broken = text.replacen("\"rotation\": [", "\"rotation\": [7.0, ", 1);
+    assert!(HeapState::from_json(&broken, p).is_err());
+}
+
+#[test]
+fn out_of_range_heap_parameters_are_refused() {
+    let lib = Library::bundled().unwrap();
+    for p in [
+        params(0),
+        HeapParams {
+            size_range: [0.08, 0.04],
+            ..params(3)
+        },
+        HeapParams {
+            density: f32::NAN,
+            ..params(3)
+        },
+    ] {
+        assert!(sample_heap(&lib, &p, 1).is_err());
+    }
+}
+
+mod exact {
+    use budge_sim::objects::ShapeSpec;
+    use budge_sim::state::{BinSpec, HeapState, ObjectState};
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(256))]
+        /// Any finite f32 in a heap file comes back with the same bits.
+        #[test]
+        fn any_finite_value_round_trips(t in prop::array::uniform3(-1e3f32..1e3),
+                                        v in prop::array::uniform3(any::<f32>().prop_filter("finite", |x| x.is_finite())),
+                                        size in 0.001f32..1.0) {
+            let mut s = HeapState::new(BinSpec::default(), 3);
+            s.objects.push(ObjectState {
+                id: 0,
+                shape: ShapeSpec::Mesh { name: "named/cube".into(), size },
+                density: 800.0,
+                friction: 0.5,
+                translation: t,
+                rotation: [0.0, 0.0, 0.0, 1.0],
+                linvel: v,
+                angvel: [v[2], v[0], v[1]],
+            });
+            let back = HeapState::from_json(&s.to_json().unwrap(), std::path::Path::new("x")).unwrap();
+            let o = &back.objects[0];
+            prop_assert_eq!(o.translation.map(f32::to_bits), t.map(f32::to_bits));
+            prop_assert_eq!(o.linvel.map(f32::to_bits), v.map(f32::to_bits));
+        }
+    }
+}

@@ -1,0 +1,122 @@
+//! Pushes on known geometry: a box on a free floor, and a box pushed into a wall.
+
+use budge_sim::objects::{Library, ShapeSpec};
+use budge_sim::push::{execute_push, PushParams, Segment};
+use budge_sim::state::{BinSpec, HeapState, ObjectState};
+use budge_sim::world::{SimParams, World};
+
+const HALF: f32 = 0.02;
+
+/// A settled 4 cm cube at (x, 0.2) in the default bin.
+fn cube_at(lib: &Library, x: f32) -> (HeapState, Vec<budge_sim::objects::ObjectShape>) {
+    let spec = ShapeSpec::Cuboid {
+        half_extents: [HALF; 3],
+    };
+    let shape = lib.build(&spec).unwrap();
+    let mut state = HeapState::new(BinSpec::default(), 1);
+    state.objects.push(ObjectState {
+        id: 0,
+        shape: spec,
+        density: 500.0,
+        friction: 0.5,
+        translation: [x, 0.2, HALF + 0.001],
+        rotation: [0.0, 0.0, 0.0, 1.0],
+        linvel: [0.0; 3],
+        angvel: [0.0; 3],
+    });
+    let shapes = vec![shape];
+    let mut w = World::from_state(&state, &shapes, SimParams::default()).unwrap();
+    assert!(w.settle().at_rest);
+    (w.state(), shapes)
+}
+
+#[test]
+fn a_box_on_a_free_floor_moves_as_far_as_the_pusher_travels_past_contact() {
+    let lib = Library::bundled().unwrap();
+    let (state, shapes) = cube_at(&lib, 0.15);
+    let pusher = budge::Pusher::default();
+    let x0 = state.objects[0].translation[0];
+    let (start, end) = (0.05, 0.27);
+    let seg = Segment {
+        start: [start, 0.2, 0.01],
+        end: [end, 0.2, 0.01],
+    };
+    let out = execute_push(&state, &shapes, seg, &pusher, &PushParams::default()).unwrap();
+    assert!(out.report.settled && out.report.escaped.is_empty());
+    // Contact when the pusher's front face meets the box's back face.
+    let contact_centre = x0 - HALF - 0.5 * pusher.thickness;
+    let expected = end - contact_centre;
+    let o = &out.state.objects[0];
+    let moved = o.translation[0] - x0;
+    assert!(
+        (moved - expected).abs() < 0.01,
+        "moved {moved} m, pusher travelled {expected} m past contact"
+    );
+    assert!(
+        (o.translation[1] - 0.2).abs() < 0.01,
+        "drifted sideways: {o:?}"
+    );
+    assert!(!out.pusher_crossed_wall);
+}
+
+#[test]
+fn a_box_pushed_into_a_wall_stops_at_the_wall() {
+    let lib = Library::bundled().unwrap();
+    let (state, shapes) = cube_at(&lib, 0.35);
+    let bin = state.bin;
+    let pusher = budge::Pusher::default();
+    // The pusher stops where, without the wall, the box would end 1 mm past the wall's face.
+    let end = bin.max[0] - 2.0 * HALF - 0.5 * pusher.thickness + 0.001;
+    let seg = Segment {
+        start: [0.25, 0.2, 0.01],
+        end: [end, 0.2, 0.01],
+    };
+    let out = execute_push(&state, &shapes, seg, &pusher, &PushParams::default()).unwrap();
+    assert!(out.report.escaped.is_empty() && out.report.sunk.is_empty());
+    let o = &out.state.objects[0];
+    let front = o.translation[0] + HALF;
+    assert!(
+        front <= bin.max[0] + 0.002 && front > bin.max[0] - 0.01,
+        "box front at {front} m, wall at {} m: {o:?}",
+        bin.max[0]
+    );
+}
+
+#[test]
+fn a_push_from_the_same_state_gives_the_same_bits() {
+    let lib = Library::bundled().unwrap();
+    let (state, shapes) = cube_at(&lib, 0.2);
+    let seg = Segment {
+        start: [0.1, 0.19, 0.015],
+        end: [0.3, 0.21, 0.015],
+    };
+    let p = budge::Pusher::default();
+    let a = execute_push(&state, &shapes, seg, &p, &PushParams::default()).unwrap();
+    let b = execute_push(&state, &shapes, seg, &p, &PushParams::default()).unwrap();
+    assert_eq!(a.state.to_json().unwrap(), b.state.to_json().unwrap());
+}
+
+#[test]
+fn bad_pushes_are_refused() {
+    let lib = Library::bundled().unwrap();
+    let (state, shapes) = cube_at(&lib, 0.2);
+    let p = budge::Pusher::default();
+    for seg in [
+        Segment {
+            start: [f32::NAN, 0.2, 0.01],
+            end: [0.3, 0.2, 0.01],
+        },
+        Segment {
+            start: [0.1, 0.2, -0.01],
+            end: [0.3, 0.2, -0.01],
+        },
+    ] {
+        assert!(execute_push(&state, &shapes, seg, &p, &PushParams::default()).is_err());
+    }
+    let thin = budge::Pusher { width: 0.0, ..p };
+    let seg = Segment {
+        start: [0.1, 0.2, 0.01],
+        end: [0.3, 0.2, 0.01],
+    };
+    assert!(execute_push(&state, &shapes, seg, &thin, &PushParams::default()).is_err());
+}
