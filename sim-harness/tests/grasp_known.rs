@@ -337,3 +337,41 @@ fn bad_input_is_a_typed_error() {
     let empty = evaluate(&scene(&[]), &cfg, 0).unwrap();
     assert_eq!((empty.q_overall, empty.best_overall), (0.0, None));
 }
+
+/// Degenerate but finite input (flat pieces, slivers, far-away coordinates) is refused or
+/// scored, never a panic.
+#[test]
+fn degenerate_input_never_panics() {
+    let cfg = GraspConfig::default();
+    // A flat convex piece: all points in z = 0.
+    let mut flat = cube4(1, 0.2, 0.15);
+    flat.convex_pieces = vec![vec![
+        [0.0, 0.0, 0.0],
+        [0.1, 0.0, 0.0],
+        [0.0, 0.1, 0.0],
+        [0.1, 0.1, 0.0],
+    ]];
+    assert!(GraspScene::new(&[flat], bin()).is_err());
+    // Repeated points only.
+    let mut dup = cube4(2, 0.2, 0.15);
+    dup.convex_pieces = vec![vec![[0.1, 0.1, 0.1]; 6]];
+    assert!(GraspScene::new(&[dup], bin()).is_err());
+    // Far outside the bin and absurdly far away.
+    let mut far = cube4(3, 0.2, 0.15);
+    for v in far
+        .vertices
+        .iter_mut()
+        .chain(far.convex_pieces.iter_mut().flatten())
+    {
+        v[0] += 1e7;
+    }
+    assert!(matches!(
+        GraspScene::new(&[far], bin()),
+        Err(GraspError::BadObject { .. })
+    ));
+    // A sliver box (0.1 mm thick) and a tiny one are scored without trouble.
+    let sliver = cuboid(4, [0.2, 0.15, 0.00005], [0.02, 0.02, 0.00005], 0.0, DENSITY);
+    let tiny = cuboid(5, [0.1, 0.1, 0.0005], [0.0005; 3], 0.0, DENSITY);
+    let q = evaluate(&scene(&[sliver, tiny]), &cfg, 1).unwrap();
+    assert!((0.0..=1.0).contains(&q.q_overall));
+}

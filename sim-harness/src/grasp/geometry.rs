@@ -3,7 +3,7 @@
 use parry3d::bounding_volume::Aabb;
 use parry3d::math::{Isometry, Point, Vector};
 use parry3d::query::{Ray, RayCullingMode};
-use parry3d::shape::{ConvexPolyhedron, TriMesh};
+use parry3d::shape::{ConvexPolyhedron, Shape, TriMesh};
 use rand::Rng;
 
 use super::{GraspError, GraspObject};
@@ -41,8 +41,15 @@ pub(crate) struct SurfaceHit {
     pub normal: Vector<f32>,
 }
 
+/// Largest coordinate accepted, metres: far beyond any bin, small enough that areas and
+/// distances stay finite in f32.
+const MAX_COORD: f32 = 1.0e3;
+
+/// Convex pieces smaller than this (m³, a 0.1 mm cube) are refused as flat.
+const MIN_PIECE_VOLUME: f32 = 1e-12;
+
 fn finite3(p: &[f32; 3]) -> bool {
-    p.iter().all(|v| v.is_finite())
+    p.iter().all(|v| v.is_finite() && v.abs() <= MAX_COORD)
 }
 
 impl PreparedObject {
@@ -54,7 +61,7 @@ impl PreparedObject {
             ));
         }
         if !obj.vertices.iter().all(finite3) {
-            return Err(bad("a vertex is not finite"));
+            return Err(bad("a vertex is not finite or beyond 1 km"));
         }
         let n = obj.vertices.len();
         if obj.triangles.iter().flatten().any(|&i| i as usize >= n) {
@@ -64,7 +71,7 @@ impl PreparedObject {
             return Err(bad("mass must be finite and > 0"));
         }
         if !finite3(&obj.com) {
-            return Err(bad("centre of mass is not finite"));
+            return Err(bad("centre of mass is not finite or beyond 1 km"));
         }
         if obj.convex_pieces.is_empty() {
             return Err(bad("at least one convex piece is needed for collisions"));
@@ -94,11 +101,15 @@ impl PreparedObject {
         let mut piece_aabbs = Vec::with_capacity(obj.convex_pieces.len());
         for piece in &obj.convex_pieces {
             if !piece.iter().all(finite3) {
-                return Err(bad("a convex-piece point is not finite"));
+                return Err(bad("a convex-piece point is not finite or beyond 1 km"));
             }
             let pts: Vec<Point<f32>> = piece.iter().map(|v| Point::from(*v)).collect();
             let hull = ConvexPolyhedron::from_convex_hull(&pts)
                 .ok_or_else(|| bad("a convex piece is degenerate (flat or fewer than 4 points)"))?;
+            // parry builds a hull of coplanar points too; it has no volume to collide with.
+            if hull.mass_properties(1.0).mass() <= MIN_PIECE_VOLUME {
+                return Err(bad("a convex piece is flat (no volume)"));
+            }
             piece_aabbs.push(Aabb::from_points(pts.iter().copied()));
             pieces.push(hull);
         }
