@@ -1,12 +1,15 @@
 #!/usr/bin/env bash
 # budge-sim end to end on one small heap: heap -> push (all policies) -> scan (PLY, TIFF) ->
-# render, then the host reads the simulated PLY back. Bounded: one 5-object heap, about a
-# minute on 2 cores after the release build the test step already made.
+# render. Bounded: one 5-object heap, well under a minute on 2 cores after the release
+# build the test step already made.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 out="$(mktemp -d)"
 trap 'rm -rf "$out"' EXIT
-sim() { cargo run -q --release -p budge-sim -- "$@"; }
+# The binary the release test step built (same features as the tests, so nothing rebuilds).
+cargo test -q --release -p budge-sim --no-run
+bin="${CARGO_TARGET_DIR:-target}/release/budge-sim"
+sim() { "$bin" "$@"; }
 sim heap --seed 11 --objects 5 --out "$out/heap.json"
 sim push --heap "$out/heap.json" --policy all --out-dir "$out/push"
 sim scan --heap "$out/heap.json" --out "$out/scan.ply"
