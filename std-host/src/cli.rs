@@ -176,6 +176,18 @@ fn planner() -> Result<budge::Planner, CliError> {
 }
 
 fn run_plan_scene(path: &Path, args: &PlanArgs, out: &mut dyn Write) -> Result<(), CliError> {
+    let s = &args.scan;
+    if s.bin.is_some()
+        || s.extrinsics.is_some()
+        || s.intrinsics.is_some()
+        || s.camera.is_some()
+        || s.confidence.is_some()
+    {
+        return Err(CliError::Usage(format!(
+            "{}: a scene file already holds its bin and clusters; --bin, --extrinsics, --intrinsics, --camera and --confidence go with --cloud",
+            path.display()
+        )));
+    }
     let file = SceneFile::read(path).map_err(scene_err(path))?;
     let scene = file.to_scene().map_err(scene_err(path))?;
     let pushes = plan_scene(&planner()?, &scene, args.policy, args.seed);

@@ -214,6 +214,15 @@ fn malformed_inputs_name_the_file() {
         "{err}"
     );
 
+    let good_scene = f.path("good.json");
+    std::fs::write(
+        &good_scene,
+        "{\"bin\": {\"min\": [0, 0], \"max\": [0.5, 0.4], \"wall_height\": 0.1}, \"clusters\": []}",
+    )
+    .unwrap();
+    let err = budge(&["plan", "--scene", &good_scene, "--bin", &bin]).unwrap_err();
+    assert!(err.contains("go with --cloud"), "{err}");
+
     let txt = f.path("scan.xyz");
     std::fs::write(&txt, "1 2 3\n").unwrap();
     let err = budge(&["plan", "--cloud", &txt, "--bin", &bin]).unwrap_err();
