@@ -1,0 +1,128 @@
+//! The whole loop across crates: a simulated heap is scanned by the simulated PhoXi, the host
+//! pipeline segments the scan, the core plans with every policy, and the simulator executes
+//! each push from the same state. This is the path a real scan takes, with ground truth to
+//! check it against.
+
+use budge::{Config, Planner, Policy, Pusher, Scene};
+use budge_host::capacity::{MAX_CLUSTERS, MAX_POINTS};
+use budge_host::pipeline::{segment_cloud, ClusterMethod, Timings};
+use budge_host::scene_file::BinSpec as HostBin;
+use budge_host::segment::SegmentParams;
+use budge_sim::camera::Camera;
+use budge_sim::objects::{Library, ShapeSpec};
+use budge_sim::push::{execute_push, PushParams, Segment};
+use budge_sim::state::{BinSpec, HeapState, ObjectState};
+use budge_sim::world::{SimParams, World};
+
+/// Four 4-6 cm boxes on the floor of the default tote, two of them 1 cm apart: a settled
+/// state with known geometry.
+fn tote(lib: &Library) -> (HeapState, Vec<budge_sim::objects::ObjectShape>) {
+    let boxes: [([f32; 2], [f32; 3]); 4] = [
+        ([0.20, 0.18], [0.02, 0.03, 0.02]),
+        ([0.25, 0.18], [0.02, 0.02, 0.025]),
+        ([0.38, 0.28], [0.03, 0.02, 0.02]),
+        ([0.10, 0.30], [0.025, 0.025, 0.03]),
+    ];
+    let mut state = HeapState::new(BinSpec::default(), 3);
+    let mut shapes = Vec::new();
+    for (id, (xy, half)) in boxes.into_iter().enumerate() {
+        let spec = ShapeSpec::Cuboid { half_extents: half };
+        shapes.push(lib.build(&spec).unwrap());
+        state.objects.push(ObjectState {
+            id: id as u32,
+            shape: spec,
+            density: 500.0,
+            friction: 0.5,
+            translation: [xy[0], xy[1], half[2] + 0.001],
+            rotation: [0.0, 0.0, 0.0, 1.0],
+            linvel: [0.0; 3],
+            angvel: [0.0; 3],
+        });
+    }
+    let mut world = World::from_state(&state, &shapes, SimParams::default()).unwrap();
+    assert!(world.settle().at_rest);
+    (world.state(), shapes)
+}
+
+#[test]
+fn scan_segment_plan_push() {
+    let lib = Library::bundled().unwrap();
+    let (state, shapes) = tote(&lib);
+    let camera = Camera::sample(&state.bin, 11);
+    let render = camera.render(&state, &shapes).unwrap();
+
+    let bin = HostBin {
+        min: state.bin.min,
+        max: state.bin.max,
+        wall_height: state.bin.wall_height,
+    };
+    let mut timings = Timings(Vec::new());
+    let seg = segment_cloud(
+        &render.cloud,
+        &camera.camera_to_bin(),
+        &bin,
+        &SegmentParams::default(),
+        ClusterMethod::Auto,
+        &mut timings,
+    )
+    .unwrap();
+    // One cluster per box, each centroid over its box (the camera sees tops and some sides,
+    // so the centroid's height is above the box's centre; x and y within 1 cm).
+    assert_eq!(seg.clusters.len(), 4, "{:?}", seg.clusters);
+    let truth: Vec<[f32; 3]> = state.objects.iter().map(|o| o.translation).collect();
+    let mut target_object = Vec::new();
+    for c in &seg.clusters {
+        let (id, d) = truth
+            .iter()
+            .enumerate()
+            .map(|(i, t)| {
+                (
+                    i,
+                    ((c.centroid[0] - t[0]).powi(2) + (c.centroid[1] - t[1]).powi(2)).sqrt(),
+                )
+            })
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .unwrap();
+        assert!(d < 0.01, "cluster {c:?} is {d} m from object {id}");
+        assert!(!target_object.contains(&id), "two clusters on object {id}");
+        target_object.push(id);
+    }
+
+    let mut scene: Scene<MAX_CLUSTERS, MAX_POINTS> =
+        Scene::new(state.bin.to_core(), Pusher::default()).unwrap();
+    for points in &seg.reduced {
+        scene.add_cluster(points).unwrap();
+    }
+    let planner = Planner::new(Config::default()).unwrap();
+    let mut executed = 0;
+    for policy in Policy::ALL {
+        let Ok(push) = planner.plan(&scene, policy, 5) else {
+            continue;
+        };
+        let outcome = execute_push(
+            &state,
+            &shapes,
+            Segment::from(&push),
+            &Pusher::default(),
+            &PushParams::default(),
+        )
+        .unwrap();
+        // The planned target really moves, and nothing leaves the bin.
+        let id = target_object[push.target] as u32;
+        let moved = outcome
+            .displacement
+            .iter()
+            .find(|(o, _)| *o == id)
+            .map(|(_, d)| *d)
+            .unwrap();
+        assert!(moved > 0.005, "{policy}: target moved {moved} m");
+        assert_eq!(
+            outcome.state.objects.len(),
+            4,
+            "{policy}: an object escaped"
+        );
+        assert!(!outcome.pusher_crossed_wall, "{policy}");
+        executed += 1;
+    }
+    assert!(executed >= 4, "only {executed} policies found a push");
+}
