@@ -25,6 +25,9 @@ enum Command {
     Scan(cli::ScanArgs),
     /// Draw a heap (top and side views), a push arrow and the state after it.
     Render(cli::RenderArgs),
+    /// Score a heap with the robust grasp-quality oracle: per object the grasps sampled and
+    /// kept and the best parallel-jaw, suction and overall quality; then Q*_j, Q*_s, Q*_o.
+    Quality(budge_sim::grasp::cli::QualityArgs),
 }
 
 fn main() -> ExitCode {
@@ -36,6 +39,7 @@ fn main() -> ExitCode {
         Command::Push(a) => cli::run_push(a, &mut out),
         Command::Scan(a) => cli::run_scan(a, &mut out),
         Command::Render(a) => cli::run_render(a, &mut out),
+        Command::Quality(a) => budge_sim::grasp::cli::run_quality(a, &mut out),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,9 +1,13 @@
-//! Prepared object geometry: a ray-castable mesh with outward normals and an area table.
+//! Prepared object geometry: the surface triangles (for area-weighted sampling) and the
+//! solid as the union of its convex pieces (for rays and collisions).
+//!
+//! Rays are cast on the union of the pieces, not on the surface mesh: the pieces are the
+//! solid rapier simulates, and a heap's surface mesh (piece hulls with interior faces
+//! removed) has holes where pieces cross, which rays would fall through.
 
 use parry3d::bounding_volume::Aabb;
-use parry3d::math::{Isometry, Point, Vector};
-use parry3d::query::{Ray, RayCullingMode};
-use parry3d::shape::{ConvexPolyhedron, Shape, TriMesh};
+use parry3d::math::{Point, Vector};
+use parry3d::shape::{ConvexPolyhedron, Shape};
 use rand::Rng;
 
 use super::{GraspError, GraspObject};
@@ -15,13 +19,16 @@ const MIN_TRIANGLE_AREA: f64 = 1e-14;
 #[derive(Debug, Clone)]
 pub(crate) struct PreparedObject {
     pub id: u32,
-    pub mesh: TriMesh,
+    /// Corners of each surface triangle.
+    pub triangles: Vec<[Point<f32>; 3]>,
     /// Outward unit normal of each triangle (zero for degenerate ones).
     pub normals: Vec<Vector<f32>>,
     /// Cumulative triangle areas, m², for area-weighted sampling.
     pub area_cdf: Vec<f64>,
     pub pieces: Vec<ConvexPolyhedron>,
     pub piece_aabbs: Vec<Aabb>,
+    /// Each piece as half-spaces `n·x ≤ d` (outward unit n).
+    pub piece_planes: Vec<Vec<(Vector<f32>, f32)>>,
     /// Mass, kg.
     pub mass: f32,
     /// Centre of mass, world frame.
@@ -95,8 +102,12 @@ impl PreparedObject {
         if total <= MIN_TRIANGLE_AREA {
             return Err(bad("mesh has no area"));
         }
-        let mesh = TriMesh::new(verts.clone(), obj.triangles.clone())
-            .map_err(|_| bad("parry refused the triangle mesh"))?;
+        let triangles = obj
+            .triangles
+            .iter()
+            .map(|t| t.map(|i| verts[i as usize]))
+            .collect();
+        let mut piece_planes = Vec::with_capacity(obj.convex_pieces.len());
         let mut pieces = Vec::with_capacity(obj.convex_pieces.len());
         let mut piece_aabbs = Vec::with_capacity(obj.convex_pieces.len());
         for piece in &obj.convex_pieces {
@@ -111,6 +122,18 @@ impl PreparedObject {
                 return Err(bad("a convex piece is flat (no volume)"));
             }
             piece_aabbs.push(Aabb::from_points(pts.iter().copied()));
+            let adj = hull.vertices_adj_to_face();
+            let planes = hull
+                .faces()
+                .iter()
+                .filter_map(|f| {
+                    let v = hull
+                        .points()
+                        .get(*adj.get(f.first_vertex_or_edge as usize)? as usize)?;
+                    Some((f.normal.into_inner(), f.normal.dot(&v.coords)))
+                })
+                .collect();
+            piece_planes.push(planes);
             pieces.push(hull);
         }
         let com = Point::from(obj.com);
@@ -121,11 +144,12 @@ impl PreparedObject {
             .max(1e-3);
         Ok(Self {
             id: obj.id,
-            mesh,
+            triangles,
             normals,
             area_cdf,
             pieces,
             piece_aabbs,
+            piece_planes,
             mass: obj.mass,
             com,
             length_scale,
@@ -141,80 +165,124 @@ impl PreparedObject {
             .area_cdf
             .partition_point(|&c| c <= u)
             .min(self.area_cdf.len() - 1);
-        let tri = self.mesh.triangle(i as u32);
+        let [a, b, c] = self.triangles[i];
         let (mut s, mut t) = (rng.random::<f32>(), rng.random::<f32>());
         if s + t > 1.0 {
             s = 1.0 - s;
             t = 1.0 - t;
         }
-        let p = tri.a + (tri.b - tri.a) * s + (tri.c - tri.a) * t;
+        let p = a + (b - a) * s + (c - a) * t;
         (p, self.normals[i])
     }
 
-    /// First hit of a ray on the faces that look towards it (`front = true`: entering the
-    /// object) or away from it (`front = false`: leaving it). `dir` must be unit length.
-    pub fn cast(
-        &self,
-        origin: Point<f32>,
-        dir: Vector<f32>,
-        max_toi: f32,
-        front: bool,
-    ) -> Option<SurfaceHit> {
-        let culling = if front {
-            RayCullingMode::IgnoreBackfaces
-        } else {
-            RayCullingMode::IgnoreFrontfaces
+    /// Where the ray `origin + t·dir` (unit `dir`) is inside piece `k`: the interval
+    /// (t_in, t_out) with the outward normals of the planes bounding it, or `None` if the
+    /// line misses the piece. Hand-written slab clipping on the piece's planes because it
+    /// gives entry, exit and the inside test in one pass (parry's ray cast gives one hit).
+    fn clip(&self, k: usize, origin: &Point<f32>, dir: &Vector<f32>) -> Option<Span> {
+        let mut span = Span {
+            t_in: f32::NEG_INFINITY,
+            n_in: Vector::zeros(),
+            t_out: f32::INFINITY,
+            n_out: Vector::zeros(),
         };
-        let ray = Ray::new(origin, dir);
-        let hit = self
-            .mesh
-            .cast_ray_with_culling(&Isometry::identity(), &ray, max_toi, culling)?;
-        let tri = match hit.feature {
-            parry3d::shape::FeatureId::Face(f) => f as usize % self.normals.len(),
-            _ => return None,
-        };
-        let normal = self.normals[tri];
-        if normal == Vector::zeros() {
-            return None;
+        for (n, d) in &self.piece_planes[k] {
+            let along = n.dot(dir);
+            let gap = d - n.dot(&origin.coords);
+            if along.abs() < 1e-12 {
+                if gap < 0.0 {
+                    return None;
+                }
+            } else {
+                let t = gap / along;
+                if along < 0.0 {
+                    if t > span.t_in {
+                        span.t_in = t;
+                        span.n_in = *n;
+                    }
+                } else if t < span.t_out {
+                    span.t_out = t;
+                    span.n_out = *n;
+                }
+            }
         }
-        Some(SurfaceHit {
-            toi: hit.time_of_impact,
-            point: ray.point_at(hit.time_of_impact),
-            normal,
-        })
+        (span.t_in < span.t_out).then_some(span)
     }
-}
 
-impl PreparedObject {
-    /// First hit of a ray on any face, and whether the ray enters the object there
-    /// (`false`: it leaves, so the origin is inside). `dir` must be unit length.
+    /// First hit of a ray on the object, and whether the ray enters the object there:
+    /// `false` when the origin is already inside a piece (the returned hit is the origin).
+    /// `dir` must be unit length. Hits farther than `max_toi` are ignored.
     pub fn cast_any(
         &self,
         origin: Point<f32>,
         dir: Vector<f32>,
         max_toi: f32,
     ) -> Option<(SurfaceHit, bool)> {
-        use parry3d::query::RayCast;
-        let ray = Ray::new(origin, dir);
-        let hit = self
-            .mesh
-            .cast_local_ray_and_get_normal(&ray, max_toi, false)?;
-        let n = self.normals.len();
-        let parry3d::shape::FeatureId::Face(f) = hit.feature else {
-            return None;
-        };
-        let (tri, front) = (f as usize % n, (f as usize) < n);
-        let normal = self.normals[tri];
-        if normal == Vector::zeros() {
-            return None;
+        let mut best: Option<SurfaceHit> = None;
+        for k in 0..self.pieces.len() {
+            let Some(span) = self.clip(k, &origin, &dir) else {
+                continue;
+            };
+            if span.t_in <= 0.0 && span.t_out > 0.0 {
+                let hit = SurfaceHit {
+                    toi: 0.0,
+                    point: origin,
+                    normal: Vector::zeros(),
+                };
+                return Some((hit, false));
+            }
+            if span.t_in > 0.0 && span.t_in <= max_toi && best.is_none_or(|b| span.t_in < b.toi) {
+                best = Some(SurfaceHit {
+                    toi: span.t_in,
+                    point: origin + dir * span.t_in,
+                    normal: span.n_in,
+                });
+            }
         }
-        let hit = SurfaceHit {
-            toi: hit.time_of_impact,
-            point: ray.point_at(hit.time_of_impact),
-            normal,
-        };
-        Some((hit, front))
+        best.map(|b| (b, true))
     }
+
+    /// Where a ray starting inside the object leaves it (the union of its pieces), with
+    /// the outward normal there; `None` if the origin is in no piece or the exit is
+    /// farther than `max_toi`. At most one step per piece.
+    pub fn exit(&self, origin: Point<f32>, dir: Vector<f32>, max_toi: f32) -> Option<SurfaceHit> {
+        let mut t = 0.0_f32;
+        let mut normal = None;
+        for _ in 0..self.pieces.len() {
+            let p = origin + dir * t;
+            // The farthest exit among the pieces containing the current point.
+            let mut next: Option<(f32, Vector<f32>)> = None;
+            for k in 0..self.pieces.len() {
+                if let Some(span) = self.clip(k, &p, &dir) {
+                    if span.t_in <= 0.0 && span.t_out > 0.0 && next.is_none_or(|n| span.t_out > n.0)
+                    {
+                        next = Some((span.t_out, span.n_out));
+                    }
+                }
+            }
+            let Some((dt, n)) = next else {
+                break;
+            };
+            // Step just past the exit so a piece ending there does not hold the point.
+            t += dt + 1e-6;
+            normal = Some(n);
+        }
+        let normal = normal?;
+        (t <= max_toi).then(|| SurfaceHit {
+            toi: t,
+            point: origin + dir * t,
+            normal,
+        })
+    }
+}
+
+/// The part of a ray inside one convex piece.
+#[derive(Debug, Clone, Copy)]
+struct Span {
+    t_in: f32,
+    n_in: Vector<f32>,
+    t_out: f32,
+    n_out: Vector<f32>,
 }
 
 /// Two unit vectors completing `z` to a right-handed orthonormal frame (x, y, z),

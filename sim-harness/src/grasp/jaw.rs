@@ -288,7 +288,7 @@ pub(crate) fn sample_jaw_grasps(
         let (p1, n1) = obj.sample_surface(rng);
         let v = sample_cone(rng, &-n1, half_cone);
         // The opposite contact: where the ray through the object leaves it.
-        let Some(exit) = obj.cast(p1 + v * 1e-5, v, jaw.max_opening, false) else {
+        let Some(exit) = obj.exit(p1 + v * 1e-5, v, jaw.max_opening) else {
             continue;
         };
         let d = exit.point - p1;

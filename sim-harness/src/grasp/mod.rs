@@ -13,6 +13,7 @@
 //! threads: every grasp draws from its own seeded stream and results are reduced in
 //! object-then-grasp order. See `sim-harness/GRASP.md` for the model and parameters.
 
+pub mod cli;
 mod collision;
 pub mod config;
 mod geometry;

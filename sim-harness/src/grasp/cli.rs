@@ -1,0 +1,114 @@
+//! `budge-sim quality`: the grasp oracle on a saved heap.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use super::{evaluate, GraspConfig, GraspScene, SceneQuality};
+use crate::error::SimError;
+use crate::geometry::grasp_objects;
+use crate::heap::build_shapes;
+use crate::objects::Library;
+use crate::state::HeapState;
+
+/// Arguments of `budge-sim quality`.
+#[derive(Clone, Debug, clap::Args)]
+pub struct QualityArgs {
+    /// Heap file to score.
+    #[arg(long)]
+    pub heap: PathBuf,
+    /// Seed of grasp sampling and perturbations (default: the heap's seed).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Print the full result as JSON (format version in the output) instead of a table.
+    #[arg(long)]
+    pub json: bool,
+    /// Folder of meshes (default: the bundled assets).
+    #[arg(long)]
+    pub assets: Option<PathBuf>,
+}
+
+fn io_err(path: &Path) -> impl Fn(std::io::Error) -> SimError + '_ {
+    move |source| SimError::Io {
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
+/// Grasp quality of a saved heap with the default oracle parameters.
+pub fn heap_quality(
+    state: &HeapState,
+    lib: &Library,
+    cfg: &GraspConfig,
+    seed: u64,
+    path: &Path,
+) -> Result<SceneQuality, SimError> {
+    let shapes = build_shapes(lib, state)?;
+    let objects = grasp_objects(state, &shapes)?;
+    let refused = |e: super::GraspError| SimError::BadFile {
+        path: path.to_path_buf(),
+        message: format!("grasp oracle: {e}"),
+    };
+    let scene = GraspScene::new(&objects, state.bin.to_grasp()).map_err(refused)?;
+    evaluate(&scene, cfg, seed).map_err(refused)
+}
+
+/// `budge-sim quality`: per object the grasps sampled and kept, the best parallel-jaw and
+/// suction quality and the overall best; then the heap's Q*_j, Q*_s, Q*_o.
+pub fn run_quality(args: &QualityArgs, out: &mut dyn Write) -> Result<(), SimError> {
+    let lib = match args.assets.as_deref() {
+        Some(p) => Library::open(p)?,
+        None => Library::bundled()?,
+    };
+    let state = HeapState::load(&args.heap)?;
+    let seed = args.seed.unwrap_or(state.seed);
+    let q = heap_quality(&state, &lib, &GraspConfig::default(), seed, &args.heap)?;
+    let err = io_err(&args.heap);
+    if args.json {
+        let text = serde_json::to_string_pretty(&q)
+            .map_err(|e| SimError::Internal(format!("quality to JSON: {e}")))?;
+        writeln!(out, "{text}").map_err(&err)?;
+        return Ok(());
+    }
+    writeln!(
+        out,
+        "{}: seed {seed}, {} objects",
+        args.heap.display(),
+        q.objects.len()
+    )
+    .map_err(&err)?;
+    writeln!(
+        out,
+        "{:>4} {:>9} {:>8} {:>6} {:>9} {:>8} {:>6} {:>7}",
+        "id", "jaw_samp", "jaw_kept", "Q_jaw", "suc_samp", "suc_kept", "Q_suc", "Q_best"
+    )
+    .map_err(&err)?;
+    for o in &q.objects {
+        let best = o.best_overall().map_or(0.0, |b| b.quality);
+        writeln!(
+            out,
+            "{:>4} {:>9} {:>8} {:>6.2} {:>9} {:>8} {:>6.2} {:>7.2}",
+            o.id,
+            o.parallel_jaw.sampled,
+            o.parallel_jaw.kept,
+            o.parallel_jaw.best_quality(),
+            o.suction.sampled,
+            o.suction.kept,
+            o.suction.best_quality(),
+            best
+        )
+        .map_err(&err)?;
+    }
+    let on = |b: &Option<super::BestGrasp>| b.map_or("-".to_string(), |b| b.object_id.to_string());
+    writeln!(
+        out,
+        "Q*_j {:.2} (object {})  Q*_s {:.2} (object {})  Q*_o {:.2} (object {})",
+        q.q_jaw,
+        on(&q.best_jaw),
+        q.q_suction,
+        on(&q.best_suction),
+        q.q_overall,
+        on(&q.best_overall)
+    )
+    .map_err(&err)?;
+    Ok(())
+}
