@@ -3,8 +3,11 @@
 //!
 //! `cargo bench -p budge-sim --bench grasp_heap`
 
+use budge_sim::geometry::grasp_objects;
 use budge_sim::grasp::shapes::{cuboid, cylinder};
 use budge_sim::grasp::{evaluate, BinBox, GraspConfig, GraspObject, GraspScene};
+use budge_sim::heap::{build_shapes, sample_heap, HeapParams};
+use budge_sim::objects::Library;
 use core::hint::black_box;
 use criterion::{criterion_group, criterion_main, Criterion};
 
@@ -32,10 +35,21 @@ fn heap() -> GraspScene {
     GraspScene::new(&objects, bin).expect("benchmark heap is valid")
 }
 
-fn bench(c: &mut Criterion) {
-    let scene = heap();
-    let cfg = GraspConfig::default();
-    let q = evaluate(&scene, &cfg, 1).expect("valid");
+/// A settled 10-object heap of the bundled meshes (seed 3), as `budge-sim heap` makes it.
+fn mesh_heap() -> GraspScene {
+    let lib = Library::bundled().expect("bundled meshes");
+    let params = HeapParams {
+        count: Some(10),
+        ..HeapParams::default()
+    };
+    let heap = sample_heap(&lib, &params, 3).expect("heap");
+    let shapes = build_shapes(&lib, &heap.state).expect("shapes");
+    let objects = grasp_objects(&heap.state, &shapes).expect("geometry");
+    GraspScene::new(&objects, heap.state.bin.to_grasp()).expect("valid heap")
+}
+
+fn report(name: &str, scene: &GraspScene, cfg: &GraspConfig) {
+    let q = evaluate(scene, cfg, 1).expect("valid");
     let kept: usize = q
         .objects
         .iter()
@@ -47,13 +61,27 @@ fn bench(c: &mut Criterion) {
         .map(|o| o.parallel_jaw.sampled + o.suction.sampled)
         .sum();
     eprintln!(
-        "heap: {sampled} grasps sampled, {kept} kept, Q*_j {:.2} Q*_s {:.2} Q*_o {:.2}",
-        q.q_jaw, q.q_suction, q.q_overall
+        "{name}: {} objects, {sampled} grasps sampled, {kept} kept, Q*_j {:.2} Q*_s {:.2} Q*_o {:.2}",
+        q.objects.len(),
+        q.q_jaw,
+        q.q_suction,
+        q.q_overall
     );
+}
+
+fn bench(c: &mut Criterion) {
+    let cfg = GraspConfig::default();
+    let scene = heap();
+    let meshes = mesh_heap();
+    report("boxes_and_cylinders", &scene, &cfg);
+    report("mesh_heap", &meshes, &cfg);
     let mut g = c.benchmark_group("grasp_quality");
     g.sample_size(10);
     g.bench_function("heap_10_objects", |b| {
         b.iter(|| evaluate(black_box(&scene), &cfg, 1).expect("valid"))
+    });
+    g.bench_function("mesh_heap_10_objects", |b| {
+        b.iter(|| evaluate(black_box(&meshes), &cfg, 1).expect("valid"))
     });
     g.finish();
 }

@@ -1,0 +1,71 @@
+//! `budge-sim quality` on a simulated heap: JSON shape, determinism, errors.
+
+use budge_sim::grasp::cli::{run_quality, QualityArgs};
+use budge_sim::heap::{sample_heap, HeapParams, ObjectSet};
+use budge_sim::objects::Library;
+
+fn args(heap: &std::path::Path, json: bool) -> QualityArgs {
+    QualityArgs {
+        heap: heap.to_path_buf(),
+        seed: Some(11),
+        json,
+        assets: None,
+    }
+}
+
+#[test]
+fn quality_of_a_settled_heap_is_versioned_json_and_repeatable() {
+    let lib = Library::bundled().unwrap();
+    let params = HeapParams {
+        count: Some(4),
+        objects: ObjectSet::Procedural,
+        ..HeapParams::default()
+    };
+    let heap = sample_heap(&lib, &params, 5).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("heap.json");
+    heap.state.save(&path).unwrap();
+
+    let mut first = Vec::new();
+    run_quality(&args(&path, true), &mut first).unwrap();
+    let mut second = Vec::new();
+    run_quality(&args(&path, true), &mut second).unwrap();
+    assert_eq!(first, second, "same heap and seed, same bytes");
+
+    let v: serde_json::Value = serde_json::from_slice(&first).unwrap();
+    assert_eq!(v["format_version"], 1);
+    assert_eq!(v["seed"], 11);
+    let objects = v["objects"].as_array().unwrap();
+    assert_eq!(objects.len(), heap.state.objects.len());
+    for o in objects {
+        for g in ["parallel_jaw", "suction"] {
+            let s = &o[g];
+            assert!(s["kept"].as_u64().unwrap() <= s["sampled"].as_u64().unwrap());
+        }
+    }
+    let (j, s, o) = (
+        v["q_jaw"].as_f64().unwrap(),
+        v["q_suction"].as_f64().unwrap(),
+        v["q_overall"].as_f64().unwrap(),
+    );
+    assert_eq!(o, j.max(s));
+    // Boxes and cylinders of 4-8 cm lying in a tote: something is graspable.
+    assert!(o > 0.0, "{v}");
+
+    let mut text = Vec::new();
+    run_quality(&args(&path, false), &mut text).unwrap();
+    let text = String::from_utf8(text).unwrap();
+    assert!(text.contains("Q*_j") && text.contains("Q*_o"), "{text}");
+    assert_eq!(text.lines().count(), heap.state.objects.len() + 3, "{text}");
+}
+
+#[test]
+fn a_missing_heap_file_is_an_error_naming_it() {
+    let mut out = Vec::new();
+    let err = run_quality(
+        &args(std::path::Path::new("/nonexistent/heap.json"), false),
+        &mut out,
+    )
+    .unwrap_err();
+    assert!(err.to_string().contains("/nonexistent/heap.json"), "{err}");
+}
