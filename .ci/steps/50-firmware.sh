@@ -22,7 +22,7 @@ echo "--- corpus crate: committed scenes.bin equals the generator, reader refuse
 (cd firmware/corpus && CARGO_TARGET_DIR="$PWD/../target/host" cargo test --release --target "$host")
 
 echo "--- firmware project: format and lints"
-(cd firmware && cargo fmt --all -- --check && cargo clippy --release --all-targets -- -D warnings)
+(cd firmware && cargo fmt -p budge-firmware -p budge-corpus -- --check && cargo clippy --release --all-targets -- -D warnings)
 
 echo "--- firmware under QEMU against firmware/golden/records.txt"
 scripts/firmware-run.sh
@@ -37,8 +37,8 @@ if [[ "$allowed" == "0" ]]; then
   (cd firmware && CARGO_TARGET_DIR="$PWD/target/panic-never" cargo build --release --features panic-never)
   echo "panic-never image links: no panic branch on the planning path"
 else
-  echo "$allowed allowlisted panic site(s) remain (firmware/panic-allowlist.txt); the panic-never"
-  echo "image cannot link until they are gone; scripts/bounds-table.sh fails on any other site"
+  echo "panic branches remain at $allowed allowlisted parry2d source lines (firmware/panic-allowlist.txt),"
+  echo "so the panic-never image cannot link yet; scripts/bounds-table.sh fails on any other site"
 fi
 
 echo "--- README bounds table"
