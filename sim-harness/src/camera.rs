@@ -242,6 +242,8 @@ pub struct ScanFiles {
     pub extrinsics: PathBuf,
     /// `SCAN.labels.png`: 16-bit labels (0 empty, 1 bin, object id + 2).
     pub labels: PathBuf,
+    /// `SCAN.bin.toml`: the bin in the host's config format.
+    pub bin: PathBuf,
 }
 
 impl ScanFiles {
@@ -261,6 +263,7 @@ impl ScanFiles {
             intrinsics: with("intrinsics.toml"),
             extrinsics: with("extrinsics.toml"),
             labels: with("labels.png"),
+            bin: with("bin.toml"),
         }
     }
 }
@@ -273,8 +276,14 @@ fn io_err(path: &Path) -> impl Fn(std::io::Error) -> SimError + '_ {
 }
 
 /// Writes a render: the scan (PLY in mm with the PhoXi header, or float TIFF depth in mm, by
-/// `out`'s extension), the intrinsics and extrinsics files the host reads, and the label PNG.
-pub fn write_scan(camera: &Camera, render: &Render, out: &Path) -> Result<ScanFiles, SimError> {
+/// `out`'s extension), the intrinsics, extrinsics and bin files the host reads, and the label
+/// PNG.
+pub fn write_scan(
+    camera: &Camera,
+    render: &Render,
+    bin: &BinSpec,
+    out: &Path,
+) -> Result<ScanFiles, SimError> {
     let files = ScanFiles::beside(out);
     let ext = out
         .extension()
@@ -312,6 +321,15 @@ pub fn write_scan(camera: &Camera, render: &Render, out: &Path) -> Result<ScanFi
         rows.join(", ")
     );
     std::fs::write(&files.extrinsics, extr).map_err(io_err(&files.extrinsics))?;
+    let bin_text = format!(
+        "# bin, metres, bin frame (written by budge-sim scan)\nversion = 1\n[bin]\nmin = [{:?}, {:?}]\nmax = [{:?}, {:?}]\nwall_height = {:?}\n",
+        f64::from(bin.min[0]),
+        f64::from(bin.min[1]),
+        f64::from(bin.max[0]),
+        f64::from(bin.max[1]),
+        f64::from(bin.wall_height)
+    );
+    std::fs::write(&files.bin, bin_text).map_err(io_err(&files.bin))?;
     write_labels_png(&files.labels, render)?;
     Ok(files)
 }

@@ -313,16 +313,17 @@ pub fn run_scan(args: &ScanArgs, out: &mut dyn Write) -> Result<(), SimError> {
     let shapes = build_shapes(&lib, &state)?;
     let camera = Camera::sample(&state.bin, args.camera_seed.unwrap_or(state.seed));
     let render = camera.render(&state, &shapes)?;
-    let files = write_scan(&camera, &render, &args.out)?;
+    let files = write_scan(&camera, &render, &state.bin, &args.out)?;
     writeln!(
         out,
-        "{}: {} x {} pixels, {} valid; wrote {}, {}, {}",
+        "{}: {} x {} pixels, {} valid; wrote {}, {}, {}, {}",
         files.scan.display(),
         render.cloud.width,
         render.cloud.height,
         render.cloud.valid_count(),
         files.intrinsics.display(),
         files.extrinsics.display(),
+        files.bin.display(),
         files.labels.display()
     )
     .map_err(io_err(&args.out))?;

@@ -87,6 +87,8 @@ pub struct HeapReport {
     pub sunk: Vec<u32>,
     /// The heap's friction coefficient.
     pub friction: f32,
+    /// Lowest point of each sunk object, metres (same order as `sunk`).
+    pub sunk_depth: Vec<f32>,
 }
 
 impl core::fmt::Display for HeapReport {
@@ -108,7 +110,11 @@ impl core::fmt::Display for HeapReport {
             write!(f, "; escaped: {:?}", self.escaped)?;
         }
         if !self.sunk.is_empty() {
-            write!(f, "; sank below the floor: {:?}", self.sunk)?;
+            write!(
+                f,
+                "; sank below the floor: {:?} (lowest points {:?} m)",
+                self.sunk, self.sunk_depth
+            )?;
         }
         if !self.moving.is_empty() {
             write!(f, "; still moving: {:?}", self.moving)?;
@@ -248,6 +254,7 @@ pub fn sample_heap(lib: &Library, params: &HeapParams, seed: u64) -> Result<Heap
     }
     let settled = world.settle();
     let (escaped, sunk) = classify(&world);
+    let sunk_depth = sunk_depths(&world, &sunk);
     let mut gone: Vec<u32> = escaped.iter().chain(&sunk).copied().collect();
     gone.sort_unstable();
     world.remove_objects(&gone);
@@ -267,12 +274,30 @@ pub fn sample_heap(lib: &Library, params: &HeapParams, seed: u64) -> Result<Heap
             moving: settled.moving,
             sunk,
             friction,
+            sunk_depth,
         },
     })
 }
 
+/// Lowest point (metres) of each object in `ids`.
+pub fn sunk_depths(world: &World, ids: &[u32]) -> Vec<f32> {
+    let states = world.object_states();
+    ids.iter()
+        .filter_map(|id| {
+            states
+                .iter()
+                .find(|(o, _)| o.id == *id)
+                .map(|(_, a)| a.mins.z)
+        })
+        .collect()
+}
+
 /// How far below the floor an object's lowest point may be before it counts as sunk, metres.
-pub const SINK_TOLERANCE: f32 = 0.002;
+///
+/// rapier's contacts are compliant (30 Hz): under the weight of a heap a bottom object rests up
+/// to ~2 mm inside the floor (seen on 1 of 40 benchmark heaps). Stiffer contacts (60 Hz) remove
+/// that but make an object squeezed between the pusher and a wall spring back 1-2 cm.
+pub const SINK_TOLERANCE: f32 = 0.003;
 
 /// Ids of objects outside the bin (centre outside the inner rectangle, or resting on or above
 /// the wall tops) and of objects below the floor.

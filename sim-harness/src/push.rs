@@ -30,7 +30,9 @@ pub struct PushParams {
 }
 
 impl Default for PushParams {
-    /// 10 cm/s along the push, 20 cm/s up and down, 1 cm above everything, friction 0.5.
+    /// 10 cm/s along the push (quasi-static: a pushed object slides on about
+    /// v^2 / (2 mu g) = 1 mm at mu = 0.5 after the pusher stops), 20 cm/s up and down, 1 cm
+    /// above everything, friction 0.5.
     fn default() -> Self {
         Self {
             speed: 0.10,
@@ -180,6 +182,7 @@ pub fn execute_push(
 
     let settled = world.settle();
     let (escaped, sunk) = classify(&world);
+    let sunk_depth = crate::heap::sunk_depths(&world, &sunk);
     let mut gone: Vec<u32> = escaped.iter().chain(&sunk).copied().collect();
     gone.sort_unstable();
     world.remove_objects(&gone);
@@ -213,6 +216,7 @@ pub fn execute_push(
             moving: settled.moving,
             sunk,
             friction: state.objects.first().map_or(0.0, |o| o.friction),
+            sunk_depth,
         },
         displacement,
         pusher_crossed_wall,

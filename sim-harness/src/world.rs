@@ -41,8 +41,8 @@ impl Default for SimParams {
             allowed_linear_error: 2e-4,
             gravity: 9.81,
             bin_friction: 0.5,
-            rest_linear_speed: 5e-3,
-            rest_angular_speed: 5e-2,
+            rest_linear_speed: 1e-2,
+            rest_angular_speed: 1e-1,
             rest_steps: 12,
             max_settle_steps: 240 * 6,
         }

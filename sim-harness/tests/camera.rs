@@ -72,7 +72,7 @@ fn the_host_reads_the_scan_files_back() {
     let r = small.render(&state, &shapes).unwrap();
     let dir = tempfile::tempdir().unwrap();
     let ply = dir.path().join("scan.ply");
-    let files = write_scan(&small, &r, &ply).unwrap();
+    let files = write_scan(&small, &r, &state.bin, &ply).unwrap();
     let cloud = budge_host::io::ply::read_ply_file(&ply, budge_host::io::Units::Auto).unwrap();
     assert_eq!(cloud.valid_count(), r.cloud.valid_count());
     let (a, b) = (
@@ -87,10 +87,12 @@ fn the_host_reads_the_scan_files_back() {
     let intr = budge_host::io::config::read_intrinsics_file(&files.intrinsics).unwrap();
     assert_eq!(intr.fx, 280.5);
     let tif = dir.path().join("scan.tif");
-    write_scan(&small, &r, &tif).unwrap();
+    write_scan(&small, &r, &state.bin, &tif).unwrap();
     let depth = budge_host::io::tiff::read_depth_tiff_file(&tif, &intr).unwrap();
     assert_eq!(depth.valid_count(), r.cloud.valid_count());
-    assert!(write_scan(&small, &r, &dir.path().join("scan.xyz")).is_err());
+    assert!(write_scan(&small, &r, &state.bin, &dir.path().join("scan.xyz")).is_err());
+    let bin = budge_host::io::config::read_bin_file(&files.bin).unwrap();
+    assert_eq!(bin.bin.max, [0.5, 0.4]);
 }
 
 #[test]
@@ -118,4 +120,23 @@ fn the_sampled_camera_sees_the_whole_bin_floor() {
             );
         }
     }
+}
+
+#[test]
+fn render_clusters_give_the_core_one_cluster_per_visible_object() {
+    let (state, shapes) = box_heap();
+    let cam = Camera::overhead(&state.bin, CAM_HEIGHT, PHOXI_INTRINSICS);
+    let r = cam.render(&state, &shapes).unwrap();
+    let clusters = budge_sim::truth::render_clusters(&state, &r, 10);
+    assert_eq!(clusters.len(), 1);
+    assert_eq!(clusters[0].id, 3);
+    // Only the top face is visible from straight above.
+    assert!(clusters[0]
+        .points
+        .iter()
+        .all(|p| (p[2] - 2.0 * HALF[2]).abs() < 1e-4));
+    let (scene, ids) =
+        budge_sim::truth::core_scene(&state, &clusters, budge::Pusher::default()).unwrap();
+    assert_eq!(ids, vec![3]);
+    assert_eq!(scene.len(), 1);
 }

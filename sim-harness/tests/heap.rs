@@ -138,3 +138,23 @@ mod exact {
         }
     }
 }
+
+/// FNV-1a, 64 bit: a digest whose algorithm cannot change under us (std's hasher may).
+fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, b| {
+        (h ^ u64::from(*b)).wrapping_mul(0x0000_0100_0000_01b3)
+    })
+}
+
+/// A seeded heap pinned by the digest of its file. rapier runs with `enhanced-determinism`, so
+/// this holds on every platform; a change here means the simulation changed (solver settings,
+/// rapier version, sampling), which must be deliberate.
+#[test]
+fn a_seeded_heap_is_pinned_by_its_digest() {
+    let lib = Library::bundled().unwrap();
+    let h = sample_heap(&lib, &params(4), 2024).unwrap();
+    let digest = fnv1a(h.state.to_json().unwrap().as_bytes());
+    assert_eq!(digest, GOLDEN, "digest {digest:#018x}");
+}
+
+const GOLDEN: u64 = 0x6121_7c99_883f_1d24;

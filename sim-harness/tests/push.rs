@@ -120,3 +120,42 @@ fn bad_pushes_are_refused() {
     };
     assert!(execute_push(&state, &shapes, seg, &thin, &PushParams::default()).is_err());
 }
+
+#[test]
+fn every_policy_plans_on_ground_truth_and_its_push_runs() {
+    let lib = Library::bundled().unwrap();
+    let params = budge_sim::heap::HeapParams {
+        count: Some(5),
+        ..budge_sim::heap::HeapParams::default()
+    };
+    let heap = budge_sim::heap::sample_heap(&lib, &params, 31).unwrap();
+    let mut pushed = 0;
+    for policy in budge::Policy::ALL {
+        match budge_sim::cli::plan_and_push(
+            &heap.state,
+            &heap.shapes,
+            policy,
+            1,
+            &PushParams::default(),
+        ) {
+            Ok(run) => {
+                pushed += 1;
+                assert_eq!(run.push.policy, policy.name());
+                assert!(
+                    run.outcome.report.escaped.is_empty(),
+                    "{}",
+                    run.outcome.report
+                );
+                assert!(heap
+                    .state
+                    .objects
+                    .iter()
+                    .any(|o| o.id == run.push.target_id));
+                assert!(!run.outcome.pusher_crossed_wall, "{policy:?}");
+            }
+            Err(budge_sim::SimError::Plan(_)) => {}
+            Err(e) => panic!("{policy:?}: {e}"),
+        }
+    }
+    assert!(pushed >= 3, "only {pushed} policies found a push");
+}
