@@ -3,7 +3,9 @@
 //! 10-object heap on this machine, dt 1/240, 50 solver iterations, one thread).
 //!
 //! Each iteration is a new heap (seed += 1). Before timing, 20 heaps per size are run once to
-//! report the time step, iterations and any escaped, sunk or unsettled objects.
+//! report the time step, iterations, any escaped, sunk or unsettled objects, and the process
+//! CPU time per heap (from /proc/self/stat): the 2-core machine is shared, so wall time is
+//! inflated whenever the load average exceeds the core count.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 
@@ -41,21 +43,42 @@ fn heap_and_push(lib: &Library, n: usize, seed: u64) -> (usize, usize) {
     (lost, moving)
 }
 
+/// User + system CPU time of this process, seconds (Linux /proc; None elsewhere).
+fn cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // Fields after the command name (which may hold spaces) start after the last ')'.
+    let rest = stat.rsplit_once(')')?.1;
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let ticks: f64 = f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?;
+    Some(ticks / 100.0) // USER_HZ is 100 on Linux
+}
+
 fn bench(c: &mut Criterion) {
     let lib = Library::bundled().expect("assets");
     let sim = SimParams::default();
     for n in [5usize, 10] {
         let (mut lost, mut moving) = (0, 0);
+        let cpu0 = cpu_seconds();
+        let mut walls = Vec::new();
         for seed in 0..20 {
+            let t = std::time::Instant::now();
             let (l, m) = heap_and_push(&lib, n, 1000 + seed);
+            walls.push(t.elapsed().as_secs_f64());
             lost += l;
             moving += m;
         }
+        walls.sort_by(f64::total_cmp);
+        let cpu = match (cpu0, cpu_seconds()) {
+            (Some(a), Some(b)) => format!("{:.3} s", (b - a) / 20.0),
+            _ => "n/a".into(),
+        };
         println!(
             "heap_push/{n}: dt = 1/{:.0} s, {} solver iterations, Coulomb friction; over 20 \
-             heaps: {lost} objects escaped or sank, {moving} still moving at the step cap",
+             heaps: {lost} objects escaped or sank, {moving} still moving at the step cap; \
+             median wall {:.3} s, mean CPU {cpu} per heap",
             1.0 / sim.dt,
-            sim.solver_iterations
+            sim.solver_iterations,
+            walls[10]
         );
     }
     let mut g = c.benchmark_group("heap_push");

@@ -30,13 +30,13 @@ pub struct PushParams {
 }
 
 impl Default for PushParams {
-    /// 10 cm/s along the push (quasi-static: a pushed object slides on about
-    /// v^2 / (2 mu g) = 1 mm at mu = 0.5 after the pusher stops), 20 cm/s up and down, 1 cm
+    /// 20 cm/s along the push (near quasi-static: a pushed object slides on about
+    /// v^2 / (2 mu g) = 4 mm at mu = 0.5 after the pusher stops), 50 cm/s up and down, 1 cm
     /// above everything, friction 0.5.
     fn default() -> Self {
         Self {
-            speed: 0.10,
-            vertical_speed: 0.20,
+            speed: 0.20,
+            vertical_speed: 0.50,
             clearance: 0.01,
             friction: 0.5,
             sim: SimParams::default(),
