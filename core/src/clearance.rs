@@ -271,11 +271,7 @@ mod tests {
     use super::*;
     use crate::scene::{Bin, Pusher};
 
-    const BIN: Bin = Bin {
-        min: [0.0, 0.0],
-        max: [0.5, 0.4],
-        wall_height: 0.12,
-    };
+    const BIN: Bin = Bin::TOTE;
 
     fn square(cx: f32, cy: f32, half: f32, top: f32) -> [[f32; 3]; 4] {
         [

@@ -162,11 +162,7 @@ pub fn prefer_push(
 mod tests {
     use super::*;
 
-    const BIN: Bin = Bin {
-        min: [0.0, 0.0],
-        max: [0.5, 0.4],
-        wall_height: 0.12,
-    };
+    const BIN: Bin = Bin::TOTE;
 
     #[test]
     fn separation_of_two_objects_by_hand() {

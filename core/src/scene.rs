@@ -36,6 +36,13 @@ pub struct Bin {
 }
 
 impl Bin {
+    /// A typical picking tote: 0.50 x 0.40 m inside, walls 0.12 m high, corner at the origin.
+    pub const TOTE: Bin = Bin {
+        min: [0.0, 0.0],
+        max: [0.5, 0.4],
+        wall_height: 0.12,
+    };
+
     /// Inner extent along x and y (m).
     pub fn size(&self) -> [f32; 2] {
         [self.max[0] - self.min[0], self.max[1] - self.min[1]]
@@ -322,11 +329,7 @@ impl<const K: usize, const P: usize> Scene<K, P> {
 mod tests {
     use super::*;
 
-    const BIN: Bin = Bin {
-        min: [0.0, 0.0],
-        max: [0.5, 0.4],
-        wall_height: 0.12,
-    };
+    const BIN: Bin = Bin::TOTE;
 
     fn scene() -> Scene<2, 8> {
         Scene::new(BIN, Pusher::default()).unwrap()

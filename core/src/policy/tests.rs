@@ -5,11 +5,7 @@ use crate::clearance::{check, Strictness};
 use crate::geometry::unit;
 use crate::scene::{Bin, Pusher};
 
-const BIN: Bin = Bin {
-    min: [0.0, 0.0],
-    max: [0.5, 0.4],
-    wall_height: 0.12,
-};
+const BIN: Bin = Bin::TOTE;
 
 /// A box's top face as a 5 x 5 grid of points (what a depth camera sees of it).
 fn box_points(cx: f32, cy: f32, hx: f32, hy: f32, top: f32) -> [[f32; 3]; 25] {
