@@ -7,9 +7,11 @@ use serde::{Deserialize, Serialize};
 
 use crate::camera::{write_scan, Camera};
 use crate::error::SimError;
+use crate::grasp::cli::heap_scene;
+use crate::grasp::{evaluate, GraspConfig};
 use crate::heap::{build_shapes, sample_heap, HeapParams, ObjectSet};
 use crate::objects::{Library, ObjectShape};
-use crate::picture::{render_pair, render_state, Arrow};
+use crate::picture::{render_pair, render_state, Arrow, GraspMarks};
 use crate::push::{execute_push, PushParams, Segment};
 use crate::state::HeapState;
 use crate::truth::{core_scene, vertex_clusters};
@@ -89,6 +91,13 @@ pub struct RenderArgs {
     /// PNG to write.
     #[arg(long)]
     pub out: PathBuf,
+    /// Also draw the grasp oracle's best grasps (each object's thin, the heap's best
+    /// parallel-jaw and suction grasps thick, qualities in the legend).
+    #[arg(long)]
+    pub grasps: bool,
+    /// Seed of the grasp oracle with `--grasps` (default: each heap's seed).
+    #[arg(long)]
+    pub grasp_seed: Option<u64>,
     /// Folder of meshes (default: the bundled assets).
     #[arg(long)]
     pub assets: Option<PathBuf>,
@@ -344,13 +353,63 @@ pub fn run_render(args: &RenderArgs, out: &mut dyn Write) -> Result<(), SimError
         }
         None => None,
     };
+    let mut marks = |s: &HeapState, path: &Path| -> Result<Option<GraspMarks>, SimError> {
+        if !args.grasps {
+            return Ok(None);
+        }
+        let m = grasp_marks(&lib, s, args.grasp_seed.unwrap_or(s.seed), path)?;
+        let on = |q: Option<(f64, u32)>| {
+            q.map_or("none".to_string(), |(q, id)| {
+                format!("{q:.2} on object {id}")
+            })
+        };
+        writeln!(
+            out,
+            "{}: best parallel-jaw {}, best suction {}",
+            path.display(),
+            on(m.best_jaw.map(|j| (j.quality, j.object_id))),
+            on(m.best_suction.map(|c| (c.quality, c.object_id)))
+        )
+        .map_err(io_err(path))?;
+        Ok(Some(m))
+    };
     match &args.after {
         Some(a) => {
             let after = HeapState::load(a)?;
-            render_pair(&lib, &state, arrow, &after, &args.out)?;
+            let m0 = marks(&state, &args.heap)?;
+            let m1 = marks(&after, a)?;
+            render_pair(
+                &lib,
+                &state,
+                arrow,
+                &after,
+                [m0.as_ref(), m1.as_ref()],
+                &args.out,
+            )?;
         }
-        None => render_state(&lib, &state, arrow, &args.out)?,
+        None => {
+            let m = marks(&state, &args.heap)?;
+            render_state(&lib, &state, arrow, m.as_ref(), &args.out)?;
+        }
     }
     writeln!(out, "wrote {}", args.out.display()).map_err(io_err(&args.out))?;
     Ok(())
+}
+
+/// The grasp oracle's best grasps on `state` (default configuration, `seed`), ready to draw;
+/// `path` names the heap in errors.
+pub fn grasp_marks(
+    lib: &Library,
+    state: &HeapState,
+    seed: u64,
+    path: &Path,
+) -> Result<GraspMarks, SimError> {
+    let cfg = GraspConfig::default();
+    let scene = heap_scene(state, lib, path)?;
+    let refused = |e: crate::grasp::GraspError| SimError::BadFile {
+        path: path.to_path_buf(),
+        message: format!("grasp oracle: {e}"),
+    };
+    let q = evaluate(&scene, &cfg, seed).map_err(refused)?;
+    GraspMarks::new(&scene, &q, &cfg).map_err(refused)
 }

@@ -1,15 +1,17 @@
 //! Pictures of heaps (tiny-skia PNG): a top-down view above a side view (looking along +y),
 //! each object's convex pieces filled in its colour in depth order, the bin's walls, and a push
-//! drawn as a blue arrow from start (tail) to end (head), as in the paper's Fig. 4 and 5.
+//! drawn as a blue arrow from start (tail) to end (head), as in the paper's Fig. 4 and 5, and
+//! optionally the grasp oracle's best grasps ([`GraspMarks`]).
 
 use std::path::Path;
 
 use tiny_skia::{Color, FillRule, Paint, PathBuilder, Pixmap, Rect, Stroke, Transform};
 
 use crate::error::SimError;
+use crate::grasp::{jaw_contacts, Grasp, GraspConfig, GraspError, GraspScene, SceneQuality};
 use crate::heap::build_shapes;
 use crate::objects::{Library, ObjectShape};
-use crate::state::HeapState;
+use crate::state::{BinSpec, HeapState};
 use crate::truth::to_bin;
 
 /// A push to draw, bin frame, metres.
@@ -19,6 +21,123 @@ pub struct Arrow {
     pub start: [f32; 3],
     /// Head.
     pub end: [f32; 3],
+}
+
+/// Colour of parallel-jaw grasps (the jaw axis between the two contacts), RGB.
+pub const JAW_COLOUR: (u8, u8, u8) = (255, 0, 255);
+/// Colour of suction grasps (a circle of the cup radius at the target), RGB.
+pub const SUCTION_COLOUR: (u8, u8, u8) = (0, 200, 255);
+
+/// A parallel-jaw grasp to draw, bin frame, metres.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct JawMark {
+    /// Object grasped.
+    pub object_id: u32,
+    /// Where the two jaws touch the object (the open jaw ends, `opening` apart along the
+    /// axis, when the closing jaws miss it).
+    pub contacts: [[f32; 3]; 2],
+    /// Robust quality in [0, 1].
+    pub quality: f64,
+}
+
+/// A suction grasp to draw, bin frame, metres.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CupMark {
+    /// Object grasped.
+    pub object_id: u32,
+    /// Where the cup axis meets the surface.
+    pub target: [f32; 3],
+    /// Unit approach, pointing into the object.
+    pub approach: [f32; 3],
+    /// Cup rim radius.
+    pub radius: f32,
+    /// Robust quality in [0, 1].
+    pub quality: f64,
+}
+
+/// The grasp oracle's results drawn over a state: each object's best grasps thin, the heap's
+/// best jaw (Q*_j) and suction (Q*_s) grasps thick, and a legend with their qualities.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct GraspMarks {
+    /// The heap's best parallel-jaw grasp.
+    pub best_jaw: Option<JawMark>,
+    /// The heap's best suction grasp.
+    pub best_suction: Option<CupMark>,
+    /// Every object's best parallel-jaw grasp, scene order.
+    pub object_jaws: Vec<JawMark>,
+    /// Every object's best suction grasp, scene order.
+    pub object_cups: Vec<CupMark>,
+}
+
+impl GraspMarks {
+    /// The marks of `quality`, an [`crate::grasp::evaluate`] result on `scene` with `cfg`.
+    pub fn new(
+        scene: &GraspScene,
+        quality: &SceneQuality,
+        cfg: &GraspConfig,
+    ) -> Result<Self, GraspError> {
+        let index_of = |id: u32| (0..scene.len()).find(|&i| scene.id(i) == Some(id));
+        let mark = |id: u32, g: &crate::grasp::ScoredGrasp| -> Result<Mark, GraspError> {
+            let index = index_of(id).ok_or(GraspError::BadObject {
+                id,
+                what: "the quality names an object the scene does not have",
+            })?;
+            Ok(match g.grasp {
+                Grasp::ParallelJaw(j) => {
+                    let contacts = jaw_contacts(scene, index, &j, cfg)?.unwrap_or_else(|| {
+                        let h = 0.5 * cfg.jaw.max_opening;
+                        let end =
+                            |s: f32| core::array::from_fn(|k| j.centre[k] + s * h * j.axis[k]);
+                        [end(-1.0), end(1.0)]
+                    });
+                    Mark::Jaw(JawMark {
+                        object_id: id,
+                        contacts,
+                        quality: g.quality,
+                    })
+                }
+                Grasp::Suction(c) => Mark::Cup(CupMark {
+                    object_id: id,
+                    target: c.target,
+                    approach: c.approach,
+                    radius: cfg.suction.cup_radius,
+                    quality: g.quality,
+                }),
+            })
+        };
+        let mut out = Self::default();
+        for o in &quality.objects {
+            for best in [o.parallel_jaw.best, o.suction.best].iter().flatten() {
+                match mark(o.id, best)? {
+                    Mark::Jaw(m) => out.object_jaws.push(m),
+                    Mark::Cup(m) => out.object_cups.push(m),
+                }
+            }
+        }
+        for best in [quality.best_jaw, quality.best_suction].iter().flatten() {
+            match mark(best.object_id, &best.scored)? {
+                Mark::Jaw(m) => out.best_jaw = Some(m),
+                Mark::Cup(m) => out.best_suction = Some(m),
+            }
+        }
+        Ok(out)
+    }
+}
+
+enum Mark {
+    Jaw(JawMark),
+    Cup(CupMark),
+}
+
+/// Pixel of bin-frame point `p` in the top view of a single-state picture
+/// ([`render_state`]): x to the right, y up the picture.
+pub fn top_view_pixel(bin: &BinSpec, p: [f32; 3]) -> [f32; 2] {
+    let t = bin.wall_thickness;
+    let top_h = (bin.max[1] - bin.min[1] + 2.0 * t) * SCALE;
+    [
+        MARGIN + (p[0] - bin.min[0] + t) * SCALE,
+        LABEL_H + MARGIN + top_h - (p[1] - bin.min[1] + t) * SCALE,
+    ]
 }
 
 /// Pixels per metre.
@@ -164,6 +283,11 @@ impl Canvas {
 
     /// 8x8 bitmap text, scaled by 2.
     fn text(&mut self, x: f32, y: f32, s: &str) {
+        self.text_scaled(x, y, s, 2.0);
+    }
+
+    /// 8x8 bitmap text, each font pixel `k` x `k`; returns the x after the last glyph.
+    fn text_scaled(&mut self, x: f32, y: f32, s: &str, k: f32) -> f32 {
         use font8x8::UnicodeFonts;
         let mut cx = x;
         for ch in s.chars() {
@@ -171,18 +295,40 @@ impl Canvas {
                 for (row, bits) in glyph.iter().enumerate() {
                     for col in 0..8 {
                         if bits & (1 << col) != 0 {
-                            self.rect(
-                                cx + 2.0 * col as f32,
-                                y + 2.0 * row as f32,
-                                2.0,
-                                2.0,
-                                Color::BLACK,
-                            );
+                            self.rect(cx + k * col as f32, y + k * row as f32, k, k, Color::BLACK);
                         }
                     }
                 }
             }
-            cx += 16.0;
+            cx += 8.0 * k;
+        }
+        cx
+    }
+
+    /// A circle of radius `r` pixels: filled, or stroked `width` pixels wide.
+    fn circle(&mut self, c: [f32; 2], r: f32, colour: Color, width: Option<f32>) {
+        let Some(path) = PathBuilder::from_circle(c[0], c[1], r) else {
+            return;
+        };
+        let mut paint = Paint::default();
+        paint.set_color(colour);
+        paint.anti_alias = true;
+        match width {
+            Some(width) => {
+                let stroke = Stroke {
+                    width,
+                    ..Stroke::default()
+                };
+                self.pix
+                    .stroke_path(&path, &paint, &stroke, Transform::identity(), None);
+            }
+            None => self.pix.fill_path(
+                &path,
+                &paint,
+                FillRule::Winding,
+                Transform::identity(),
+                None,
+            ),
         }
     }
 
@@ -201,6 +347,7 @@ fn draw_state(
     state: &HeapState,
     shapes: &[ObjectShape],
     arrow: Option<Arrow>,
+    grasps: Option<&GraspMarks>,
     label: &str,
 ) {
     let b = state.bin;
@@ -299,13 +446,75 @@ fn draw_state(
             canvas.rect(p[0] - 3.0, p[1] - 3.0, 6.0, 6.0, blue);
         }
     }
+
+    if let Some(g) = grasps {
+        let rgb = |(r, g, b): (u8, u8, u8), a: u8| Color::from_rgba8(r, g, b, a);
+        let views = [&top as &dyn Fn([f32; 3]) -> [f32; 2], &side];
+        let jaw = |canvas: &mut Canvas, m: &JawMark, c: Color, w: f32| {
+            for view in views {
+                let (p, q) = (view(m.contacts[0]), view(m.contacts[1]));
+                canvas.line(p, q, c, w);
+                canvas.circle(p, w + 1.0, c, None);
+                canvas.circle(q, w + 1.0, c, None);
+            }
+        };
+        let cup = |canvas: &mut Canvas, m: &CupMark, c: Color, w: f32| {
+            canvas.circle(top(m.target), m.radius * SCALE, c, Some(w));
+            // Side view: the rim seen edge-on, across the approach.
+            let (ax, az) = (m.approach[0], m.approach[2]);
+            let n = (ax * ax + az * az).sqrt();
+            let (ux, uz) = if n > 1e-6 {
+                (az / n, -ax / n)
+            } else {
+                (1.0, 0.0)
+            };
+            let r = m.radius;
+            let t = m.target;
+            canvas.line(
+                side([t[0] - r * ux, t[1], t[2] - r * uz]),
+                side([t[0] + r * ux, t[1], t[2] + r * uz]),
+                c,
+                w,
+            );
+        };
+        for m in &g.object_jaws {
+            jaw(canvas, m, rgb(JAW_COLOUR, 140), 1.5);
+        }
+        for m in &g.object_cups {
+            cup(canvas, m, rgb(SUCTION_COLOUR, 140), 1.5);
+        }
+        if let Some(m) = &g.best_jaw {
+            jaw(canvas, m, rgb(JAW_COLOUR, 255), 3.0);
+        }
+        if let Some(m) = &g.best_suction {
+            cup(canvas, m, rgb(SUCTION_COLOUR, 255), 3.0);
+        }
+        // Legend after the label: colour swatch, then "jaw Q #object-id".
+        let mut x = panel.x0 + MARGIN + 16.0 * label.chars().count() as f32 + 16.0;
+        let y = panel.y0 + 6.0;
+        let entry =
+            |q: Option<(f64, u32)>| q.map_or("-".to_string(), |(q, id)| format!("{q:.2} #{id}"));
+        let jaw_text = format!(
+            "jaw {}",
+            entry(g.best_jaw.map(|m| (m.quality, m.object_id)))
+        );
+        let cup_text = format!(
+            "cup {}",
+            entry(g.best_suction.map(|m| (m.quality, m.object_id)))
+        );
+        for (c, text) in [(JAW_COLOUR, jaw_text), (SUCTION_COLOUR, cup_text)] {
+            canvas.rect(x, y, 10.0, 8.0, rgb(c, 255));
+            x = canvas.text_scaled(x + 14.0, y, &text, 1.0) + 12.0;
+        }
+    }
 }
 
-/// Draws one state, with an optional push arrow, to a PNG.
+/// Draws one state, with an optional push arrow and grasps, to a PNG.
 pub fn render_state(
     lib: &Library,
     state: &HeapState,
     arrow: Option<Arrow>,
+    grasps: Option<&GraspMarks>,
     out: &Path,
 ) -> Result<(), SimError> {
     let shapes = build_shapes(lib, state)?;
@@ -318,17 +527,20 @@ pub fn render_state(
         state,
         &shapes,
         arrow,
+        grasps,
         &label,
     );
     c.save(out)
 }
 
-/// Draws a before/after pair side by side (the arrow on the "before" state) to a PNG.
+/// Draws a before/after pair side by side (the arrow on the "before" state) to a PNG, with
+/// optional grasps on each.
 pub fn render_pair(
     lib: &Library,
     before: &HeapState,
     arrow: Option<Arrow>,
     after: &HeapState,
+    grasps: [Option<&GraspMarks>; 2],
     out: &Path,
 ) -> Result<(), SimError> {
     let (w, h) = panel_size(before);
@@ -341,9 +553,18 @@ pub fn render_pair(
         before,
         &s0,
         arrow,
+        grasps[0],
         "before",
     );
-    draw_state(&mut c, Panel { x0: w, y0: 0.0 }, after, &s1, None, "after");
+    draw_state(
+        &mut c,
+        Panel { x0: w, y0: 0.0 },
+        after,
+        &s1,
+        None,
+        grasps[1],
+        "after",
+    );
     c.save(out)
 }
 
@@ -365,13 +586,29 @@ pub fn render_policy_grid(
             start: p.start,
             end: p.end,
         });
-        draw_state(&mut c, Panel { x0, y0: 0.0 }, initial, &s0, arrow, name);
+        draw_state(
+            &mut c,
+            Panel { x0, y0: 0.0 },
+            initial,
+            &s0,
+            arrow,
+            None,
+            name,
+        );
         match after {
             Some(a) => {
                 let s1 = build_shapes(lib, a)?;
-                draw_state(&mut c, Panel { x0, y0: h }, a, &s1, None, "after");
+                draw_state(&mut c, Panel { x0, y0: h }, a, &s1, None, None, "after");
             }
-            None => draw_state(&mut c, Panel { x0, y0: h }, initial, &s0, None, "no push"),
+            None => draw_state(
+                &mut c,
+                Panel { x0, y0: h },
+                initial,
+                &s0,
+                None,
+                None,
+                "no push",
+            ),
         }
     }
     c.save(out)

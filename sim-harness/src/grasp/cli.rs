@@ -42,14 +42,22 @@ pub fn heap_quality(
     seed: u64,
     path: &Path,
 ) -> Result<SceneQuality, SimError> {
-    let shapes = build_shapes(lib, state)?;
-    let objects = grasp_objects(state, &shapes)?;
-    let refused = |e: super::GraspError| SimError::BadFile {
+    let scene = heap_scene(state, lib, path)?;
+    evaluate(&scene, cfg, seed).map_err(refused(path))
+}
+
+fn refused(path: &Path) -> impl Fn(super::GraspError) -> SimError + '_ {
+    move |e| SimError::BadFile {
         path: path.to_path_buf(),
         message: format!("grasp oracle: {e}"),
-    };
-    let scene = GraspScene::new(&objects, state.bin.to_grasp()).map_err(refused)?;
-    evaluate(&scene, cfg, seed).map_err(refused)
+    }
+}
+
+/// The grasp oracle's scene of a saved heap (`path` names it in errors).
+pub fn heap_scene(state: &HeapState, lib: &Library, path: &Path) -> Result<GraspScene, SimError> {
+    let shapes = build_shapes(lib, state)?;
+    let objects = grasp_objects(state, &shapes)?;
+    GraspScene::new(&objects, state.bin.to_grasp()).map_err(refused(path))
 }
 
 /// `budge-sim quality`: per object the grasps sampled and kept, the best parallel-jaw and

@@ -339,6 +339,26 @@ pub fn evaluate_jaw_grasp(
     })
 }
 
+/// Where the jaws of `grasp` touch object `index` when they close from the full opening on
+/// its unperturbed geometry (bin frame, metres), for drawing; `None` when a jaw misses the
+/// object or starts inside it.
+pub fn jaw_contacts(
+    scene: &GraspScene,
+    index: usize,
+    grasp: &JawGrasp,
+    cfg: &GraspConfig,
+) -> Result<Option<[[f32; 3]; 2]>, GraspError> {
+    let obj = object_index(scene, index)?;
+    if !grasp.centre.iter().all(|v| v.is_finite()) {
+        return Err(GraspError::BadGrasp("centre is not finite"));
+    }
+    check_unit(&grasp.axis, "axis must be a finite unit vector")?;
+    let centre = parry3d::math::Point::from(grasp.centre);
+    let axis = parry3d::math::Vector::from(grasp.axis);
+    Ok(jaw::close_jaws(obj, &centre, &axis, cfg.jaw.max_opening)
+        .map(|[a, b]| [a.point.into(), b.point.into()]))
+}
+
 /// Collision check and robust quality of a given suction grasp on object `index`.
 pub fn evaluate_suction_grasp(
     scene: &GraspScene,
