@@ -12,10 +12,14 @@ registry prefix cut (e.g. `parry2d-0.25.3/src/query/gjk/gjk.rs:407`). With --che
 key must be listed in ALLOWLIST (one key a line, `#` comments), else the exit code is 1.
 The count is the last line: `panic_sites N`.
 """
+import os
 import re
 import subprocess
 import sys
 from collections import defaultdict
+
+# Project files are keyed relative to the checkout, wherever it is.
+REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
 def main():
@@ -87,7 +91,7 @@ def main():
         frames = [chain[i + 1] for i in range(0, len(chain) - 1, 2)]
         own = [f for f in frames if not f.startswith("/rustc/")]
         key = re.sub(r"^.*/registry/src/[^/]+/", "", own[0] if own else frames[0] if frames else "?")
-        key = re.sub(r"^.*/work/[^/]+/", "", key)
+        key = key.removeprefix(REPO + "/")
         mark = ""
         if allowed is not None and key not in allowed:
             unlisted.append(key)
