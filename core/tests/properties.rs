@@ -117,6 +117,36 @@ fn overlap(a: &[V], b: &[V], slack: f64) -> bool {
     true
 }
 
+/// Euclidean distance between two convex polygons, 0 when they overlap: for disjoint convex
+/// polygons the closest pair is a vertex of one and an edge of the other. (A separating-axis
+/// gap is only a lower bound of it, too strict where two corners face each other.)
+fn distance(a: &[V], b: &[V]) -> f64 {
+    if overlap(a, b, 0.0) {
+        return 0.0;
+    }
+    let point_segment = |p: V, s: V, e: V| {
+        let d = [e[0] - s[0], e[1] - s[1]];
+        let len2 = d[0] * d[0] + d[1] * d[1];
+        let t = if len2 > 0.0 {
+            (((p[0] - s[0]) * d[0] + (p[1] - s[1]) * d[1]) / len2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let q = [s[0] + t * d[0] - p[0], s[1] + t * d[1] - p[1]];
+        (q[0] * q[0] + q[1] * q[1]).sqrt()
+    };
+    let one_way = |a: &[V], b: &[V]| {
+        let mut best = f64::MAX;
+        for &p in a {
+            for k in 0..b.len() {
+                best = best.min(point_segment(p, b[k], b[(k + 1) % b.len()]));
+            }
+        }
+        best
+    };
+    one_way(a, b).min(one_way(b, a))
+}
+
 fn hull(scene: &TestScene, k: usize) -> Vec<V> {
     scene.footprints()[k]
         .hull
@@ -168,10 +198,8 @@ fn recheck(scene: &TestScene, config: &Config, push: &PushAction, strictness: St
     let start_poly = pusher_polygon(pusher, s, dir);
     let margin = config.collision_margin as f64 - 1e-5;
     for &k in &obstacles {
-        assert!(
-            !overlap(&start_poly, &hull(scene, k), margin),
-            "lowered onto {k}"
-        );
+        let gap = distance(&start_poly, &hull(scene, k));
+        assert!(gap >= margin, "lowered within {gap} m of {k}");
     }
     // Walk the sweep: the first obstacle touched must be the target (Full), and the target
     // must be touched early enough to be pushed `min_push_travel`.
@@ -208,7 +236,8 @@ fn recheck(scene: &TestScene, config: &Config, push: &PushAction, strictness: St
     // Reaches the target.
     let mut reached = false;
     let mut u = 0.0;
-    while u <= len - config.min_push_travel as f64 + 1e-4 {
+    // Contact found by sampling can lag the exact one by up to a step.
+    while u <= len - config.min_push_travel as f64 + step {
         let poly = pusher_polygon(pusher, [s[0] + dir[0] * u, s[1] + dir[1] * u], dir);
         if overlap(&poly, &hull(scene, push.target), 1e-6) {
             reached = true;
