@@ -288,3 +288,21 @@ fn confidence_map_drops_weak_pixels() {
         Err(ReadError::RasterMismatch { .. })
     ));
 }
+
+/// Regression (tiff fuzz target): a one-row depth map with an invalid pixel read as an
+/// unorganised cloud holding a hole, against `Cloud`'s invariant. It is refused now.
+#[test]
+fn a_one_row_depth_map_is_refused() {
+    let mut bytes = Cursor::new(Vec::new());
+    budge_host::io::tiff::write_gray_f32_tiff(&mut bytes, 3, 1, &[800.0, 0.0, 810.0]).unwrap();
+    let pinhole = Pinhole {
+        fx: 1000.0,
+        fy: 1000.0,
+        cx: 1.0,
+        cy: 0.0,
+    };
+    assert!(matches!(
+        read_depth_tiff(bytes.get_ref(), &pinhole),
+        Err(ReadError::Unsupported(_))
+    ));
+}

@@ -101,6 +101,13 @@ pub fn read_gray_tiff(bytes: &[u8]) -> Result<(usize, usize, Vec<f32>), ReadErro
 pub fn read_depth_tiff(bytes: &[u8], pinhole: &Pinhole) -> Result<Cloud, ReadError> {
     pinhole.check()?;
     let (w, h, depth) = read_gray_tiff(bytes)?;
+    // A depth map is a raster; one row would read as an unorganised cloud, which may not
+    // hold invalid pixels (found by the tiff fuzz target).
+    if h < 2 {
+        return Err(ReadError::Unsupported(format!(
+            "a depth map of {w} x {h} pixels: at least two rows are needed"
+        )));
+    }
     let cloud = deproject(w, h, &depth, pinhole)?;
     if cloud.valid_count() == 0 {
         return Err(ReadError::Empty);
