@@ -73,11 +73,13 @@ fn bench(c: &mut Criterion) {
             _ => "n/a".into(),
         };
         println!(
-            "heap_push/{n}: dt = 1/{:.0} s, {} solver iterations, Coulomb friction; over 20 \
+            "heap_push/{n}: dt = 1/{:.0} s, {} solver iterations, Coulomb friction, sleep after \
+             {} s at rest; over 20 \
              heaps: {lost} objects escaped or sank, {moving} still moving at the step cap; \
              median wall {:.3} s, mean CPU {cpu} per heap",
             1.0 / sim.dt,
             sim.solver_iterations,
+            sim.sleep_time,
             walls[10]
         );
     }

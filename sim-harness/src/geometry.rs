@@ -165,6 +165,7 @@ mod tests {
             rotation: [0.0, 0.0, 0.0, 1.0],
             linvel: [0.0; 3],
             angvel: [0.0; 3],
+            asleep: false,
         });
         let shapes = vec![lib.build(&spec).unwrap()];
         let g = object_geometry(&state, &shapes).unwrap();
@@ -209,6 +210,7 @@ mod tests {
             rotation: [0.0, 0.0, 0.0, 1.0],
             linvel: [0.0; 3],
             angvel: [0.0; 3],
+            asleep: false,
         });
         let g = &object_geometry(&state, &[shape]).unwrap()[0];
         assert_eq!(g.triangles.len(), 24 - 4);

@@ -248,6 +248,7 @@ pub fn sample_heap(lib: &Library, params: &HeapParams, seed: u64) -> Result<Heap
             rotation: random_rotation(&mut rng),
             linvel: [0.0; 3],
             angvel: [0.0; 3],
+            asleep: false,
         };
         world.add_object(o, &shape)?;
         shapes.push(shape);

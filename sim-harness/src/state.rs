@@ -13,7 +13,10 @@ use crate::objects::ShapeSpec;
 /// Name written in every heap file, so a reader can tell it from other JSON.
 pub const HEAP_FORMAT: &str = "budge-sim-heap";
 /// Version of the heap file layout; a reader refuses any other.
-pub const HEAP_FORMAT_VERSION: u32 = 1;
+pub const HEAP_FORMAT_VERSION: u32 = 2;
+
+/// Older versions this program still reads: version 1 had no `asleep` flag (read as awake).
+pub const HEAP_FORMAT_READS: [u32; 2] = [1, HEAP_FORMAT_VERSION];
 
 /// The bin: inner rectangle, wall height and thickness, metres, bin frame.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -114,6 +117,10 @@ pub struct ObjectState {
     /// Angular velocity, bin frame, rad/s.
     #[serde(with = "crate::exact::array")]
     pub angvel: [f32; 3],
+    /// Asleep in the solver (at rest, so not simulated until something touches it). Saved so
+    /// that a restored heap steps like the one it was saved from.
+    #[serde(default)]
+    pub asleep: bool,
 }
 
 impl ObjectState {
@@ -209,14 +216,15 @@ impl HeapState {
                 "not a heap file (format is not `{HEAP_FORMAT}`)"
             )));
         }
-        if head.version != Some(HEAP_FORMAT_VERSION) {
+        if !head.version.is_some_and(|v| HEAP_FORMAT_READS.contains(&v)) {
             return Err(bad(format!(
-                "heap file version {:?}, this program reads version {HEAP_FORMAT_VERSION}",
+                "heap file version {:?}, this program reads versions {HEAP_FORMAT_READS:?}",
                 head.version
             )));
         }
-        let state: Self = serde_json::from_str(text).map_err(|e| bad(e.to_string()))?;
+        let mut state: Self = serde_json::from_str(text).map_err(|e| bad(e.to_string()))?;
         state.check().map_err(bad)?;
+        state.version = HEAP_FORMAT_VERSION;
         Ok(state)
     }
 

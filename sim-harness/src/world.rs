@@ -3,6 +3,11 @@
 //! Solver settings (checked on this machine for cm-sized objects being pushed): Coulomb friction,
 //! dt = 1/240 s, 10 solver iterations, 0.2 mm allowed penetration. rapier is built with
 //! `enhanced-determinism`, so a world built from the same state steps to the same bits.
+//!
+//! Sleeping: an object below the rest speeds for `sleep_time` is put to sleep by rapier (with
+//! its whole contact island) and costs nothing until something moving touches it. rapier's
+//! defaults (0.4 m/s for 2 s) suit metre-sized bodies; these suit cm-sized ones and more than
+//! halve the cost of a heap and a push (`benches/heap_push.rs`).
 
 use rapier3d::prelude::*;
 
@@ -31,6 +36,9 @@ pub struct SimParams {
     pub rest_steps: usize,
     /// Cap on steps when settling, after which objects still moving are reported.
     pub max_settle_steps: usize,
+    /// Seconds an object must stay below the rest speeds before it is put to sleep;
+    /// `f32::INFINITY` never sleeps.
+    pub sleep_time: f32,
 }
 
 impl Default for SimParams {
@@ -45,6 +53,9 @@ impl Default for SimParams {
             rest_angular_speed: 1e-1,
             rest_steps: 12,
             max_settle_steps: 240 * 6,
+            // 60 steps: long enough that an object balanced on an edge starts to tip before it
+            // could sleep (0.1 s changed no heap's outcome but is within 2x of a tip's onset).
+            sleep_time: 0.25,
         }
     }
 }
@@ -62,11 +73,12 @@ impl SimParams {
             && self.bin_friction >= 0.0
             && pos(self.rest_linear_speed)
             && pos(self.rest_angular_speed)
+            && self.sleep_time > 0.0
         {
             Ok(())
         } else {
             Err(SimError::InvalidParameter(format!(
-                "{self:?}: dt must be in (0, 0.05] s, iterations >= 1, thresholds > 0"
+                "{self:?}: dt must be in (0, 0.05] s, iterations >= 1, thresholds and sleep time > 0"
             )))
         }
     }
@@ -184,11 +196,16 @@ impl World {
             q[3], q[0], q[1], q[2],
         ));
         let iso = Isometry::from_parts(o.translation.into(), rot);
-        let body = RigidBodyBuilder::dynamic()
+        let mut body = RigidBodyBuilder::dynamic()
             .pose(iso)
             .linvel(o.linvel.into())
             .angvel(o.angvel.into())
+            .sleeping(o.asleep)
             .build();
+        let activation = body.activation_mut();
+        activation.normalized_linear_threshold = self.params.rest_linear_speed;
+        activation.angular_threshold = self.params.rest_angular_speed;
+        activation.time_until_sleep = self.params.sleep_time;
         let h = self.bodies.insert(body);
         for (iso, part) in &shape.parts {
             let c = ColliderBuilder::new(part.clone())
@@ -329,6 +346,7 @@ impl World {
             s.rotation = [q.i, q.j, q.k, q.w];
             s.linvel = [b.linvel().x, b.linvel().y, b.linvel().z];
             s.angvel = [b.angvel().x, b.angvel().y, b.angvel().z];
+            s.asleep = b.is_sleeping();
             let mut aabb = Aabb::new_invalid();
             for c in b.colliders() {
                 if let Some(c) = self.colliders.get(*c) {

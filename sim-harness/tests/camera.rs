@@ -20,6 +20,7 @@ fn box_heap() -> (HeapState, Vec<budge_sim::objects::ObjectShape>) {
         rotation: [0.0, 0.0, 0.0, 1.0],
         linvel: [0.0; 3],
         angvel: [0.0; 3],
+        asleep: false,
     });
     (state, vec![lib.build(&spec).unwrap()])
 }

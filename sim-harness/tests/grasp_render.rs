@@ -21,6 +21,7 @@ fn box_heap() -> HeapState {
         rotation: [0.0, 0.0, 0.0, 1.0],
         linvel: [0.0; 3],
         angvel: [0.0; 3],
+        asleep: false,
     });
     state
 }

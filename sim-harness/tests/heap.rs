@@ -91,6 +91,33 @@ fn a_file_of_another_version_or_kind_is_refused() {
 }
 
 #[test]
+fn a_version_1_file_reads_with_every_object_awake() {
+    let lib = Library::bundled().unwrap();
+    let h = sample_heap(&lib, &params(3), 1).unwrap();
+    let v1 = h
+        .state
+        .to_json()
+        .unwrap()
+        .replace(
+            &format!("\"version\": {HEAP_FORMAT_VERSION}"),
+            "\"version\": 1",
+        )
+        .replace(",\n      \"asleep\": true", "")
+        .replace(",\n      \"asleep\": false", "");
+    assert!(!v1.contains("asleep"), "{v1}");
+    let back = HeapState::from_json(&v1, std::path::Path::new("v1.json")).unwrap();
+    assert_eq!(back.version, HEAP_FORMAT_VERSION);
+    assert_eq!(back.objects.len(), h.state.objects.len());
+    assert!(back.objects.iter().all(|o| !o.asleep));
+    for (a, b) in back.objects.iter().zip(&h.state.objects) {
+        assert_eq!(
+            a.translation.map(f32::to_bits),
+            b.translation.map(f32::to_bits)
+        );
+    }
+}
+
+#[test]
 fn out_of_range_heap_parameters_are_refused() {
     let lib = Library::bundled().unwrap();
     for p in [
@@ -130,6 +157,7 @@ mod exact {
                 rotation: [0.0, 0.0, 0.0, 1.0],
                 linvel: v,
                 angvel: [v[2], v[0], v[1]],
+                asleep: false,
             });
             let back = HeapState::from_json(&s.to_json().unwrap(), std::path::Path::new("x")).unwrap();
             let o = &back.objects[0];
@@ -157,4 +185,4 @@ fn a_seeded_heap_is_pinned_by_its_digest() {
     assert_eq!(digest, GOLDEN, "digest {digest:#018x}");
 }
 
-const GOLDEN: u64 = 0x6121_7c99_883f_1d24;
+const GOLDEN: u64 = 0xacba_7d8b_2cd3_1fa3;

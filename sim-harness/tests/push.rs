@@ -23,6 +23,7 @@ fn cube_at(lib: &Library, x: f32) -> (HeapState, Vec<budge_sim::objects::ObjectS
         rotation: [0.0, 0.0, 0.0, 1.0],
         linvel: [0.0; 3],
         angvel: [0.0; 3],
+        asleep: false,
     });
     let shapes = vec![shape];
     let mut w = World::from_state(&state, &shapes, SimParams::default()).unwrap();
@@ -158,4 +159,31 @@ fn every_policy_plans_on_ground_truth_and_its_push_runs() {
         }
     }
     assert!(pushed >= 3, "only {pushed} policies found a push");
+}
+
+#[test]
+fn a_sleeping_box_restored_from_its_file_is_woken_and_pushed() {
+    let lib = Library::bundled().unwrap();
+    let (state, shapes) = cube_at(&lib, 0.15);
+    let mut w = World::from_state(&state, &shapes, SimParams::default()).unwrap();
+    for _ in 0..240 {
+        w.step();
+    }
+    let asleep = w.state();
+    assert!(asleep.objects[0].asleep, "a resting box sleeps within 1 s");
+    let text = asleep.to_json().unwrap();
+    let restored = HeapState::from_json(&text, std::path::Path::new("sleeping.json")).unwrap();
+    assert_eq!(restored, asleep);
+    let seg = Segment {
+        start: [0.05, 0.2, 0.01],
+        end: [0.25, 0.2, 0.01],
+    };
+    let pusher = budge::Pusher::default();
+    let out = execute_push(&restored, &shapes, seg, &pusher, &PushParams::default()).unwrap();
+    let moved = out.state.objects[0].translation[0] - asleep.objects[0].translation[0];
+    let expected = 0.25 - (asleep.objects[0].translation[0] - HALF - 0.5 * pusher.thickness);
+    assert!(
+        (moved - expected).abs() < 0.01,
+        "moved {moved} m, pusher travelled {expected} m past contact"
+    );
 }

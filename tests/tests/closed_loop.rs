@@ -37,6 +37,7 @@ fn tote(lib: &Library) -> (HeapState, Vec<budge_sim::objects::ObjectShape>) {
             rotation: [0.0, 0.0, 0.0, 1.0],
             linvel: [0.0; 3],
             angvel: [0.0; 3],
+            asleep: false,
         });
     }
     let mut world = World::from_state(&state, &shapes, SimParams::default()).unwrap();

@@ -34,6 +34,7 @@ fn boxes() -> (HeapState, Vec<budge_sim::objects::ObjectShape>) {
             rotation: [0.0, 0.0, 0.0, 1.0],
             linvel: [0.0; 3],
             angvel: [0.0; 3],
+            asleep: false,
         });
     }
     (state, shapes)
