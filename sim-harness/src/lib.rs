@@ -23,6 +23,7 @@ pub mod objects;
 pub mod picture;
 pub mod push;
 pub mod state;
+pub mod study;
 pub mod truth;
 pub mod world;
 
