@@ -14,7 +14,7 @@ use crate::objects::{Library, ObjectShape};
 use crate::picture::{render_pair, render_state, Arrow, GraspMarks};
 use crate::push::{execute_push, PushParams, Segment};
 use crate::state::HeapState;
-use crate::truth::{core_scene, vertex_clusters};
+use crate::truth::{core_scene, vertex_clusters, TruthCluster};
 
 /// Arguments of `budge-sim heap`.
 #[derive(Clone, Debug, clap::Args)]
@@ -226,8 +226,21 @@ pub fn plan_and_push(
     params: &PushParams,
 ) -> Result<PolicyRun, SimError> {
     let clusters = vertex_clusters(state, shapes);
+    plan_and_push_on(state, shapes, &clusters, policy, seed, params)
+}
+
+/// Plans `policy` on `clusters` (ground truth or segmented from a scan; each cluster's `id`
+/// is reported as the push's target) and executes its push on `state`.
+pub fn plan_and_push_on(
+    state: &HeapState,
+    shapes: &[ObjectShape],
+    clusters: &[TruthCluster],
+    policy: budge::Policy,
+    seed: u64,
+    params: &PushParams,
+) -> Result<PolicyRun, SimError> {
     let pusher = budge::Pusher::default();
-    let (scene, ids) = core_scene(state, &clusters, pusher)?;
+    let (scene, ids) = core_scene(state, clusters, pusher)?;
     let planner =
         budge::Planner::new(budge::Config::default()).map_err(|e| SimError::Plan(e.to_string()))?;
     let action = planner
