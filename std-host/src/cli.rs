@@ -7,6 +7,7 @@ use std::time::Instant;
 use clap::{Args, Parser, Subcommand};
 use serde::Serialize;
 
+use crate::capacity::HostScene;
 use crate::cloud::{CameraToBin, Cloud};
 use crate::io::config::{
     read_bin_file, read_extrinsics_file, read_intrinsics_file, BinFile, ConfigError,
@@ -282,24 +283,49 @@ fn load_scan(scan: &ScanArgs, timings: &mut Timings) -> Result<LoadedScan, CliEr
     })
 }
 
-fn segment_scan(
-    scan: &ScanArgs,
-    timings: &mut Timings,
-) -> Result<(LoadedScan, Segmentation), CliError> {
-    let loaded = load_scan(scan, timings)?;
+/// A scan segmented into a scene the planner accepts, its warnings already printed.
+struct ScanScene {
+    path: PathBuf,
+    seg: Segmentation,
+    file: SceneFile,
+    scene: HostScene,
+    /// When building the scene began: `plan` counts that time in its "plan" stage.
+    scene_started: Instant,
+    /// Stage times so far (read, frame, crop, ...).
+    timings: Timings,
+}
+
+/// The part `plan --cloud` and `segment` share: read, segment, warn, build and check the scene.
+fn segment_scan(scan: &ScanArgs, err: &mut dyn Write) -> Result<ScanScene, CliError> {
+    let mut timings = Timings::default();
+    let loaded = load_scan(scan, &mut timings)?;
     let seg = segment_cloud(
         &loaded.cloud,
         &loaded.camera_to_bin,
         &loaded.bin.bin,
         &scan.segment,
         scan.method,
-        timings,
+        &mut timings,
     )
     .map_err(|source| CliError::Segment {
         path: loaded.path.clone(),
         source,
     })?;
-    Ok((loaded, seg))
+    for w in &seg.warnings {
+        writeln!(err, "warning: {}: {w}", loaded.path.display())?;
+    }
+    let scene_started = Instant::now();
+    let file = seg.to_scene_file(loaded.bin.bin, loaded.bin.pusher);
+    // Check the scene is one the planner accepts, so a written file cannot fail on replay.
+    let scene = file.to_scene().map_err(scene_err(&loaded.path))?;
+    Ok(ScanScene {
+        path: loaded.path,
+        seg,
+        file,
+        scene,
+        scene_started,
+        timings,
+    })
 }
 
 /// JSON printed by `budge plan --cloud ... --json`.
@@ -319,16 +345,16 @@ fn run_plan_cloud(
     out: &mut dyn Write,
     err: &mut dyn Write,
 ) -> Result<(), CliError> {
-    let mut timings = Timings::default();
-    let (loaded, seg) = segment_scan(&args.scan, &mut timings)?;
-    for w in &seg.warnings {
-        writeln!(err, "warning: {}: {w}", loaded.path.display())?;
-    }
-    let t = Instant::now();
-    let file = seg.to_scene_file(loaded.bin.bin, loaded.bin.pusher);
-    let scene = file.to_scene().map_err(scene_err(&loaded.path))?;
+    let ScanScene {
+        path,
+        seg,
+        file,
+        scene,
+        scene_started,
+        mut timings,
+    } = segment_scan(&args.scan, err)?;
     let pushes = plan_scene(&planner()?, &scene, args.policy, args.seed);
-    let t = timings.lap("plan", t);
+    let t = timings.lap("plan", scene_started);
     if let Some(png) = &args.scan.overlay {
         write_overlay(png, &file.bin, &seg.reduced, &pushes)?;
         timings.lap("overlay", t);
@@ -347,7 +373,7 @@ fn run_plan_cloud(
             },
         )
     } else {
-        write_summary(out, &loaded.path, &seg, &pushes, &timings)
+        write_summary(out, &path, &seg, &pushes, &timings)
     }
 }
 
@@ -399,14 +425,13 @@ fn run_segment(
     out: &mut dyn Write,
     err: &mut dyn Write,
 ) -> Result<(), CliError> {
-    let mut timings = Timings::default();
-    let (loaded, seg) = segment_scan(&args.scan, &mut timings)?;
-    for w in &seg.warnings {
-        writeln!(err, "warning: {}: {w}", loaded.path.display())?;
-    }
-    let file = seg.to_scene_file(loaded.bin.bin, loaded.bin.pusher);
-    // Check the written scene is one the planner accepts, so a replay cannot fail later.
-    file.to_scene().map_err(scene_err(&loaded.path))?;
+    let ScanScene {
+        path,
+        seg,
+        file,
+        timings,
+        ..
+    } = segment_scan(&args.scan, err)?;
     if let Some(png) = &args.scan.overlay {
         write_overlay(png, &file.bin, &seg.reduced, &[])?;
     }
@@ -428,7 +453,7 @@ fn run_segment(
     writeln!(
         err,
         "{}: {} clusters ({} neighbour search); time (ms): {}",
-        loaded.path.display(),
+        path.display(),
         seg.clusters.len(),
         seg.method,
         stages.join(", ")
