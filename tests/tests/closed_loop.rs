@@ -9,37 +9,22 @@ use budge_host::pipeline::{segment_cloud, ClusterMethod, Timings};
 use budge_host::scene_file::BinSpec as HostBin;
 use budge_host::segment::SegmentParams;
 use budge_sim::camera::Camera;
-use budge_sim::objects::{Library, ShapeSpec};
+use budge_sim::objects::Library;
 use budge_sim::push::{execute_push, PushParams, Segment};
-use budge_sim::state::{BinSpec, HeapState, ObjectState};
+use budge_sim::state::HeapState;
 use budge_sim::world::{SimParams, World};
+use budge_tests::boxes_in_tote;
 
 /// Four 4-6 cm boxes on the floor of the default tote, two of them 1 cm apart: a settled
 /// state with known geometry.
 fn tote(lib: &Library) -> (HeapState, Vec<budge_sim::objects::ObjectShape>) {
-    let boxes: [([f32; 2], [f32; 3]); 4] = [
+    let boxes = [
         ([0.20, 0.18], [0.02, 0.03, 0.02]),
         ([0.25, 0.18], [0.02, 0.02, 0.025]),
         ([0.38, 0.28], [0.03, 0.02, 0.02]),
         ([0.10, 0.30], [0.025, 0.025, 0.03]),
     ];
-    let mut state = HeapState::new(BinSpec::default(), 3);
-    let mut shapes = Vec::new();
-    for (id, (xy, half)) in boxes.into_iter().enumerate() {
-        let spec = ShapeSpec::Cuboid { half_extents: half };
-        shapes.push(lib.build(&spec).unwrap());
-        state.objects.push(ObjectState {
-            id: id as u32,
-            shape: spec,
-            density: 500.0,
-            friction: 0.5,
-            translation: [xy[0], xy[1], half[2] + 0.001],
-            rotation: [0.0, 0.0, 0.0, 1.0],
-            linvel: [0.0; 3],
-            angvel: [0.0; 3],
-            asleep: false,
-        });
-    }
+    let (state, shapes) = boxes_in_tote(lib, 3, &boxes, 500.0, 0.001).unwrap();
     let mut world = World::from_state(&state, &shapes, SimParams::default()).unwrap();
     assert!(world.settle().at_rest);
     (world.state(), shapes)

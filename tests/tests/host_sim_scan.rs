@@ -8,36 +8,17 @@ use budge_host::pipeline::{segment_cloud, ClusterMethod, Timings};
 use budge_host::scene_file::BinSpec as HostBin;
 use budge_host::segment::SegmentParams;
 use budge_sim::camera::{Camera, PixelLabel, PHOXI_INTRINSICS};
-use budge_sim::objects::{Library, ShapeSpec};
-use budge_sim::state::{BinSpec, HeapState, ObjectState};
+use budge_sim::objects::Library;
+use budge_sim::state::HeapState;
+use budge_tests::boxes_in_tote;
 
 fn boxes() -> (HeapState, Vec<budge_sim::objects::ObjectShape>) {
-    let lib = Library::bundled().unwrap();
-    let mut state = HeapState::new(BinSpec::default(), 0);
-    let mut shapes = Vec::new();
-    for (id, (xy, half)) in [
+    let boxes = [
         ([0.12, 0.12], [0.03, 0.02, 0.015]),
         ([0.33, 0.14], [0.025, 0.025, 0.03]),
         ([0.24, 0.29], [0.04, 0.02, 0.02]),
-    ]
-    .into_iter()
-    .enumerate()
-    {
-        let spec = ShapeSpec::Cuboid { half_extents: half };
-        shapes.push(lib.build(&spec).unwrap());
-        state.objects.push(ObjectState {
-            id: id as u32,
-            shape: spec,
-            density: 800.0,
-            friction: 0.5,
-            translation: [xy[0], xy[1], half[2]],
-            rotation: [0.0, 0.0, 0.0, 1.0],
-            linvel: [0.0; 3],
-            angvel: [0.0; 3],
-            asleep: false,
-        });
-    }
-    (state, shapes)
+    ];
+    boxes_in_tote(&Library::bundled().unwrap(), 0, &boxes, 800.0, 0.0).unwrap()
 }
 
 #[test]
