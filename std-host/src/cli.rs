@@ -212,7 +212,7 @@ fn pinhole(scan: &ScanArgs) -> Result<Option<Pinhole>, CliError> {
         return Ok(Some(read_intrinsics_file(p)?));
     }
     Ok(scan.camera.as_ref().and_then(|v| match v.as_slice() {
-        &[fx, fy, cx, cy] => Some(Pinhole { fx, fy, cx, cy }),
+        &[fx, fy, cx, cy] => Some(Pinhole::ideal(fx, fy, cx, cy)),
         _ => None,
     }))
 }

@@ -9,12 +9,7 @@ use budge_host::io::ply::{read_ply, write_phoxi_ply, PlyEncoding};
 use budge_host::io::tiff::{read_depth_tiff, write_depth_tiff, Pinhole};
 use budge_host::io::{ReadError, Units};
 
-const PINHOLE: Pinhole = Pinhole {
-    fx: 50.0,
-    fy: 52.0,
-    cx: 7.5,
-    cy: 4.5,
-};
+const PINHOLE: Pinhole = Pinhole::ideal(50.0, 52.0, 7.5, 4.5);
 
 /// An organised 16 x 10 cloud rendered from a tilted plane 1.1 m away, every 7th pixel invalid.
 fn organised() -> Cloud {
@@ -295,12 +290,7 @@ fn confidence_map_drops_weak_pixels() {
 fn a_one_row_depth_map_is_refused() {
     let mut bytes = Cursor::new(Vec::new());
     budge_host::io::tiff::write_gray_f32_tiff(&mut bytes, 3, 1, &[800.0, 0.0, 810.0]).unwrap();
-    let pinhole = Pinhole {
-        fx: 1000.0,
-        fy: 1000.0,
-        cx: 1.0,
-        cy: 0.0,
-    };
+    let pinhole = Pinhole::ideal(1000.0, 1000.0, 1.0, 0.0);
     assert!(matches!(
         read_depth_tiff(bytes.get_ref(), &pinhole),
         Err(ReadError::Unsupported(_))

@@ -28,6 +28,9 @@
 //! fy = 1122.0
 //! cx = 516.0
 //! cy = 386.0
+//! # optional lens distortion, OpenCV order (4, 5, 8, 12 or 14 values; PhoXi calibrations
+//! # give these): k1, k2, p1, p2[, k3[, k4, k5, k6[, s1, s2, s3, s4[, tx, ty]]]]
+//! # distortion = [-0.08, 0.11, 0.0004, -0.0002, -0.03]
 //! ```
 
 use std::path::{Path, PathBuf};
@@ -35,6 +38,7 @@ use std::path::{Path, PathBuf};
 use serde::de::DeserializeOwned;
 use serde::Deserialize;
 
+use super::lens::Distortion;
 use super::tiff::Pinhole;
 use crate::cloud::CameraToBin;
 use crate::scene_file::{BinSpec, PusherSpec};
@@ -240,7 +244,7 @@ pub fn read_extrinsics_file(path: &Path) -> Result<CameraToBin, ConfigError> {
     Ok(CameraToBin { matrix })
 }
 
-#[derive(Clone, Copy, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct IntrinsicsFile {
     #[serde(default = "default_version")]
@@ -249,17 +253,26 @@ struct IntrinsicsFile {
     fy: f64,
     cx: f64,
     cy: f64,
+    /// OpenCV order: k1, k2, p1, p2[, k3[, k4, k5, k6[, s1, s2, s3, s4[, tx, ty]]]].
+    #[serde(default)]
+    distortion: Vec<f64>,
 }
 
-/// Reads pinhole intrinsics (pixels).
+/// Reads pinhole intrinsics (pixels) and the optional lens distortion.
 pub fn read_intrinsics_file(path: &Path) -> Result<Pinhole, ConfigError> {
     let f: IntrinsicsFile = load(path)?;
     check_version(path, f.version)?;
+    let distortion =
+        Distortion::from_opencv(&f.distortion).map_err(|message| ConfigError::Invalid {
+            path: path.to_path_buf(),
+            message,
+        })?;
     Ok(Pinhole {
         fx: f.fx,
         fy: f.fy,
         cx: f.cx,
         cy: f.cy,
+        distortion,
     })
 }
 

@@ -4,6 +4,7 @@
 //! Every reader converts to metres once, here at the edge; nothing past `io` sees millimetres.
 
 pub mod config;
+pub mod lens;
 pub mod pcd;
 pub mod ply;
 pub mod tiff;

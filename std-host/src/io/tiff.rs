@@ -3,7 +3,8 @@
 //! Built on the maintained `tiff` crate.
 //!
 //! Deprojection uses OpenCV's convention: integer pixel (u, v) is the pixel centre, and
-//! x = (u - cx) z / fx, y = (v - cy) z / fy in the camera frame (x right, y down, z forward).
+//! x = (u - cx) z / fx, y = (v - cy) z / fy in the camera frame (x right, y down, z forward),
+//! after undistorting (x, y) when the intrinsics carry lens distortion ([`super::lens`]).
 
 use std::io::{Cursor, Seek, Write};
 use std::path::Path;
@@ -11,10 +12,12 @@ use std::path::Path;
 use tiff::decoder::{Decoder, DecodingResult};
 use tiff::encoder::{colortype, TiffEncoder};
 
+pub use super::lens::Distortion;
 use super::{at, read_bytes, FileError, ReadError};
 use crate::cloud::{Cloud, Intrinsics};
 
-/// Pinhole parameters without the image size (the TIFF supplies it), pixels.
+/// Pinhole parameters without the image size (the TIFF supplies it), pixels, and the lens
+/// distortion ([`Distortion::NONE`] for an ideal pinhole).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Deserialize, serde::Serialize)]
 pub struct Pinhole {
     /// Focal length along x, pixels.
@@ -25,12 +28,30 @@ pub struct Pinhole {
     pub cx: f64,
     /// Principal point y, pixels.
     pub cy: f64,
+    /// Lens distortion.
+    #[serde(default)]
+    pub distortion: Distortion,
 }
 
 impl Pinhole {
+    /// An ideal pinhole (no distortion).
+    pub const fn ideal(fx: f64, fy: f64, cx: f64, cy: f64) -> Self {
+        Self {
+            fx,
+            fy,
+            cx,
+            cy,
+            distortion: Distortion::NONE,
+        }
+    }
+
     fn check(&self) -> Result<(), ReadError> {
+        let d = &self.distortion;
         let ok = [self.fx, self.fy, self.cx, self.cy]
             .iter()
+            .chain(&d.k)
+            .chain(&d.p)
+            .chain(&d.s)
             .all(|v| v.is_finite())
             && self.fx > 0.0
             && self.fy > 0.0;
@@ -38,8 +59,8 @@ impl Pinhole {
             Ok(())
         } else {
             Err(ReadError::Invalid(format!(
-                "intrinsics fx = {}, fy = {}, cx = {}, cy = {} (focal lengths must be positive and all finite)",
-                self.fx, self.fy, self.cx, self.cy
+                "intrinsics fx = {}, fy = {}, cx = {}, cy = {}, {:?} (focal lengths must be positive and all finite)",
+                self.fx, self.fy, self.cx, self.cy, self.distortion
             )))
         }
     }
@@ -47,12 +68,7 @@ impl Pinhole {
 
 impl From<Intrinsics> for Pinhole {
     fn from(i: Intrinsics) -> Self {
-        Pinhole {
-            fx: i.fx,
-            fy: i.fy,
-            cx: i.cx,
-            cy: i.cy,
-        }
+        Pinhole::ideal(i.fx, i.fy, i.cx, i.cy)
     }
 }
 
@@ -115,7 +131,9 @@ pub fn read_depth_tiff(bytes: &[u8], pinhole: &Pinhole) -> Result<Cloud, ReadErr
     Ok(cloud)
 }
 
-/// Deprojects a depth raster (millimetres, row-major) to an organised cloud in metres.
+/// Deprojects a depth raster (millimetres, row-major) to an organised cloud in metres. With
+/// lens distortion, a pixel whose ray the model cannot invert (far outside the calibrated
+/// field) is missing.
 #[allow(clippy::cast_possible_truncation)]
 pub fn deproject(
     width: usize,
@@ -134,7 +152,7 @@ pub fn deproject(
     }
     let mut points_cam = Vec::with_capacity(depth_mm.len());
     for v in 0..height {
-        let ry = (v as f64 - pinhole.cy) / pinhole.fy;
+        let yd = (v as f64 - pinhole.cy) / pinhole.fy;
         for u in 0..width {
             let d = depth_mm[v * width + u];
             if !(d.is_finite() && d > 0.0) {
@@ -142,8 +160,9 @@ pub fn deproject(
                 continue;
             }
             let z = f64::from(d) * 1e-3;
-            let rx = (u as f64 - pinhole.cx) / pinhole.fx;
-            points_cam.push(Some([(rx * z) as f32, (ry * z) as f32, z as f32]));
+            let xd = (u as f64 - pinhole.cx) / pinhole.fx;
+            let ray = pinhole.distortion.undistort(xd, yd);
+            points_cam.push(ray.map(|(rx, ry)| [(rx * z) as f32, (ry * z) as f32, z as f32]));
         }
     }
     Ok(Cloud {
