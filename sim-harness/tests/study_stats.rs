@@ -612,3 +612,27 @@ fn bar_chart_refuses_mismatched_input_and_reports_the_file() {
         other => panic!("expected an I/O error, got {other:?}"),
     }
 }
+
+#[test]
+fn study_sized_data_with_outliers_recovers_the_effects() {
+    // The paper's scale: ~1000 heaps x 5 policies, Normal noise plus 3 % wild values.
+    let truth = [0.0, 0.07, 0.08, 0.0, -0.02];
+    let mut data = simulated(1907, 1000, &truth, 0.05);
+    let mut rng = Pcg64::seed_from_u64(481);
+    for o in data.iter_mut() {
+        if rng.random_bool(0.03) {
+            o.value += if rng.random_bool(0.5) { 1.0 } else { -0.6 };
+        }
+    }
+    let r = robust_fixed_effects(&data, 5).unwrap();
+    assert_eq!((r.observations, r.heaps), (5000, 1000));
+    assert!(r.iterations < 200, "{} IRLS iterations", r.iterations);
+    for (c, t) in r.coefficients.iter().zip(&truth[1..]) {
+        assert!(close(c.estimate, *t, 0.008), "{c:?} vs {t}");
+    }
+    assert!(r.coefficients[0].p < 1e-6 && r.coefficients[1].p < 1e-6);
+    assert!(r.coefficients[2].p > 0.01, "{:?}", r.coefficients[2]);
+    let anova = repeated_measures_anova(&data, 5).unwrap();
+    assert_eq!((anova.df_treatment, anova.df_error), (4.0, 3996.0));
+    assert!(anova.p < 1e-6);
+}

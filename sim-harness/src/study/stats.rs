@@ -564,8 +564,13 @@ pub fn robust_fixed_effects(
     let m = s_dpsi / nf;
     // ψ' is 0 or 1, so its population variance is m (1 - m).
     let var_dpsi = m * (1.0 - m);
+    // The MAD puts half the |r / s| below 0.6745 < c, so m >= 1/2; guarded, not assumed.
     if m <= 0.0 {
-        return Err(StatsError::ZeroScale);
+        return Err(StatsError::SingularDesign {
+            reason:
+                "no residual lies within the Huber threshold, so the H1 covariance is undefined"
+                    .into(),
+        });
     }
     let k_corr = 1.0 + params as f64 / nf * var_dpsi / (m * m);
     let factor = k_corr * k_corr * (ss_psi / df_resid) * scale * scale / (m * m);
