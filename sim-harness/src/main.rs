@@ -28,6 +28,9 @@ enum Command {
     /// Score a heap with the robust grasp-quality oracle: per object the grasps sampled and
     /// kept and the best parallel-jaw, suction and overall quality; then Q*_j, Q*_s, Q*_o.
     Quality(budge_sim::grasp::cli::QualityArgs),
+    /// The paper's §VI study: Algorithm 1 on N heaps, every policy rolled out on each
+    /// recorded heap, improvable heaps, statistics, records.csv, report.json/.md, Fig. 2 and 3.
+    Study(budge_sim::study::cli::StudyArgs),
 }
 
 fn main() -> ExitCode {
@@ -40,9 +43,17 @@ fn main() -> ExitCode {
         Command::Scan(a) => cli::run_scan(a, &mut out),
         Command::Render(a) => cli::run_render(a, &mut out),
         Command::Quality(a) => budge_sim::grasp::cli::run_quality(a, &mut out),
+        Command::Study(a) => budge_sim::study::cli::run_study(a, &mut out),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
+        // A study's bad arguments are usage errors, like clap's (exit code 2).
+        Err(e @ budge_sim::SimError::InvalidParameter(_))
+            if matches!(args.command, Command::Study(_)) =>
+        {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
         Err(e) => {
             eprintln!("error: {e}");
             ExitCode::FAILURE

@@ -172,6 +172,35 @@ impl Default for RobustConfig {
     }
 }
 
+/// Proximity pruning of Algorithm 1 ("prune U using collision checking and proximity to other
+/// grasps"): among the collision-free candidates of one object, in sampling order, a grasp is
+/// dropped when a grasp kept before it is this close. A distance of 0 keeps every grasp.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ProximityConfig {
+    /// Jaw grasps whose centres are within this distance of a kept one, metres, ...
+    pub jaw_distance: f32,
+    /// ... and whose axes are within this angle of its axis (either sense), radians.
+    pub jaw_angle: f32,
+    /// Suction grasps whose targets are within this distance of a kept one, metres, ...
+    pub suction_distance: f32,
+    /// ... and whose approaches are within this angle of its approach, radians.
+    pub suction_angle: f32,
+}
+
+impl Default for ProximityConfig {
+    /// 2 mm and 5°: well under the 3-4 mm pose noise of the robust samples, so a dropped grasp
+    /// is a near copy of a kept one (its quality differs only by sampling noise), while the
+    /// 100 samples of a small object's few faces lose their exact repeats.
+    fn default() -> Self {
+        Self {
+            jaw_distance: 0.002,
+            jaw_angle: 5.0_f32.to_radians(),
+            suction_distance: 0.002,
+            suction_angle: 5.0_f32.to_radians(),
+        }
+    }
+}
+
 /// Everything the oracle needs besides the scene and the seed.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct GraspConfig {
@@ -183,6 +212,9 @@ pub struct GraspConfig {
     pub suction: SuctionConfig,
     /// Perturbations of the robust quality.
     pub robust: RobustConfig,
+    /// Proximity pruning of near-duplicate grasps.
+    #[serde(default)]
+    pub proximity: ProximityConfig,
 }
 
 fn positive(v: f32, what: &'static str) -> Result<(), GraspError> {
@@ -295,6 +327,20 @@ impl GraspConfig {
         )?;
         non_negative(r.friction_sigma, "robust.friction_sigma must be >= 0")?;
         positive(r.friction_min, "robust.friction_min must be > 0")?;
+        let p = &self.proximity;
+        non_negative(p.jaw_distance, "proximity.jaw_distance must be >= 0")?;
+        non_negative(
+            p.suction_distance,
+            "proximity.suction_distance must be >= 0",
+        )?;
+        for (a, what) in [
+            (p.jaw_angle, "proximity.jaw_angle must be in [0, π]"),
+            (p.suction_angle, "proximity.suction_angle must be in [0, π]"),
+        ] {
+            if !(a.is_finite() && (0.0..=core::f32::consts::PI).contains(&a)) {
+                return Err(GraspError::BadConfig(what));
+            }
+        }
         Ok(())
     }
 }

@@ -272,10 +272,38 @@ pub fn generate(
 ) -> Result<HeapRun, SimError> {
     params.check()?;
     let heap = sample_heap(lib, &params.heap, seed)?;
-    let dropped = heap.report.dropped;
-    let lost_in_drop = heap.report.escaped.len() + heap.report.sunk.len();
-    let friction = heap.report.friction;
-    let (mut state, mut shapes) = (heap.state, heap.shapes);
+    let mut run = grasp_until_stuck(heap.state, heap.shapes, params, heap_index, seed)?;
+    run.dropped = heap.report.dropped;
+    run.lost_in_drop = heap.report.escaped.len() + heap.report.sunk.len();
+    run.friction = heap.report.friction;
+    if let Outcome::Recorded { entry, .. } = &mut run.outcome {
+        entry.dropped = run.dropped;
+    }
+    Ok(run)
+}
+
+/// Algorithm 1's loop from a given settled heap (`shapes`: its built shapes, in state order):
+/// grasp while Q*_o exceeds the threshold and fewer than `max_failures` grasps in a row
+/// failed; `seed` drives the oracle and the success draws. Work as [`generate`].
+pub fn grasp_until_stuck(
+    state: HeapState,
+    shapes: Vec<ObjectShape>,
+    params: &DatasetParams,
+    heap_index: usize,
+    seed: u64,
+) -> Result<HeapRun, SimError> {
+    params.check()?;
+    if shapes.len() != state.objects.len() {
+        return Err(SimError::InvalidParameter(format!(
+            "{} shapes for {} objects",
+            shapes.len(),
+            state.objects.len()
+        )));
+    }
+    let dropped = state.objects.len();
+    let lost_in_drop = 0;
+    let friction = state.objects.first().map_or(0.0, |o| o.friction);
+    let (mut state, mut shapes) = (state, shapes);
     let mut attempts = Vec::new();
     let mut initial_quality = None;
     let mut failures = 0usize;

@@ -9,8 +9,10 @@
 //! camera) comes from [`seed_for`] of that heap seed, a stream and a step, so no result depends
 //! on the number of threads or the order heaps finish in.
 
+pub mod cli;
 pub mod dataset;
 pub mod figures;
+pub mod report;
 pub mod rollout;
 pub mod stats;
 
@@ -142,7 +144,7 @@ mod tests {
 
     #[test]
     fn streams_and_steps_give_distinct_seeds() {
-        let mut seen = std::collections::BTreeSet::new();
+        let mut seen = alloc::collections::BTreeSet::new();
         for base in [0, 1, 7] {
             for stream in [Stream::Heap, Stream::Oracle, Stream::GraspSuccess] {
                 for step in 0..50 {

@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# budge-sim study (§VI) end to end on four procedural heaps: Algorithm 1, every policy's
+# rollout, the statistics, the CSV, the reports and both charts; run twice, the records and
+# the JSON report must be byte-identical. Seconds on 2 cores after the release test build.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+out="$(mktemp -d)"
+trap 'rm -rf "$out"' EXIT
+# The binary the release test step built (same features as the tests, so nothing rebuilds).
+cargo test -q --release -p budge-sim --no-run
+bin="${CARGO_TARGET_DIR:-target}/release/budge-sim"
+study() { "$bin" study --heaps 4 --seed 0 --objects procedural "$@"; }
+study --out "$out/a" > "$out/a.log" 2>/dev/null
+study --out "$out/b" > /dev/null 2>&1
+cat "$out/a.log"
+for f in records.csv report.json report.md fig2.png fig3.png; do
+  test -s "$out/a/$f" || { echo "missing or empty $out/a/$f"; exit 1; }
+done
+ls "$out"/a/dataset/heap-*.entry.json > /dev/null
+cmp "$out/a/records.csv" "$out/b/records.csv"
+cmp "$out/a/report.json" "$out/b/report.json"
+# One row per recorded heap and policy.
+recorded="$(ls "$out"/a/dataset/heap-*.entry.json | wc -l)"
+rows="$(($(wc -l < "$out/a/records.csv") - 1))"
+test "$rows" -eq "$((5 * recorded))" || { echo "$rows rows for $recorded heaps"; exit 1; }
+# A bad argument is a usage error (exit code 2) with a message, not a crash.
+set +e
+"$bin" study --threshold 1.5 --out "$out/bad" 2> "$out/err"
+code=$?
+set -e
+test "$code" -eq 2 || { echo "--threshold 1.5 exited with $code"; exit 1; }
+grep -q "threshold" "$out/err"
+echo "budge-sim study: ok"

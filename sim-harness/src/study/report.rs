@@ -1,0 +1,664 @@
+//! Analysis of the study (§VI): improvable heaps, per-metric statistics, the records table, the
+//! report (JSON and Markdown) and the Fig. 2 and Fig. 3 charts.
+//!
+//! A heap is *improvable* when at least one policy, the baseline included, raised Q*_o
+//! (ΔQ*_o > 0); the others are rejected, as in the paper. Statistics run on the improvable
+//! heaps only, with the quasi-random baseline as policy 0 and the other policies in
+//! `budge::Policy::ALL` order after it. A statistic that cannot be computed (too few heaps)
+//! is reported with the reason instead of failing the run.
+
+use alloc::collections::BTreeSet;
+use core::fmt::Write as _;
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use super::dataset::{HeapRun, RecordReason};
+use super::figures::{write_bar_chart, BarChart};
+use super::rollout::{Perception, PolicyRecord};
+use super::stats::{
+    repeated_measures_anova, robust_fixed_effects, summaries, Anova, Observation, Regression,
+    Summary,
+};
+use crate::error::SimError;
+
+/// Name written in `report.json`.
+pub const REPORT_FORMAT: &str = "budge-sim-study-report";
+/// Version of the report layout.
+pub const REPORT_FORMAT_VERSION: u32 = 1;
+
+/// The four §IV metrics, in the order of the report.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Metric {
+    /// ΔD, mean object separation gain (§IV-A).
+    SeparationGain,
+    /// ΔQ*_o, overall grasp quality gain (§IV-D).
+    OverallGain,
+    /// ΔQ*_j, parallel-jaw grasp quality gain (§IV-B).
+    JawGain,
+    /// ΔQ*_s, suction grasp quality gain (§IV-C).
+    SuctionGain,
+}
+
+impl Metric {
+    /// All four, in report order.
+    pub const ALL: [Metric; 4] = [
+        Metric::SeparationGain,
+        Metric::OverallGain,
+        Metric::JawGain,
+        Metric::SuctionGain,
+    ];
+
+    /// The metric's symbol in tables and charts.
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::SeparationGain => "ΔD",
+            Self::OverallGain => "ΔQ*_o",
+            Self::JawGain => "ΔQ*_j",
+            Self::SuctionGain => "ΔQ*_s",
+        }
+    }
+
+    /// The metric's value in a record.
+    pub fn value(self, r: &PolicyRecord) -> f64 {
+        match self {
+            Self::SeparationGain => r.separation_gain,
+            Self::OverallGain => r.gain.overall,
+            Self::JawGain => r.gain.jaw,
+            Self::SuctionGain => r.gain.suction,
+        }
+    }
+}
+
+/// The arguments a study ran with (everything that decides its numbers).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StudySettings {
+    /// Study seed.
+    pub seed: u64,
+    /// Heaps sampled.
+    pub heaps: usize,
+    /// `procedural` or `library`.
+    pub objects: String,
+    /// What the planner saw.
+    pub perception: Perception,
+    /// Q*_o threshold of Algorithm 1.
+    pub threshold: f64,
+    /// Consecutive failed grasps after which a heap is recorded.
+    pub max_failures: usize,
+}
+
+/// One policy's counts over the recorded heaps.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PolicyCounts {
+    /// Policy name.
+    pub policy: String,
+    /// Heaps on which it found and executed a push.
+    pub pushes: usize,
+    /// Heaps on which it found no push.
+    pub no_push: usize,
+    /// Objects that left the bin during its pushes.
+    pub escaped: usize,
+    /// Objects that sank below the floor during its pushes.
+    pub sunk: usize,
+    /// Pushes whose pusher path crossed a wall.
+    pub crossed_wall: usize,
+    /// Pushes after which the heap was still moving at the step cap.
+    pub unsettled: usize,
+    /// Pushes with ΔQ*_o > 0 (all recorded heaps).
+    pub improved: usize,
+}
+
+/// Counts of the whole study.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Counts {
+    /// Heaps sampled (Algorithm 1 runs).
+    pub heaps_sampled: usize,
+    /// Heaps grasped empty (never recorded).
+    pub cleared: usize,
+    /// Heaps recorded in the dataset.
+    pub recorded: usize,
+    /// ... because Q*_o was at or below the threshold.
+    pub recorded_low_quality: usize,
+    /// ... because `max_failures` grasps in a row failed.
+    pub recorded_consecutive_failures: usize,
+    /// Recorded heaps where some policy had ΔQ*_o > 0.
+    pub improvable: usize,
+    /// Recorded heaps where none did.
+    pub rejected: usize,
+    /// Grasps executed by Algorithm 1 over all heaps.
+    pub grasp_attempts: usize,
+    /// ... of which succeeded.
+    pub grasp_successes: usize,
+    /// Objects lost (escaped or sunk) while heaps were dropped.
+    pub objects_lost_in_drop: usize,
+    /// Recorded heaps by the number of objects left (index = objects, 0..=10 and more).
+    pub recorded_by_objects: Vec<usize>,
+    /// Per policy, in `Policy::ALL` order.
+    pub policies: Vec<PolicyCounts>,
+}
+
+/// Five-number-ish summary of a sample of qualities.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Distribution {
+    /// Sample size.
+    pub n: usize,
+    /// Mean (0 for an empty sample).
+    pub mean: f64,
+    /// Smallest, lower quartile, median, upper quartile, largest (nearest-rank; 0 when empty).
+    pub quantiles: [f64; 5],
+}
+
+impl Distribution {
+    /// The summary of `values`.
+    pub fn of(values: &[f64]) -> Self {
+        let mut v: Vec<f64> = values.to_vec();
+        v.sort_by(f64::total_cmp);
+        let n = v.len();
+        let at = |q: f64| {
+            if n == 0 {
+                return 0.0;
+            }
+            #[allow(
+                clippy::cast_possible_truncation,
+                clippy::cast_sign_loss,
+                clippy::cast_precision_loss
+            )]
+            let i = ((q * (n - 1) as f64).round() as usize).min(n - 1);
+            v[i]
+        };
+        let mean = if n == 0 {
+            0.0
+        } else {
+            v.iter().sum::<f64>() / n as f64
+        };
+        Self {
+            n,
+            mean,
+            quantiles: [at(0.0), at(0.25), at(0.5), at(0.75), at(1.0)],
+        }
+    }
+}
+
+/// The statistics of one metric on the improvable heaps; each is either a value or the reason
+/// it could not be computed.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MetricReport {
+    /// Which metric.
+    pub metric: Metric,
+    /// Its symbol.
+    pub label: String,
+    /// Mean and SEM per policy (policy 0 = baseline).
+    pub summaries: Option<Vec<Summary>>,
+    /// Why the summaries are missing.
+    pub summaries_error: Option<String>,
+    /// One-way repeated-measures ANOVA over heaps.
+    pub anova: Option<Anova>,
+    /// Why the ANOVA is missing.
+    pub anova_error: Option<String>,
+    /// Huber regression with heap fixed effects, baseline as reference.
+    pub regression: Option<Regression>,
+    /// Why the regression is missing.
+    pub regression_error: Option<String>,
+}
+
+/// Everything `report.json` holds.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StudyReport {
+    /// Always [`REPORT_FORMAT`].
+    pub format: String,
+    /// Always [`REPORT_FORMAT_VERSION`].
+    pub version: u32,
+    /// The arguments.
+    pub settings: StudySettings,
+    /// Policy names, index = policy in the statistics (0 = baseline).
+    pub policies: Vec<String>,
+    /// The counts.
+    pub counts: Counts,
+    /// Q*_o of every freshly dropped heap (Algorithm 1's step 0).
+    pub initial_quality: Distribution,
+    /// Q*_o of the recorded heaps before pushing.
+    pub recorded_quality: Distribution,
+    /// Seeds of the improvable heaps, in study order.
+    pub improvable_heaps: Vec<u64>,
+    /// Per metric, on the improvable heaps.
+    pub metrics: Vec<MetricReport>,
+}
+
+/// Seeds of the heaps on which at least one policy (the baseline included) had ΔQ*_o > 0, in
+/// the order they first appear in `records` (heap order for a study's records).
+pub fn improvable_heaps(records: &[PolicyRecord]) -> Vec<u64> {
+    let mut seen = BTreeSet::new();
+    let mut out = Vec::new();
+    for r in records {
+        if r.gain.overall > 0.0 && seen.insert(r.heap_seed) {
+            out.push(r.heap_seed);
+        }
+    }
+    out
+}
+
+/// The observations of `metric` on the heaps in `heaps` (policy = index in `Policy::ALL`).
+pub fn observations(records: &[PolicyRecord], heaps: &[u64], metric: Metric) -> Vec<Observation> {
+    records
+        .iter()
+        .filter(|r| heaps.contains(&r.heap_seed))
+        .map(|r| Observation {
+            heap: r.heap_seed,
+            policy: r.policy_index,
+            value: metric.value(r),
+        })
+        .collect()
+}
+
+fn split<T, E: core::fmt::Display>(r: Result<T, E>) -> (Option<T>, Option<String>) {
+    match r {
+        Ok(v) => (Some(v), None),
+        Err(e) => (None, Some(e.to_string())),
+    }
+}
+
+/// The statistics of one metric on `heaps`.
+pub fn metric_report(records: &[PolicyRecord], heaps: &[u64], metric: Metric) -> MetricReport {
+    let k = budge::Policy::ALL.len();
+    let obs = observations(records, heaps, metric);
+    let (summaries, summaries_error) = split(summaries(&obs, k));
+    let (anova, anova_error) = split(repeated_measures_anova(&obs, k));
+    let (regression, regression_error) = split(robust_fixed_effects(&obs, k));
+    MetricReport {
+        metric,
+        label: metric.label().into(),
+        summaries,
+        summaries_error,
+        anova,
+        anova_error,
+        regression,
+        regression_error,
+    }
+}
+
+/// Counts, distributions and statistics of a study from its Algorithm 1 runs and rollout
+/// records (both in heap order).
+pub fn analyse(settings: StudySettings, runs: &[HeapRun], records: &[PolicyRecord]) -> StudyReport {
+    let entries: Vec<_> = runs.iter().filter_map(HeapRun::entry).collect();
+    let improvable = improvable_heaps(records);
+    let mut recorded_by_objects = vec![0usize; 11];
+    for e in &entries {
+        let i = e.objects.min(10);
+        recorded_by_objects[i] += 1;
+    }
+    let policies: Vec<PolicyCounts> = budge::Policy::ALL
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let mine: Vec<&PolicyRecord> = records.iter().filter(|r| r.policy_index == i).collect();
+            PolicyCounts {
+                policy: p.name().into(),
+                pushes: mine.iter().filter(|r| r.pushed).count(),
+                no_push: mine.iter().filter(|r| !r.pushed).count(),
+                escaped: mine.iter().map(|r| r.escaped.len()).sum(),
+                sunk: mine.iter().map(|r| r.sunk.len()).sum(),
+                crossed_wall: mine.iter().filter(|r| r.pusher_crossed_wall).count(),
+                unsettled: mine.iter().filter(|r| !r.settled).count(),
+                improved: mine.iter().filter(|r| r.gain.overall > 0.0).count(),
+            }
+        })
+        .collect();
+    let counts = Counts {
+        heaps_sampled: runs.len(),
+        cleared: runs.len() - entries.len(),
+        recorded: entries.len(),
+        recorded_low_quality: entries
+            .iter()
+            .filter(|e| e.reason == RecordReason::LowQuality)
+            .count(),
+        recorded_consecutive_failures: entries
+            .iter()
+            .filter(|e| e.reason == RecordReason::ConsecutiveFailures)
+            .count(),
+        improvable: improvable.len(),
+        rejected: entries.len() - improvable.len(),
+        grasp_attempts: runs.iter().map(|r| r.attempts.len()).sum(),
+        grasp_successes: runs
+            .iter()
+            .map(|r| r.attempts.iter().filter(|a| a.succeeded).count())
+            .sum(),
+        objects_lost_in_drop: runs.iter().map(|r| r.lost_in_drop).sum(),
+        recorded_by_objects,
+        policies,
+    };
+    let initial: Vec<f64> = runs
+        .iter()
+        .filter_map(|r| r.initial_quality.map(|q| q.overall))
+        .collect();
+    let before: Vec<f64> = entries.iter().map(|e| e.quality.overall).collect();
+    StudyReport {
+        format: REPORT_FORMAT.into(),
+        version: REPORT_FORMAT_VERSION,
+        settings,
+        policies: budge::Policy::ALL
+            .iter()
+            .map(|p| p.name().to_string())
+            .collect(),
+        counts,
+        initial_quality: Distribution::of(&initial),
+        recorded_quality: Distribution::of(&before),
+        metrics: Metric::ALL
+            .iter()
+            .map(|m| metric_report(records, &improvable, *m))
+            .collect(),
+        improvable_heaps: improvable,
+    }
+}
+
+/// Header of `records.csv`.
+pub const CSV_HEADER: &str = "heap_index,heap_seed,policy_index,policy,pushed,no_push_reason,\
+target_id,start_x,start_y,start_z,end_x,end_y,end_z,score,pusher_crossed_wall,settled,escaped,\
+sunk,objects_before,objects_after,separation_before,separation_after,separation_gain,\
+oracle_seed,q_jaw_before,q_suction_before,q_overall_before,q_jaw_after,q_suction_after,\
+q_overall_after,gain_jaw,gain_suction,gain_overall";
+
+fn csv_text(s: &str) -> String {
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+fn ids(v: &[u32]) -> String {
+    v.iter().map(u32::to_string).collect::<Vec<_>>().join(";")
+}
+
+/// `records.csv`: one row per heap and policy, every field; floats in Rust's shortest form that
+/// parses back to the same bits, missing values empty, id lists joined by `;`.
+pub fn records_csv(records: &[PolicyRecord]) -> String {
+    let mut out = String::from(CSV_HEADER);
+    out.push('\n');
+    let opt3 = |p: Option<[f32; 3]>| {
+        p.map_or([String::new(), String::new(), String::new()], |p| {
+            p.map(|v| v.to_string())
+        })
+    };
+    for r in records {
+        let [sx, sy, sz] = opt3(r.start);
+        let [ex, ey, ez] = opt3(r.end);
+        let fields = [
+            r.heap_index.to_string(),
+            r.heap_seed.to_string(),
+            r.policy_index.to_string(),
+            r.policy.clone(),
+            r.pushed.to_string(),
+            csv_text(r.no_push_reason.as_deref().unwrap_or("")),
+            r.target_id.map_or(String::new(), |t| t.to_string()),
+            sx,
+            sy,
+            sz,
+            ex,
+            ey,
+            ez,
+            r.score.map_or(String::new(), |s| s.to_string()),
+            r.pusher_crossed_wall.to_string(),
+            r.settled.to_string(),
+            ids(&r.escaped),
+            ids(&r.sunk),
+            r.objects_before.to_string(),
+            r.objects_after.to_string(),
+            r.separation_before.to_string(),
+            r.separation_after.to_string(),
+            r.separation_gain.to_string(),
+            r.oracle_seed.to_string(),
+            r.quality_before.jaw.to_string(),
+            r.quality_before.suction.to_string(),
+            r.quality_before.overall.to_string(),
+            r.quality_after.jaw.to_string(),
+            r.quality_after.suction.to_string(),
+            r.quality_after.overall.to_string(),
+            r.gain.jaw.to_string(),
+            r.gain.suction.to_string(),
+            r.gain.overall.to_string(),
+        ];
+        out.push_str(&fields.join(","));
+        out.push('\n');
+    }
+    out
+}
+
+fn p_text(p: f64) -> String {
+    if p < 0.001 {
+        "< 0.001".into()
+    } else {
+        format!("{p:.3}")
+    }
+}
+
+/// `report.md`: the counts, then per metric the means ± SEM per policy, F(df1, df2) and p, and
+/// the regression coefficients against the baseline, like the paper's §VI.
+pub fn report_markdown(report: &StudyReport) -> String {
+    let c = &report.counts;
+    let s = &report.settings;
+    let mut md = String::new();
+    let _ = writeln!(md, "# Push-policy study (§VI)\n");
+    let _ = writeln!(
+        md,
+        "Seed {}, {} heaps of {} objects, perception {:?}, threshold Q*_o ≤ {}, {} consecutive failures.\n",
+        s.seed, s.heaps, s.objects, s.perception, s.threshold, s.max_failures
+    );
+    let _ = writeln!(md, "## Counts\n");
+    let _ = writeln!(md, "| | heaps |\n| --- | --- |");
+    let rows = [
+        ("sampled", c.heaps_sampled),
+        ("cleared by grasping", c.cleared),
+        ("recorded", c.recorded),
+        ("... Q*_o at or below the threshold", c.recorded_low_quality),
+        (
+            "... consecutive failed grasps",
+            c.recorded_consecutive_failures,
+        ),
+        ("improvable (some policy ΔQ*_o > 0)", c.improvable),
+        ("rejected (no policy ΔQ*_o > 0)", c.rejected),
+    ];
+    for (name, n) in rows {
+        let _ = writeln!(md, "| {name} | {n} |");
+    }
+    let _ = writeln!(
+        md,
+        "\nGrasps executed by Algorithm 1: {} ({} succeeded); objects lost while dropping: {}.",
+        c.grasp_attempts, c.grasp_successes, c.objects_lost_in_drop
+    );
+    let by: Vec<String> = c
+        .recorded_by_objects
+        .iter()
+        .enumerate()
+        .filter(|(_, n)| **n > 0)
+        .map(|(k, n)| format!("{n} with {k}"))
+        .collect();
+    let _ = writeln!(md, "Recorded heaps by objects left: {}.", by.join(", "));
+    let q = |d: &Distribution| {
+        format!(
+            "n = {}, mean {:.3}, min {:.2}, quartiles {:.2} / {:.2} / {:.2}, max {:.2}",
+            d.n,
+            d.mean,
+            d.quantiles[0],
+            d.quantiles[1],
+            d.quantiles[2],
+            d.quantiles[3],
+            d.quantiles[4]
+        )
+    };
+    let _ = writeln!(
+        md,
+        "Q*_o of the dropped heaps: {}.",
+        q(&report.initial_quality)
+    );
+    let _ = writeln!(
+        md,
+        "Q*_o of the recorded heaps before pushing: {}.\n",
+        q(&report.recorded_quality)
+    );
+    let _ = writeln!(
+        md,
+        "| policy | pushes | no push | escaped | sunk | crossed wall | unsettled | ΔQ*_o > 0 |\n| --- | --- | --- | --- | --- | --- | --- | --- |"
+    );
+    for p in &c.policies {
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} | {} | {} | {} |",
+            p.policy,
+            p.pushes,
+            p.no_push,
+            p.escaped,
+            p.sunk,
+            p.crossed_wall,
+            p.unsettled,
+            p.improved
+        );
+    }
+    let _ = writeln!(
+        md,
+        "\n## Means ± SEM on the {} improvable heaps\n",
+        c.improvable
+    );
+    let mut header = String::from("| policy |");
+    let mut rule = String::from("| --- |");
+    for m in &report.metrics {
+        let _ = write!(header, " {} |", m.label);
+        rule.push_str(" --- |");
+    }
+    let _ = writeln!(md, "{header}\n{rule}");
+    for (i, name) in report.policies.iter().enumerate() {
+        let mut row = format!("| {name} |");
+        for m in &report.metrics {
+            let cell = m
+                .summaries
+                .as_ref()
+                .and_then(|s| s.iter().find(|s| s.policy == i))
+                .map_or("—".to_string(), |s| {
+                    format!("{:+.3} ± {:.3}", s.mean, s.sem)
+                });
+            let _ = write!(row, " {cell} |");
+        }
+        let _ = writeln!(md, "{row}");
+    }
+    let _ = writeln!(md, "\n## Repeated-measures ANOVA\n");
+    let _ = writeln!(
+        md,
+        "| metric | F(df1, df2) | p | heaps |\n| --- | --- | --- | --- |"
+    );
+    for m in &report.metrics {
+        match (&m.anova, &m.anova_error) {
+            (Some(a), _) => {
+                let _ = writeln!(
+                    md,
+                    "| {} | F({}, {}) = {:.2} | {} | {} |",
+                    m.label,
+                    a.df_treatment,
+                    a.df_error,
+                    a.f,
+                    p_text(a.p),
+                    a.subjects
+                );
+            }
+            (None, e) => {
+                let _ = writeln!(
+                    md,
+                    "| {} | not computed: {} | | |",
+                    m.label,
+                    e.as_deref().unwrap_or("no result")
+                );
+            }
+        }
+    }
+    let _ = writeln!(
+        md,
+        "\n## Robust regression (Huber, heap fixed effects), difference from {}\n",
+        report
+            .policies
+            .first()
+            .map_or("the baseline", String::as_str)
+    );
+    let mut header = String::from("| policy |");
+    let mut rule = String::from("| --- |");
+    for m in &report.metrics {
+        let _ = write!(header, " {} coef (SE), p |", m.label);
+        rule.push_str(" --- |");
+    }
+    let _ = writeln!(md, "{header}\n{rule}");
+    for (i, name) in report.policies.iter().enumerate().skip(1) {
+        let mut row = format!("| {name} |");
+        for m in &report.metrics {
+            let cell = m
+                .regression
+                .as_ref()
+                .and_then(|r| r.coefficients.iter().find(|c| c.policy == i))
+                .map_or("—".to_string(), |c| {
+                    format!("{:+.3} ({:.3}), {}", c.estimate, c.se, p_text(c.p))
+                });
+            let _ = write!(row, " {cell} |");
+        }
+        let _ = writeln!(md, "{row}");
+    }
+    for m in &report.metrics {
+        if let Some(r) = &m.regression {
+            let _ = writeln!(
+                md,
+                "\n{}: {} observations on {} heaps, scale {:.4}, {} IRLS iterations.",
+                m.label, r.observations, r.heaps, r.scale, r.iterations
+            );
+        }
+        for (what, e) in [
+            ("summaries", &m.summaries_error),
+            ("regression", &m.regression_error),
+        ] {
+            if let Some(e) = e {
+                let _ = writeln!(md, "\n{}: {what} not computed: {e}.", m.label);
+            }
+        }
+    }
+    md
+}
+
+/// Writes `fig2.png` (ΔD and ΔQ*_o per policy) and `fig3.png` (ΔQ*_j and ΔQ*_s) into `dir`;
+/// a chart whose summaries are missing is skipped and named in the returned list.
+pub fn write_figures(report: &StudyReport, dir: &Path) -> Result<Vec<String>, SimError> {
+    let names: Vec<&str> = report.policies.iter().map(String::as_str).collect();
+    let mut skipped = Vec::new();
+    let charts = [
+        (
+            "fig2.png",
+            "Mean object separation gain and overall grasp quality gain (improvable heaps)",
+            [Metric::SeparationGain, Metric::OverallGain],
+        ),
+        (
+            "fig3.png",
+            "Parallel-jaw and suction grasp quality gain (improvable heaps)",
+            [Metric::JawGain, Metric::SuctionGain],
+        ),
+    ];
+    for (file, title, metrics) in charts {
+        let found: Option<Vec<Vec<Summary>>> = metrics
+            .iter()
+            .map(|m| {
+                report
+                    .metrics
+                    .iter()
+                    .find(|r| r.metric == *m)
+                    .and_then(|r| r.summaries.clone())
+            })
+            .collect();
+        let Some(summaries) = found else {
+            skipped.push(file.to_string());
+            continue;
+        };
+        let labels: Vec<&str> = metrics.iter().map(|m| m.label()).collect();
+        let chart = BarChart {
+            title,
+            metrics: &labels,
+            policies: &names,
+            summaries: &summaries,
+            y_label: "mean ± SEM",
+        };
+        write_bar_chart(&chart, &dir.join(file), 1000, 600)?;
+    }
+    Ok(skipped)
+}
