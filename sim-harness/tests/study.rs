@@ -394,3 +394,28 @@ fn bad_command_lines_exit_with_code_2() {
     // Nothing was written by the refused runs.
     assert_eq!(std::fs::read_dir(out_dir.path()).unwrap().count(), 0);
 }
+
+#[test]
+fn scan_perception_plans_on_segmented_clusters() {
+    // Two boxes apart: the host segments the simulated scan into two clusters, the baseline
+    // pushes one of them, and the target is named by a real object id.
+    let (state, shapes) = boxes(&[
+        ([0.15, 0.20], [0.02, 0.015, 0.015]),
+        ([0.33, 0.22], [0.015, 0.02, 0.02]),
+    ]);
+    let params = RolloutParams {
+        grasp: fast_grasp(),
+        perception: Perception::Scan,
+        ..RolloutParams::default()
+    };
+    let q = assess(&state, &shapes, &params.grasp, 3)
+        .unwrap()
+        .qualities();
+    let entry = entry_of(state, 22, 3, q);
+    let records = rollout(&entry, &shapes, &params).unwrap();
+    assert_eq!(records.len(), budge::Policy::ALL.len());
+    let baseline = &records[0];
+    assert!(baseline.pushed, "{baseline:?}");
+    assert!(matches!(baseline.target_id, Some(0 | 1)), "{baseline:?}");
+    assert!(baseline.separation_gain != 0.0, "{baseline:?}");
+}
