@@ -419,3 +419,31 @@ fn scan_perception_plans_on_segmented_clusters() {
     assert!(matches!(baseline.target_id, Some(0 | 1)), "{baseline:?}");
     assert!(baseline.separation_gain != 0.0, "{baseline:?}");
 }
+
+#[test]
+fn a_study_without_improvable_heaps_reports_why_instead_of_failing() {
+    use budge_sim::study::report::{analyse, report_markdown, write_figures};
+    let settings = small_study(0).settings;
+    // Two heaps on which no policy raised Q*_o: both rejected, no statistic computable.
+    let records: Vec<PolicyRecord> = [(1u64, 0.0), (2, -0.1)]
+        .iter()
+        .flat_map(|(h, v)| (0..5).map(move |p| record(*h, p, *v)))
+        .collect();
+    let report = analyse(settings, &[], &records);
+    assert!(report.improvable_heaps.is_empty());
+    for m in &report.metrics {
+        assert!(
+            m.summaries.is_none() && m.summaries_error.is_some(),
+            "{m:?}"
+        );
+        assert!(m.anova.is_none() && m.anova_error.is_some(), "{m:?}");
+        assert!(
+            m.regression.is_none() && m.regression_error.is_some(),
+            "{m:?}"
+        );
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let skipped = write_figures(&report, dir.path()).unwrap();
+    assert_eq!(skipped, vec!["fig2.png", "fig3.png"]);
+    assert!(report_markdown(&report).contains("not computed"));
+}

@@ -317,7 +317,7 @@ pub fn analyse(settings: StudySettings, runs: &[HeapRun], records: &[PolicyRecor
             .filter(|e| e.reason == RecordReason::ConsecutiveFailures)
             .count(),
         improvable: improvable.len(),
-        rejected: entries.len() - improvable.len(),
+        rejected: entries.len().saturating_sub(improvable.len()),
         grasp_attempts: runs.iter().map(|r| r.attempts.len()).sum(),
         grasp_successes: runs
             .iter()
