@@ -263,7 +263,7 @@ pub fn remove_and_settle(
 /// Runs Algorithm 1 on the heap sampled from `seed` (index `heap_index` in the study).
 ///
 /// Work: every step either removes an object or counts a failure, and failures are reset only
-/// by a success, so there are at most `(objects + 1) * max_failures` oracle evaluations.
+/// by a success, so there are at most `(objects + 1) * (max_failures + 1)` oracle evaluations.
 pub fn generate(
     lib: &Library,
     params: &DatasetParams,

@@ -127,8 +127,9 @@ pub fn assess(
     }
     let objects = grasp_objects(state, shapes)?;
     let centroids = objects.iter().map(|o| o.com).collect();
+    // The configuration is validated before a study runs, so a refusal here is a bad state.
     let refused = |e: crate::grasp::GraspError| {
-        SimError::InvalidParameter(format!("grasp oracle on heap {}: {e}", state.seed))
+        SimError::Internal(format!("grasp oracle on heap {}: {e}", state.seed))
     };
     let scene = GraspScene::new(&objects, state.bin.to_grasp()).map_err(refused)?;
     let quality = evaluate(&scene, &heap_grasp_config(base, state), seed).map_err(refused)?;
