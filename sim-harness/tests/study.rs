@@ -447,3 +447,45 @@ fn a_study_without_improvable_heaps_reports_why_instead_of_failing() {
     assert_eq!(skipped, vec!["fig2.png", "fig3.png"]);
     assert!(report_markdown(&report).contains("not computed"));
 }
+
+#[test]
+fn the_state_after_a_push_is_scored_with_the_oracle_seed_of_the_state_before() {
+    // Common random numbers: replaying a policy's push and scoring the state after with the
+    // entry's oracle seed gives the record's qualities.
+    let (state, shapes) = boxes(&[
+        ([0.20, 0.20], [0.02, 0.015, 0.015]),
+        ([0.245, 0.20], [0.015, 0.02, 0.02]),
+    ]);
+    let params = RolloutParams {
+        grasp: fast_grasp(),
+        ..RolloutParams::default()
+    };
+    let q = assess(&state, &shapes, &params.grasp, 8)
+        .unwrap()
+        .qualities();
+    let entry = entry_of(state.clone(), 23, 8, q);
+    let records = rollout(&entry, &shapes, &params).unwrap();
+    let baseline_seed = budge_sim::study::seed_for(23, budge_sim::study::Stream::Baseline, 0);
+    let mut checked = 0;
+    for (r, policy) in records.iter().zip(budge::Policy::ALL) {
+        if !r.pushed {
+            continue;
+        }
+        let run =
+            budge_sim::cli::plan_and_push(&state, &shapes, policy, baseline_seed, &params.push)
+                .unwrap();
+        assert_eq!(Some(run.push.start), r.start, "{policy}");
+        let after = run.outcome.state;
+        assert_eq!(
+            after.objects.len(),
+            shapes.len(),
+            "{policy}: an object left"
+        );
+        let same = assess(&after, &shapes, &params.grasp, 8)
+            .unwrap()
+            .qualities();
+        assert_eq!(same, r.quality_after, "{policy}");
+        checked += 1;
+    }
+    assert!(checked >= 2, "only {checked} policies pushed two boxes");
+}
