@@ -8,7 +8,7 @@ use rand_pcg::Pcg64Mcg;
 use crate::error::SimError;
 use crate::objects::{Library, ObjectShape, ShapeSpec, DEFAULT_SIZE_RANGE};
 use crate::state::{BinSpec, HeapState, ObjectState};
-use crate::world::{SimParams, World};
+use crate::world::{Settled, SimParams, World};
 
 /// Which objects a heap is drawn from.
 #[derive(Clone, Debug, PartialEq)]
@@ -253,12 +253,8 @@ pub fn sample_heap(lib: &Library, params: &HeapParams, seed: u64) -> Result<Heap
         world.add_object(o, &shape)?;
         shapes.push(shape);
     }
-    let settled = world.settle();
-    let (escaped, sunk) = classify(&world);
-    let sunk_depth = sunk_depths(&world, &sunk);
-    let mut gone: Vec<u32> = escaped.iter().chain(&sunk).copied().collect();
-    gone.sort_unstable();
-    world.remove_objects(&gone);
+    let settled = settle_and_remove_lost(&mut world);
+    let gone = settled.lost();
     let kept: Vec<ObjectShape> = (0..n)
         .filter(|i| !gone.iter().any(|g| *g as usize == *i))
         .map(|i| shapes[i].clone())
@@ -267,17 +263,60 @@ pub fn sample_heap(lib: &Library, params: &HeapParams, seed: u64) -> Result<Heap
     Ok(Heap {
         state,
         shapes: kept,
-        report: HeapReport {
-            dropped: n,
-            steps: settled.steps,
-            settled: settled.at_rest,
-            escaped,
-            moving: settled.moving,
-            sunk,
-            friction,
-            sunk_depth,
-        },
+        report: settled.report(n, friction),
     })
+}
+
+/// What settling did: steps, objects still moving, and the objects removed for leaving the
+/// bin or sinking into the floor.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SettledHeap {
+    /// The settle itself.
+    pub settled: Settled,
+    /// Ids of the objects that left the bin (removed).
+    pub escaped: Vec<u32>,
+    /// Ids of the objects found below the floor (removed).
+    pub sunk: Vec<u32>,
+    /// Lowest point of each sunk object, metres (same order as `sunk`).
+    pub sunk_depth: Vec<f32>,
+}
+
+impl SettledHeap {
+    /// Every removed id, sorted.
+    pub fn lost(&self) -> Vec<u32> {
+        let mut gone: Vec<u32> = self.escaped.iter().chain(&self.sunk).copied().collect();
+        gone.sort_unstable();
+        gone
+    }
+
+    /// As a report on `dropped` objects of a heap with this friction.
+    pub fn report(self, dropped: usize, friction: f32) -> HeapReport {
+        HeapReport {
+            dropped,
+            steps: self.settled.steps,
+            settled: self.settled.at_rest,
+            escaped: self.escaped,
+            moving: self.settled.moving,
+            sunk: self.sunk,
+            friction,
+            sunk_depth: self.sunk_depth,
+        }
+    }
+}
+
+/// Settles `world`, then removes the objects that escaped or sank ([`classify`]) and names them.
+pub fn settle_and_remove_lost(world: &mut World) -> SettledHeap {
+    let settled = world.settle();
+    let (escaped, sunk) = classify(world);
+    let sunk_depth = sunk_depths(world, &sunk);
+    let out = SettledHeap {
+        settled,
+        escaped,
+        sunk,
+        sunk_depth,
+    };
+    world.remove_objects(&out.lost());
+    out
 }
 
 /// Lowest point (metres) of each object in `ids`.

@@ -9,7 +9,7 @@
 use rapier3d::prelude::*;
 
 use crate::error::SimError;
-use crate::heap::{classify, HeapReport};
+use crate::heap::{settle_and_remove_lost, HeapReport};
 use crate::objects::ObjectShape;
 use crate::state::HeapState;
 use crate::world::{SimParams, World};
@@ -180,12 +180,7 @@ pub fn execute_push(
     );
     world.remove_body(pusher_h);
 
-    let settled = world.settle();
-    let (escaped, sunk) = classify(&world);
-    let sunk_depth = crate::heap::sunk_depths(&world, &sunk);
-    let mut gone: Vec<u32> = escaped.iter().chain(&sunk).copied().collect();
-    gone.sort_unstable();
-    world.remove_objects(&gone);
+    let settled = settle_and_remove_lost(&mut world);
     let after = world.state();
     let displacement = after
         .objects
@@ -208,16 +203,10 @@ pub fn execute_push(
     Ok(PushOutcome {
         state: after,
         motion_steps,
-        report: HeapReport {
-            dropped: state.objects.len(),
-            steps: settled.steps,
-            settled: settled.at_rest,
-            escaped,
-            moving: settled.moving,
-            sunk,
-            friction: state.objects.first().map_or(0.0, |o| o.friction),
-            sunk_depth,
-        },
+        report: settled.report(
+            state.objects.len(),
+            state.objects.first().map_or(0.0, |o| o.friction),
+        ),
         displacement,
         pusher_crossed_wall,
     })

@@ -19,7 +19,7 @@ use serde::{Deserialize, Serialize};
 use super::{assess, seed_for, Qualities, Stream};
 use crate::error::SimError;
 use crate::grasp::{Grasp, GraspConfig};
-use crate::heap::{classify, sample_heap, HeapParams};
+use crate::heap::{sample_heap, settle_and_remove_lost, HeapParams};
 use crate::objects::{Library, ObjectShape};
 use crate::state::HeapState;
 use crate::world::World;
@@ -244,11 +244,7 @@ pub fn remove_and_settle(
             "object {id} to remove is not in the heap"
         )));
     }
-    world.settle();
-    let (escaped, sunk) = classify(&world);
-    let mut lost: Vec<u32> = escaped.into_iter().chain(sunk).collect();
-    lost.sort_unstable();
-    world.remove_objects(&lost);
+    let lost = settle_and_remove_lost(&mut world).lost();
     let after = world.state();
     let kept = state
         .objects
