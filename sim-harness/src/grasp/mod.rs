@@ -324,21 +324,32 @@ pub fn evaluate_jaw_grasp(
     check_unit(&grasp.axis, "axis must be a finite unit vector")?;
     check_unit(&grasp.approach, "approach must be a finite unit vector")?;
     let collision_free = !jaw::jaw_grasp_collides(scene, grasp, &cfg.jaw);
-    let nominal = jaw::jaw_trial(obj, grasp, &Perturbation::none(&cfg.contact), cfg);
-    let mut rng = rng_for(seed, Stream::JawRobust, index, GIVEN_GRASP);
+    let rng = rng_for(seed, Stream::JawRobust, index, GIVEN_GRASP);
+    Ok(given_grasp_report(collision_free, rng, cfg, |p| {
+        jaw::jaw_trial(obj, grasp, p, cfg)
+    }))
+}
+
+/// A given grasp's report: its trial in the unperturbed world and, when it is collision-free,
+/// its robust quality from `rng`.
+fn given_grasp_report(
+    collision_free: bool,
+    mut rng: rand_pcg::Pcg64,
+    cfg: &GraspConfig,
+    mut trial: impl FnMut(&Perturbation) -> Trial,
+) -> GraspReport {
+    let nominal = trial(&Perturbation::none(&cfg.contact));
     let (quality, solver_failures) = if collision_free {
-        robust_quality(cfg.robust.samples, &mut rng, cfg, |p| {
-            jaw::jaw_trial(obj, grasp, p, cfg)
-        })
+        robust_quality(cfg.robust.samples, &mut rng, cfg, trial)
     } else {
         (0.0, 0)
     };
-    Ok(GraspReport {
+    GraspReport {
         collision_free,
         nominal_resists: nominal == Trial::Resists,
         quality,
         solver_failures,
-    })
+    }
 }
 
 /// Where the jaws of `grasp` touch object `index` when they close from the full opening on
@@ -376,21 +387,10 @@ pub fn evaluate_suction_grasp(
     }
     check_unit(&grasp.approach, "approach must be a finite unit vector")?;
     let collision_free = !suction::suction_grasp_collides(scene, index, grasp, &cfg.suction);
-    let nominal = suction::suction_trial(obj, grasp, &Perturbation::none(&cfg.contact), cfg);
-    let mut rng = rng_for(seed, Stream::SuctionRobust, index, GIVEN_GRASP);
-    let (quality, solver_failures) = if collision_free {
-        robust_quality(cfg.robust.samples, &mut rng, cfg, |p| {
-            suction::suction_trial(obj, grasp, p, cfg)
-        })
-    } else {
-        (0.0, 0)
-    };
-    Ok(GraspReport {
-        collision_free,
-        nominal_resists: nominal == Trial::Resists,
-        quality,
-        solver_failures,
-    })
+    let rng = rng_for(seed, Stream::SuctionRobust, index, GIVEN_GRASP);
+    Ok(given_grasp_report(collision_free, rng, cfg, |p| {
+        suction::suction_trial(obj, grasp, p, cfg)
+    }))
 }
 
 /// Picks the best of scored grasps: highest quality, the earliest among equals.
