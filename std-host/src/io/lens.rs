@@ -71,15 +71,31 @@ impl Distortion {
 
     /// Where the lens images the undistorted normalised point (x, y): OpenCV's forward model.
     pub fn distort(&self, x: f64, y: f64) -> (f64, f64) {
+        let (numerator, denominator) = self.radial(x, y);
+        let radial = numerator / denominator;
+        let (dx, dy) = self.shift(x, y);
+        (x * radial + dx, y * radial + dy)
+    }
+
+    /// Numerator and denominator of the rational radial factor at (x, y).
+    fn radial(&self, x: f64, y: f64) -> (f64, f64) {
         let [k1, k2, k3, k4, k5, k6] = self.k;
+        let r2 = x * x + y * y;
+        (
+            1.0 + ((k3 * r2 + k2) * r2 + k1) * r2,
+            1.0 + ((k6 * r2 + k5) * r2 + k4) * r2,
+        )
+    }
+
+    /// The tangential and thin-prism shift at (x, y).
+    fn shift(&self, x: f64, y: f64) -> (f64, f64) {
         let [p1, p2] = self.p;
         let [s1, s2, s3, s4] = self.s;
         let r2 = x * x + y * y;
-        let radial =
-            (1.0 + ((k3 * r2 + k2) * r2 + k1) * r2) / (1.0 + ((k6 * r2 + k5) * r2 + k4) * r2);
-        let dx = 2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x) + s1 * r2 + s2 * r2 * r2;
-        let dy = p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y + s3 * r2 + s4 * r2 * r2;
-        (x * radial + dx, y * radial + dy)
+        (
+            2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x) + s1 * r2 + s2 * r2 * r2,
+            p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y + s3 * r2 + s4 * r2 * r2,
+        )
     }
 
     /// The undistorted normalised point the lens images at (xd, yd), by OpenCV's fixed-point
@@ -89,19 +105,14 @@ impl Distortion {
         if self.is_none() {
             return Some((xd, yd));
         }
-        let [k1, k2, k3, k4, k5, k6] = self.k;
-        let [p1, p2] = self.p;
-        let [s1, s2, s3, s4] = self.s;
         let (mut x, mut y) = (xd, yd);
         for _ in 0..MAX_ITERATIONS {
-            let r2 = x * x + y * y;
-            let inverse_radial =
-                (1.0 + ((k6 * r2 + k5) * r2 + k4) * r2) / (1.0 + ((k3 * r2 + k2) * r2 + k1) * r2);
+            let (numerator, denominator) = self.radial(x, y);
+            let inverse_radial = denominator / numerator;
             if !(inverse_radial.is_finite() && inverse_radial > 0.0) {
                 return None;
             }
-            let dx = 2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x) + s1 * r2 + s2 * r2 * r2;
-            let dy = p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y + s3 * r2 + s4 * r2 * r2;
+            let (dx, dy) = self.shift(x, y);
             let nx = (xd - dx) * inverse_radial;
             let ny = (yd - dy) * inverse_radial;
             let step = (nx - x).abs().max((ny - y).abs());
