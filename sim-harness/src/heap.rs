@@ -361,6 +361,22 @@ pub fn classify(world: &World) -> (Vec<u32>, Vec<u32>) {
     (escaped, sunk)
 }
 
+/// The shapes (of `before`'s objects, in order) of the objects still in `after`: what a later
+/// state needs when escaped, sunk or lifted objects were removed.
+pub fn kept_shapes(
+    before: &HeapState,
+    shapes: &[ObjectShape],
+    after: &HeapState,
+) -> Vec<ObjectShape> {
+    before
+        .objects
+        .iter()
+        .zip(shapes)
+        .filter(|(o, _)| after.objects.iter().any(|a| a.id == o.id))
+        .map(|(_, s)| s.clone())
+        .collect()
+}
+
 /// Builds the shape of every object of a state, in order (each mesh decomposed once).
 pub fn build_shapes(lib: &Library, state: &HeapState) -> Result<Vec<ObjectShape>, SimError> {
     state.objects.iter().map(|o| lib.build(&o.shape)).collect()

@@ -19,7 +19,7 @@ use serde::{Deserialize, Serialize};
 use super::{assess, seed_for, Qualities, Stream};
 use crate::error::SimError;
 use crate::grasp::{Grasp, GraspConfig};
-use crate::heap::{sample_heap, settle_and_remove_lost, HeapParams};
+use crate::heap::{kept_shapes, sample_heap, settle_and_remove_lost, HeapParams};
 use crate::objects::{Library, ObjectShape};
 use crate::state::HeapState;
 use crate::world::World;
@@ -246,13 +246,7 @@ pub fn remove_and_settle(
     }
     let lost = settle_and_remove_lost(&mut world).lost();
     let after = world.state();
-    let kept = state
-        .objects
-        .iter()
-        .zip(shapes)
-        .filter(|(o, _)| after.objects.iter().any(|a| a.id == o.id))
-        .map(|(_, s)| s.clone())
-        .collect();
+    let kept = kept_shapes(state, shapes, &after);
     Ok((after, kept, lost))
 }
 

@@ -16,6 +16,7 @@ use crate::camera::Camera;
 use crate::cli::plan_and_push_on;
 use crate::error::SimError;
 use crate::grasp::GraspConfig;
+use crate::heap::kept_shapes;
 use crate::objects::ObjectShape;
 use crate::push::PushParams;
 use crate::state::HeapState;
@@ -239,13 +240,7 @@ pub fn rollout(
         match planned {
             Ok(run) => {
                 let after_state = &run.outcome.state;
-                let after_shapes: Vec<ObjectShape> = state
-                    .objects
-                    .iter()
-                    .zip(shapes)
-                    .filter(|(o, _)| after_state.objects.iter().any(|a| a.id == o.id))
-                    .map(|(_, s)| s.clone())
-                    .collect();
+                let after_shapes = kept_shapes(state, shapes, after_state);
                 let after = assess(after_state, &after_shapes, &params.grasp, entry.oracle_seed)?;
                 let d1 = separation(&after.centroids, after_state)?;
                 record.pushed = true;
