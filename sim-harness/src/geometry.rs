@@ -156,17 +156,14 @@ mod tests {
         let spec = ShapeSpec::Cuboid {
             half_extents: [0.02, 0.01, 0.005],
         };
-        state.objects.push(ObjectState {
-            id: 7,
-            shape: spec.clone(),
-            density: 1000.0,
-            friction: 0.5,
-            translation: [0.2, 0.1, 0.005],
-            rotation: [0.0, 0.0, 0.0, 1.0],
-            linvel: [0.0; 3],
-            angvel: [0.0; 3],
-            asleep: false,
-        });
+        state.objects.push(ObjectState::placed(
+            7,
+            spec.clone(),
+            1000.0,
+            0.5,
+            [0.2, 0.1, 0.005],
+            [0.0, 0.0, 0.0, 1.0],
+        ));
         let shapes = vec![lib.build(&spec).unwrap()];
         let g = object_geometry(&state, &shapes).unwrap();
         assert_eq!(g.len(), 1);
@@ -199,19 +196,17 @@ mod tests {
             piece_triangles: vec![t.clone(), t],
         };
         let mut state = HeapState::new(BinSpec::default(), 0);
-        state.objects.push(ObjectState {
-            id: 0,
-            shape: ShapeSpec::Cuboid {
-                half_extents: [0.015, 0.01, 0.01],
-            },
-            density: 1000.0,
-            friction: 0.5,
-            translation: [0.2, 0.2, 0.05],
-            rotation: [0.0, 0.0, 0.0, 1.0],
-            linvel: [0.0; 3],
-            angvel: [0.0; 3],
-            asleep: false,
-        });
+        let spec = ShapeSpec::Cuboid {
+            half_extents: [0.015, 0.01, 0.01],
+        };
+        state.objects.push(ObjectState::placed(
+            0,
+            spec,
+            1000.0,
+            0.5,
+            [0.2, 0.2, 0.05],
+            [0.0, 0.0, 0.0, 1.0],
+        ));
         let g = &object_geometry(&state, &[shape]).unwrap()[0];
         assert_eq!(g.triangles.len(), 24 - 4);
         assert_eq!(g.convex_pieces.len(), 2);

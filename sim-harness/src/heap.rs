@@ -239,17 +239,14 @@ pub fn sample_heap(lib: &Library, params: &HeapParams, seed: u64) -> Result<Heap
         let x = centre[0] + rng.random_range(-half[0]..=half[0]);
         let y = centre[1] + rng.random_range(-half[1]..=half[1]);
         let z = params.drop_height + params.drop_spacing * i as f32;
-        let o = ObjectState {
-            id: u32::try_from(i).map_err(|e| SimError::Internal(e.to_string()))?,
-            shape: spec,
-            density: params.density,
+        let o = ObjectState::placed(
+            u32::try_from(i).map_err(|e| SimError::Internal(e.to_string()))?,
+            spec,
+            params.density,
             friction,
-            translation: [x, y, z],
-            rotation: random_rotation(&mut rng),
-            linvel: [0.0; 3],
-            angvel: [0.0; 3],
-            asleep: false,
-        };
+            [x, y, z],
+            random_rotation(&mut rng),
+        );
         world.add_object(o, &shape)?;
         shapes.push(shape);
     }

@@ -124,6 +124,28 @@ pub struct ObjectState {
 }
 
 impl ObjectState {
+    /// An object placed at a pose, not moving and awake (a drop, or a hand-built scene).
+    pub fn placed(
+        id: u32,
+        shape: ShapeSpec,
+        density: f32,
+        friction: f32,
+        translation: [f32; 3],
+        rotation: [f32; 4],
+    ) -> Self {
+        Self {
+            id,
+            shape,
+            density,
+            friction,
+            translation,
+            rotation,
+            linvel: [0.0; 3],
+            angvel: [0.0; 3],
+            asleep: false,
+        }
+    }
+
     fn check(&self) -> Result<(), String> {
         let finite = self
             .translation

@@ -11,17 +11,14 @@ fn box_heap() -> (HeapState, Vec<budge_sim::objects::ObjectShape>) {
     let lib = Library::bundled().unwrap();
     let spec = ShapeSpec::Cuboid { half_extents: HALF };
     let mut state = HeapState::new(BinSpec::default(), 0);
-    state.objects.push(ObjectState {
-        id: 3,
-        shape: spec.clone(),
-        density: 800.0,
-        friction: 0.5,
-        translation: [0.25, 0.2, HALF[2]],
-        rotation: [0.0, 0.0, 0.0, 1.0],
-        linvel: [0.0; 3],
-        angvel: [0.0; 3],
-        asleep: false,
-    });
+    state.objects.push(ObjectState::placed(
+        3,
+        spec.clone(),
+        800.0,
+        0.5,
+        [0.25, 0.2, HALF[2]],
+        [0.0, 0.0, 0.0, 1.0],
+    ));
     (state, vec![lib.build(&spec).unwrap()])
 }
 

@@ -12,17 +12,14 @@ const HALF: [f32; 3] = [0.03, 0.02, 0.015];
 
 fn box_heap() -> HeapState {
     let mut state = HeapState::new(BinSpec::default(), 4);
-    state.objects.push(ObjectState {
-        id: 3,
-        shape: ShapeSpec::Cuboid { half_extents: HALF },
-        density: 800.0,
-        friction: 0.5,
-        translation: CENTRE,
-        rotation: [0.0, 0.0, 0.0, 1.0],
-        linvel: [0.0; 3],
-        angvel: [0.0; 3],
-        asleep: false,
-    });
+    state.objects.push(ObjectState::placed(
+        3,
+        ShapeSpec::Cuboid { half_extents: HALF },
+        800.0,
+        0.5,
+        CENTRE,
+        [0.0, 0.0, 0.0, 1.0],
+    ));
     state
 }
 

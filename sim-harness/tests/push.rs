@@ -14,17 +14,14 @@ fn cube_at(lib: &Library, x: f32) -> (HeapState, Vec<budge_sim::objects::ObjectS
     };
     let shape = lib.build(&spec).unwrap();
     let mut state = HeapState::new(BinSpec::default(), 1);
-    state.objects.push(ObjectState {
-        id: 0,
-        shape: spec,
-        density: 500.0,
-        friction: 0.5,
-        translation: [x, 0.2, HALF + 0.001],
-        rotation: [0.0, 0.0, 0.0, 1.0],
-        linvel: [0.0; 3],
-        angvel: [0.0; 3],
-        asleep: false,
-    });
+    state.objects.push(ObjectState::placed(
+        0,
+        spec,
+        500.0,
+        0.5,
+        [x, 0.2, HALF + 0.001],
+        [0.0, 0.0, 0.0, 1.0],
+    ));
     let shapes = vec![shape];
     let mut w = World::from_state(&state, &shapes, SimParams::default()).unwrap();
     assert!(w.settle().at_rest);

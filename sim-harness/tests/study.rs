@@ -51,17 +51,14 @@ fn boxes(items: &[([f32; 2], [f32; 3])]) -> (HeapState, Vec<ObjectShape>) {
             half_extents: *half,
         };
         shapes.push(lib.build(&spec).unwrap());
-        state.objects.push(ObjectState {
-            id: id as u32,
-            shape: spec,
-            density: 800.0,
-            friction: 0.5,
-            translation: [xy[0], xy[1], half[2] + 0.001],
-            rotation: [0.0, 0.0, 0.0, 1.0],
-            linvel: [0.0; 3],
-            angvel: [0.0; 3],
-            asleep: false,
-        });
+        state.objects.push(ObjectState::placed(
+            id as u32,
+            spec,
+            800.0,
+            0.5,
+            [xy[0], xy[1], half[2] + 0.001],
+            [0.0, 0.0, 0.0, 1.0],
+        ));
     }
     let mut world = World::from_state(&state, &shapes, SimParams::default()).unwrap();
     assert!(world.settle().at_rest);

@@ -23,17 +23,14 @@ pub fn boxes_in_tote(
     for (id, &(xy, half)) in (0u32..).zip(boxes) {
         let spec = ShapeSpec::Cuboid { half_extents: half };
         shapes.push(lib.build(&spec)?);
-        state.objects.push(ObjectState {
+        state.objects.push(ObjectState::placed(
             id,
-            shape: spec,
+            spec,
             density,
-            friction: 0.5,
-            translation: [xy[0], xy[1], half[2] + lift],
-            rotation: [0.0, 0.0, 0.0, 1.0],
-            linvel: [0.0; 3],
-            angvel: [0.0; 3],
-            asleep: false,
-        });
+            0.5,
+            [xy[0], xy[1], half[2] + lift],
+            [0.0, 0.0, 0.0, 1.0],
+        ));
     }
     Ok((state, shapes))
 }
