@@ -8,6 +8,7 @@ extern crate alloc;
 use pyo3::prelude::*;
 
 mod errors;
+mod params;
 mod planning;
 mod scan;
 mod sim;
@@ -16,6 +17,7 @@ mod sim;
 #[pymodule]
 fn _budge(m: &Bound<'_, PyModule>) -> PyResult<()> {
     errors::register(m)?;
+    params::register(m)?;
     planning::register(m)?;
     scan::register(m)?;
     sim::register(m)?;

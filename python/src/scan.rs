@@ -22,10 +22,8 @@ use budge_host::scene_file::{BinSpec, PusherSpec};
 use budge_host::segment::SegmentParams;
 
 use crate::errors;
-use crate::planning::{
-    plan_results, planner_of, points_array, policy_choice, results_to_python, Bin, Config, Pusher,
-    Scene,
-};
+use crate::params::{planner_of, Bin, Config, Pusher};
+use crate::planning::{plan_results, points_array, policy_choice, results_to_python, Scene};
 
 /// A scan: a point cloud in the camera frame with the camera-to-bin transform and the bin it
 /// looks into. From `budge.read_scan` or `budge.sim.Heap.scan`.

@@ -18,7 +18,8 @@ use budge_sim::state::HeapState;
 use budge_sim::truth::vertex_clusters;
 
 use crate::errors::sim_error;
-use crate::planning::{Push, Pusher, Scene};
+use crate::params::Pusher;
+use crate::planning::{Push, Scene};
 use crate::scan::Scan;
 
 fn library(assets: Option<&Path>) -> Result<Library, budge_sim::SimError> {
