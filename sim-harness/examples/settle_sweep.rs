@@ -102,6 +102,7 @@ fn main() -> Result<(), Box<dyn core::error::Error>> {
                     &h.shapes,
                     &budge::Policy::ALL,
                     seed,
+                    &budge::Config::default(),
                     &PushParams::default(),
                 )?;
                 for (policy, r) in runs {

@@ -94,32 +94,38 @@ pub struct PolicyRun {
     pub outcome: PushOutcome,
 }
 
-/// Plans `policy` on the ground-truth clusters of `state` and executes its push.
+/// Plans `policy` with `planner` on the ground-truth clusters of `state` and executes its push.
 pub fn plan_and_push(
     state: &HeapState,
     shapes: &[ObjectShape],
     policy: budge::Policy,
     seed: u64,
+    planner: &budge::Config,
     params: &PushParams,
 ) -> Result<PolicyRun, SimError> {
     let clusters = vertex_clusters(state, shapes);
-    plan_and_push_on(state, shapes, &clusters, policy, seed, params)
+    plan_and_push_on(state, shapes, &clusters, policy, seed, planner, params)
 }
 
-/// Plans `policy` on `clusters` (ground truth or segmented from a scan; each cluster's `id`
-/// is reported as the push's target) and executes its push on `state`.
+/// Plans `policy` with `planner` (`budge::Config::default()` unless a study varies it) on
+/// `clusters` (ground truth or segmented from a scan; each cluster's `id` is reported as the
+/// push's target) and executes its push on `state`.
+///
+/// A configuration the planner refuses is [`SimError::InvalidParameter`], not a planner
+/// refusal of this heap, so callers that count [`SimError::Plan`] as "no push" do not hide it.
 pub fn plan_and_push_on(
     state: &HeapState,
     shapes: &[ObjectShape],
     clusters: &[TruthCluster],
     policy: budge::Policy,
     seed: u64,
+    planner: &budge::Config,
     params: &PushParams,
 ) -> Result<PolicyRun, SimError> {
     let pusher = budge::Pusher::default();
     let (scene, ids) = core_scene(state, clusters, pusher)?;
-    let planner =
-        budge::Planner::new(budge::Config::default()).map_err(|e| SimError::Plan(e.to_string()))?;
+    let planner = budge::Planner::new(*planner)
+        .map_err(|e| SimError::InvalidParameter(format!("planner configuration: {e}")))?;
     let action = planner
         .plan(&scene, policy, seed)
         .map_err(|e| SimError::Plan(format!("{}: {e}", policy.name())))?;
@@ -151,19 +157,21 @@ pub enum PolicyResult {
     NoPush(String),
 }
 
-/// Every policy of `selected` from the identical `state` on ground-truth clusters, in order;
-/// a planner refusal is a [`PolicyResult::NoPush`], any other failure an error.
+/// Every policy of `selected`, planned with `planner`, from the identical `state` on
+/// ground-truth clusters, in order; a planner refusal is a [`PolicyResult::NoPush`], any other
+/// failure an error.
 pub fn run_policies(
     state: &HeapState,
     shapes: &[ObjectShape],
     selected: &[budge::Policy],
     seed: u64,
+    planner: &budge::Config,
     params: &PushParams,
 ) -> Result<Vec<(budge::Policy, PolicyResult)>, SimError> {
     selected
         .iter()
         .map(
-            |&policy| match plan_and_push(state, shapes, policy, seed, params) {
+            |&policy| match plan_and_push(state, shapes, policy, seed, planner, params) {
                 Ok(run) => Ok((policy, PolicyResult::Pushed(Box::new(run)))),
                 Err(SimError::Plan(reason)) => Ok((policy, PolicyResult::NoPush(reason))),
                 Err(e) => Err(e),

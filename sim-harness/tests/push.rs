@@ -134,6 +134,7 @@ fn every_policy_plans_on_ground_truth_and_its_push_runs() {
             &heap.shapes,
             policy,
             1,
+            &budge::Config::default(),
             &PushParams::default(),
         ) {
             Ok(run) => {

@@ -15,7 +15,7 @@ use budge_sim::study::dataset::{
     grasp_until_stuck, DatasetEntry, DatasetParams, Outcome, RecordReason, ENTRY_FORMAT,
     ENTRY_FORMAT_VERSION,
 };
-use budge_sim::study::rollout::{rollout, Perception, PolicyRecord, RolloutParams};
+use budge_sim::study::rollout::{rollout, Perception, PolicyRecord, ProximityModel, RolloutParams};
 use budge_sim::study::run::{run, StudyConfig};
 use budge_sim::study::tables::records_csv;
 use budge_sim::study::{assess, Qualities};
@@ -295,6 +295,7 @@ fn small_study(seed: u64) -> StudyConfig {
             threshold: dataset.threshold,
             max_failures: dataset.max_failures,
             oracle_repeats: 1,
+            proximity: Default::default(),
         },
         rollout: RolloutParams {
             grasp: dataset.grasp,
@@ -384,6 +385,51 @@ fn bad_configurations_are_refused() {
     let mut c = small_study(0);
     c.shard = budge_sim::study::journal::Shard { index: 3, count: 3 };
     assert!(c.check().is_err());
+    let mut c = small_study(0);
+    c.rollout.planner = ProximityModel::Centroid.planner();
+    assert!(c.check().is_err(), "settings and planner disagree");
+    let mut c = small_study(0);
+    c.rollout.planner.push_length = -0.05;
+    assert!(
+        c.check().is_err(),
+        "a planner configuration the core refuses"
+    );
+}
+
+#[test]
+fn the_proximity_model_reaches_the_planner() {
+    // A long box A with a thin box B beside it (centres 3.5 cm apart, footprints 2.5 cm) and a
+    // small cube C off A's end (centres 7.5 cm apart, footprints 5 mm): the closest pair is
+    // A-B by centroids and A-C by footprints, so boundary shear pushes between other objects.
+    let (state, shapes) = boxes(&[
+        ([0.15, 0.20], [0.06, 0.005, 0.015]),
+        ([0.15, 0.235], [0.06, 0.005, 0.015]),
+        ([0.225, 0.20], [0.01, 0.01, 0.015]),
+    ]);
+    let shear = budge::Policy::ALL
+        .iter()
+        .position(|p| *p == budge::Policy::BoundaryShear)
+        .unwrap();
+    let start = |proximity: ProximityModel| {
+        let params = RolloutParams {
+            grasp: fast_grasp(),
+            planner: proximity.planner(),
+            ..RolloutParams::default()
+        };
+        let q = assess(&state, &shapes, &params.grasp, 3)
+            .unwrap()
+            .qualities();
+        let entry = entry_of(state.clone(), 23, 3, q);
+        let r = rollout(&entry, &shapes, &params)
+            .unwrap()
+            .swap_remove(shear);
+        assert!(r.pushed, "{proximity:?}: {r:?}");
+        r.start
+    };
+    assert_ne!(
+        start(ProximityModel::Footprint),
+        start(ProximityModel::Centroid)
+    );
 }
 
 #[test]
@@ -491,9 +537,15 @@ fn the_state_after_a_push_is_scored_with_the_oracle_seed_of_the_state_before() {
         if !r.pushed {
             continue;
         }
-        let run =
-            budge_sim::episode::plan_and_push(&state, &shapes, policy, baseline_seed, &params.push)
-                .unwrap();
+        let run = budge_sim::episode::plan_and_push(
+            &state,
+            &shapes,
+            policy,
+            baseline_seed,
+            &params.planner,
+            &params.push,
+        )
+        .unwrap();
         assert_eq!(Some(run.push.start), r.start, "{policy}");
         let after = run.outcome.state;
         assert_eq!(

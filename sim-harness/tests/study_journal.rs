@@ -152,6 +152,8 @@ fn journal_resume_torn_lines_mismatches_and_shards() {
                 "procedural",
                 "--oracle-repeats",
                 "2",
+                "--proximity",
+                "centroid",
                 "--resume",
                 "--out",
             ])
@@ -160,7 +162,9 @@ fn journal_resume_torn_lines_mismatches_and_shards() {
             .unwrap(),
     );
     assert!(
-        e.contains("--seed: journal 0, now 1") && e.contains("--oracle-repeats: journal 1, now 2"),
+        e.contains("--seed: journal 0, now 1")
+            && e.contains("--oracle-repeats: journal 1, now 2")
+            && e.contains("--proximity: journal Footprint, now Centroid"),
         "{e}"
     );
     assert!(!e.contains("--heaps"), "{e}");

@@ -49,7 +49,14 @@ pub fn run_push(args: &PushArgs, out: &mut dyn Write) -> Result<(), SimError> {
     let seed = args.seed.unwrap_or(state.seed);
     // Built once, shared by every policy's run.
     let shapes = build_shapes(&lib, &state)?;
-    let results = run_policies(&state, &shapes, &selected, seed, &PushParams::default())?;
+    let results = run_policies(
+        &state,
+        &shapes,
+        &selected,
+        seed,
+        &budge::Config::default(),
+        &PushParams::default(),
+    )?;
     let mut panels = Vec::new();
     for (policy, result) in results {
         let name = policy.name();

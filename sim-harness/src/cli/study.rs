@@ -12,7 +12,7 @@ use crate::objects::Library;
 use crate::study::analysis::StudySettings;
 use crate::study::dataset::{DatasetParams, DEFAULT_MAX_FAILURES};
 use crate::study::journal::Shard;
-use crate::study::rollout::{Perception, RolloutParams, MAX_ORACLE_REPEATS};
+use crate::study::rollout::{Perception, ProximityModel, RolloutParams, MAX_ORACLE_REPEATS};
 use crate::study::run::{
     gather_dataset, heap_line, merge, run, usable_meshes, write_outputs, StudyConfig, StudyResult,
 };
@@ -80,6 +80,10 @@ pub struct StudyArgs {
     #[arg(long, default_value_t = 1,
           value_parser = clap::value_parser!(u64).range(1..=MAX_ORACLE_REPEATS as u64))]
     pub oracle_repeats: u64,
+    /// The planner's distance model: gaps between footprints (default) or between centroids
+    /// (the paper's model).
+    #[arg(long, value_enum, default_value_t = ProximityModel::Footprint)]
+    pub proximity: ProximityModel,
     /// Run only the heaps with index ≡ I (mod N), e.g. `--shard 2/4`; the folder then holds
     /// the journal and dataset of that shard, and `study analyse` merges the N folders.
     #[arg(long, value_parser = Shard::parse)]
@@ -138,6 +142,7 @@ pub fn config_from_args(args: &StudyArgs) -> Result<StudyConfig, SimError> {
     };
     let rollout = RolloutParams {
         grasp: dataset.grasp,
+        planner: args.proximity.planner(),
         perception: args.perception,
         oracle_repeats,
         ..RolloutParams::default()
@@ -151,6 +156,7 @@ pub fn config_from_args(args: &StudyArgs) -> Result<StudyConfig, SimError> {
             threshold: args.threshold,
             max_failures,
             oracle_repeats,
+            proximity: args.proximity,
         },
         dataset,
         rollout,

@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 
 use super::dataset::RecordReason;
 use super::journal::HeapSummary;
-use super::rollout::{Perception, PolicyRecord};
+use super::rollout::{Perception, PolicyRecord, ProximityModel};
 use super::stats::{
     repeated_measures_anova, robust_fixed_effects, summaries, Anova, Observation, Regression,
     Summary,
@@ -85,6 +85,10 @@ pub struct StudySettings {
     pub max_failures: usize,
     /// Independent oracle seeds averaged to measure each state before and after a push.
     pub oracle_repeats: usize,
+    /// The planner's distance model (journals written before it was an option used the
+    /// footprint model).
+    #[serde(default)]
+    pub proximity: ProximityModel,
 }
 
 /// One policy's counts over the recorded heaps.

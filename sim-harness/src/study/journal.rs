@@ -134,6 +134,11 @@ impl JournalHeader {
             a.oracle_repeats.to_string(),
             b.oracle_repeats.to_string(),
         );
+        cmp(
+            "proximity",
+            format!("{:?}", a.proximity),
+            format!("{:?}", b.proximity),
+        );
         cmp("shard", self.shard.to_string(), other.shard.to_string());
         if out.is_empty() && self != other {
             out.push("the study's settings (oracle or physics parameters)".into());

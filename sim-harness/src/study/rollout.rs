@@ -38,11 +38,38 @@ pub enum Perception {
     Scan,
 }
 
+/// How the planner measures the distance between two objects (`budge::Proximity`), as the
+/// study's `--proximity` and its records name it.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "snake_case")]
+pub enum ProximityModel {
+    /// Gaps between convex floor footprints (the planner's default).
+    #[default]
+    Footprint,
+    /// Distances between centroids, the paper's model.
+    Centroid,
+}
+
+impl ProximityModel {
+    /// The planner configuration: `budge::Config::default()` with this distance model.
+    pub fn planner(self) -> budge::Config {
+        budge::Config {
+            proximity: match self {
+                Self::Footprint => budge::Proximity::Footprint,
+                Self::Centroid => budge::Proximity::Centroid,
+            },
+            ..budge::Config::default()
+        }
+    }
+}
+
 /// How the policies are rolled out.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RolloutParams {
     /// The oracle's configuration (its nominal friction is replaced by each heap's own).
     pub grasp: GraspConfig,
+    /// The planner's configuration.
+    pub planner: budge::Config,
     /// How pushes are executed.
     pub push: PushParams,
     /// What the planner sees.
@@ -58,6 +85,7 @@ impl Default for RolloutParams {
     fn default() -> Self {
         Self {
             grasp: GraspConfig::default(),
+            planner: budge::Config::default(),
             push: PushParams::default(),
             perception: Perception::Truth,
             oracle_repeats: 1,
@@ -66,8 +94,11 @@ impl Default for RolloutParams {
 }
 
 impl RolloutParams {
-    /// Checks the repeat count (the oracle's configuration is checked with the dataset's).
+    /// Checks the repeat count and the planner's configuration (the oracle's configuration is
+    /// checked with the dataset's).
     pub fn check(&self) -> Result<(), SimError> {
+        budge::Planner::new(self.planner)
+            .map_err(|e| SimError::InvalidParameter(format!("planner configuration: {e}")))?;
         if (1..=MAX_ORACLE_REPEATS).contains(&self.oracle_repeats) {
             Ok(())
         } else {
@@ -213,7 +244,15 @@ pub fn rollout(
     let mut records = Vec::with_capacity(budge::Policy::ALL.len());
     for (policy_index, policy) in budge::Policy::ALL.into_iter().enumerate() {
         let planned = match &clusters {
-            Ok(c) => plan_and_push_on(state, shapes, c, policy, baseline_seed, &params.push),
+            Ok(c) => plan_and_push_on(
+                state,
+                shapes,
+                c,
+                policy,
+                baseline_seed,
+                &params.planner,
+                &params.push,
+            ),
             Err(reason) => Err(SimError::Plan(reason.clone())),
         };
         let mut record = PolicyRecord {

@@ -39,7 +39,8 @@ pub struct StudyConfig {
 
 impl StudyConfig {
     /// Checks the parameters (at least one heap; threshold and failures via the dataset; the
-    /// repeats via the rollout and equal to the reported ones; a shard below its count).
+    /// repeats and the planner via the rollout, both equal to the reported ones; a shard below
+    /// its count).
     pub fn check(&self) -> Result<(), SimError> {
         if self.settings.heaps == 0 {
             return Err(SimError::InvalidParameter(
@@ -56,6 +57,12 @@ impl StudyConfig {
             return Err(SimError::InvalidParameter(format!(
                 "oracle repeats: settings say {}, the rollout {}",
                 self.settings.oracle_repeats, self.rollout.oracle_repeats
+            )));
+        }
+        if self.settings.proximity.planner().proximity != self.rollout.planner.proximity {
+            return Err(SimError::InvalidParameter(format!(
+                "proximity: settings say {:?}, the planner {:?}",
+                self.settings.proximity, self.rollout.planner.proximity
             )));
         }
         self.rollout.check()?;

@@ -100,8 +100,8 @@ pub fn report_markdown(report: &StudyReport) -> String {
     let _ = writeln!(md, "# Push-policy study (§VI)\n");
     let _ = writeln!(
         md,
-        "Seed {}, {} heaps of {} objects, perception {:?}, threshold Q*_o ≤ {}, {} consecutive failures, {} oracle seed(s) per measurement.\n",
-        s.seed, s.heaps, s.objects, s.perception, s.threshold, s.max_failures, s.oracle_repeats
+        "Seed {}, {} heaps of {} objects, perception {:?}, proximity {:?}, threshold Q*_o ≤ {}, {} consecutive failures, {} oracle seed(s) per measurement.\n",
+        s.seed, s.heaps, s.objects, s.perception, s.proximity, s.threshold, s.max_failures, s.oracle_repeats
     );
     let _ = writeln!(md, "## Counts\n");
     let _ = writeln!(md, "| | heaps |\n| --- | --- |");
