@@ -333,33 +333,16 @@ fn the_same_study_twice_gives_identical_records_and_report() {
     assert_ne!(records_csv(&a.records), records_csv(&c.records));
     // Floats in the CSV read back to the same bits.
     let csv = records_csv(&a.records);
-    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
-    let col = header.iter().position(|h| *h == "separation_gain").unwrap();
-    for (line, r) in csv.lines().skip(1).zip(&a.records) {
-        let fields = csv_fields(line);
-        assert_eq!(fields.len(), header.len(), "{line}");
+    let mut reader = csv::Reader::from_reader(csv.as_bytes());
+    let header = reader.headers().unwrap().clone();
+    let col = header.iter().position(|h| h == "separation_gain").unwrap();
+    let rows: Vec<csv::StringRecord> = reader.records().map(Result::unwrap).collect();
+    assert_eq!(rows.len(), a.records.len());
+    for (fields, r) in rows.iter().zip(&a.records) {
+        assert_eq!(fields.len(), header.len(), "{fields:?}");
         let v: f64 = fields[col].parse().unwrap();
         assert_eq!(v.to_bits(), r.separation_gain.to_bits());
     }
-}
-
-/// The fields of one CSV line (quoted fields may hold commas and doubled quotes).
-fn csv_fields(line: &str) -> Vec<String> {
-    let mut fields = vec![String::new()];
-    let mut quoted = false;
-    let mut chars = line.chars().peekable();
-    while let Some(c) = chars.next() {
-        match c {
-            '"' if quoted && chars.peek() == Some(&'"') => {
-                chars.next();
-                fields.last_mut().unwrap().push('"');
-            }
-            '"' => quoted = !quoted,
-            ',' if !quoted => fields.push(String::new()),
-            c => fields.last_mut().unwrap().push(c),
-        }
-    }
-    fields
 }
 
 #[test]

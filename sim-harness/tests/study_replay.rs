@@ -76,14 +76,13 @@ fn every_recorded_heap_replays_its_before_quality_bit_for_bit() {
         replayed += 1;
     }
     // The measured before-qualities of records.csv (every policy's row of a heap holds them).
-    let csv = std::fs::read_to_string(out.join("records.csv")).unwrap();
-    let mut lines = csv.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let mut records = csv::Reader::from_path(out.join("records.csv")).unwrap();
+    let header = records.headers().unwrap().clone();
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
     let mut measured = 0;
-    for line in lines {
-        let f = csv_fields(line);
-        if f[col("policy_index")] != "0" {
+    for row in records.records() {
+        let f = row.unwrap();
+        if &f[col("policy_index")] != "0" {
             continue;
         }
         let seed: u64 = f[col("heap_seed")].parse().unwrap();
@@ -104,23 +103,4 @@ fn every_recorded_heap_replays_its_before_quality_bit_for_bit() {
         measured += 1;
     }
     assert_eq!(measured, replayed);
-}
-
-/// The fields of one CSV line (a quoted field may hold commas and doubled quotes).
-fn csv_fields(line: &str) -> Vec<String> {
-    let mut fields = vec![String::new()];
-    let mut quoted = false;
-    let mut chars = line.chars().peekable();
-    while let Some(c) = chars.next() {
-        match c {
-            '"' if quoted && chars.peek() == Some(&'"') => {
-                chars.next();
-                fields.last_mut().unwrap().push('"');
-            }
-            '"' => quoted = !quoted,
-            ',' if !quoted => fields.push(String::new()),
-            c => fields.last_mut().unwrap().push(c),
-        }
-    }
-    fields
 }
