@@ -162,6 +162,9 @@ pub struct Footprint {
     pub point_count: u32,
     /// Convex hull of the floor projection.
     pub hull: Hull,
+    /// The hull's support values along -x, +x, -y, +y (m), kept because the wall distances
+    /// of every free-space evaluation and carried target need them.
+    axis_support: [f32; 4],
 }
 
 impl Footprint {
@@ -192,8 +195,19 @@ impl Footprint {
             top_height: top,
             radius,
             point_count: points.len() as u32,
+            axis_support: [
+                hull.support(V2::new(-1.0, 0.0)),
+                hull.support(V2::new(1.0, 0.0)),
+                hull.support(V2::new(0.0, -1.0)),
+                hull.support(V2::new(0.0, 1.0)),
+            ],
             hull,
         })
+    }
+
+    /// The hull's support values `[-x, +x, -y, +y]` (m): `-min x`, `max x`, `-min y`, `max y`.
+    pub(crate) fn axis_support(&self) -> [f32; 4] {
+        self.axis_support
     }
 
     /// Floor projection of the centroid.

@@ -20,16 +20,53 @@ impl<const K: usize, const P: usize> Context<'_, K, P> {
         let g = self.config.free_space_grid;
         let [sx, sy] = bin.size();
         let (mut step_x, mut step_y) = (sx / f32::from(g), sy / f32::from(g));
+        let cell = |a: u16, b: u16| {
+            V2::new(
+                bin.min[0] + (f32::from(a) + 0.5) * step_x,
+                bin.min[1] + (f32::from(b) + 0.5) * step_y,
+            )
+        };
         let mut best = (c, self.free_space_score(i, c, f32::NEG_INFINITY));
+        // The grid point with the highest cheap upper bound is scored first, so the bar that
+        // spares work is high from the start. The scan in grid order still returns the first
+        // best point: before the seed, a point replaces it on an equal score too.
+        let mut seed: Option<(u32, f32)> = None;
         for a in 0..g {
             for b in 0..g {
-                let p = V2::new(
-                    bin.min[0] + (f32::from(a) + 0.5) * step_x,
-                    bin.min[1] + (f32::from(b) + 0.5) * step_y,
-                );
-                let s = self.free_space_score(i, p, best.1);
-                if s > best.1 {
+                let bound = self.free_space_bound(i, cell(a, b));
+                if seed.is_none_or(|(_, top)| bound > top) {
+                    seed = Some((u32::from(a) * u32::from(g) + u32::from(b), bound));
+                }
+            }
+        }
+        let mut seed_index = u32::MAX;
+        if let Some((m, _)) = seed {
+            let (a, b) = ((m / u32::from(g)) as u16, (m % u32::from(g)) as u16);
+            let p = cell(a, b);
+            let s = self.free_space_score(i, p, best.1);
+            if s > best.1 {
+                best = (p, s);
+                seed_index = m;
+            }
+        }
+        let mut seed_holds = seed_index != u32::MAX;
+        for a in 0..g {
+            for b in 0..g {
+                let m = u32::from(a) * u32::from(g) + u32::from(b);
+                if m == seed_index {
+                    continue;
+                }
+                // Until a later point wins, an earlier one beats the seed at an equal score.
+                let bar = if seed_holds && m < seed_index {
+                    best.1.next_down()
+                } else {
+                    best.1
+                };
+                let p = cell(a, b);
+                let s = self.free_space_score(i, p, bar);
+                if s > bar {
                     best = (p, s);
+                    seed_holds = false;
                 }
             }
         }
@@ -62,11 +99,50 @@ impl<const K: usize, const P: usize> Context<'_, K, P> {
         (d > 0.001).then(|| ((p - c) / d, d))
     }
 
+    /// An upper bound on [`free_space_score`](Self::free_space_score) at `p` without a GJK:
+    /// the walls' clearance, and in footprint mode the distance to the nearest other centroid
+    /// (each centroid lies in its hull, so the gap is at most that).
+    fn free_space_bound(&self, i: usize, p: V2) -> f32 {
+        let fs = self.scene.footprints();
+        let Some(f) = fs.get(i) else {
+            return f32::NEG_INFINITY;
+        };
+        if self.config.proximity == Proximity::Centroid {
+            return self.free_space_score(i, p, f32::NEG_INFINITY);
+        }
+        let offset = p - f.centre();
+        let penalty = self.config.free_space_lambda * offset.norm_squared();
+        let clear = self.wall_clearance(f, offset);
+        let nearest = fs
+            .iter()
+            .enumerate()
+            .filter(|&(j, _)| j != i)
+            .map(|(_, o)| (p - o.centre()).norm_squared())
+            .fold(f32::INFINITY, f32::min);
+        clear.min(libm::sqrtf(nearest) * GJK_UPPER_FACTOR + PRUNE_SLACK) - penalty
+    }
+
+    /// Gap (m) between footprint `f` moved by `offset` and the nearest wall.
+    fn wall_clearance(&self, f: &crate::Footprint, offset: V2) -> f32 {
+        let bin = self.scene.bin();
+        let [lo_x, hi_x, lo_y, hi_y] = f.axis_support();
+        (-lo_x + offset.x - bin.min[0])
+            .min(bin.max[0] - hi_x - offset.x)
+            .min(-lo_y + offset.y - bin.min[1])
+            .min(bin.max[1] - hi_y - offset.y)
+    }
+
     /// `clearance(p) - λ |p - c_i|²`, the objective of the free-space point; or, as soon as
     /// the score cannot exceed `bar`, a value at most `bar`. The clearance only falls as
     /// objects are visited, so stopping early never changes which point wins (the search
     /// keeps a point only when it beats the best strictly), and the winner's score is
     /// computed in full.
+    ///
+    /// In footprint mode two bounds spare GJKs without changing a result: the gap to another
+    /// object is at most the distance between the centroids (each lies in its hull), so the
+    /// nearest centroid bounds the score from above before any GJK; and a GJK is skipped when
+    /// the bounding circles or the axis-aligned boxes already keep the gap at or above the
+    /// clearance. The nearest object is measured first, as it lowers the clearance most.
     fn free_space_score(&self, i: usize, p: V2, bar: f32) -> f32 {
         let fs = self.scene.footprints();
         let Some(f) = fs.get(i) else {
@@ -74,42 +150,78 @@ impl<const K: usize, const P: usize> Context<'_, K, P> {
         };
         let bin = self.scene.bin();
         let offset = p - f.centre();
-        let mut clear = match self.config.proximity {
+        let penalty = self.config.free_space_lambda * offset.norm_squared();
+        if self.config.proximity == Proximity::Centroid {
             // The paper: the object is a point at its centre of mass.
-            Proximity::Centroid => (p.x - bin.min[0])
+            let mut clear = (p.x - bin.min[0])
                 .min(bin.max[0] - p.x)
                 .min(p.y - bin.min[1])
-                .min(bin.max[1] - p.y),
-            // The object's footprint moved to p: its gap to each wall.
-            Proximity::Footprint => {
-                let h = &f.hull;
-                (-h.support(V2::new(-1.0, 0.0)) + offset.x - bin.min[0])
-                    .min(bin.max[0] - h.support(V2::new(1.0, 0.0)) - offset.x)
-                    .min(-h.support(V2::new(0.0, -1.0)) + offset.y - bin.min[1])
-                    .min(bin.max[1] - h.support(V2::new(0.0, 1.0)) - offset.y)
+                .min(bin.max[1] - p.y);
+            for (j, o) in fs.iter().enumerate() {
+                if j == i {
+                    continue;
+                }
+                if clear - penalty <= bar {
+                    return clear - penalty;
+                }
+                clear = clear.min(norm(p - o.centre()));
             }
-        };
-        let penalty = self.config.free_space_lambda * offset.norm_squared();
+            return clear - penalty;
+        }
+        // The object's footprint moved to p: its gap to each wall.
+        let [lo_x, hi_x, lo_y, hi_y] = f.axis_support();
+        let mut clear = self.wall_clearance(f, offset);
+        if clear - penalty <= bar {
+            return clear - penalty;
+        }
+        let mut nearest: Option<(usize, f32)> = None;
         for (j, o) in fs.iter().enumerate() {
-            if j == i {
-                continue;
+            let d2 = (p - o.centre()).norm_squared();
+            if j != i && nearest.is_none_or(|(_, b)| d2 < b) {
+                nearest = Some((j, d2));
             }
+        }
+        let Some((first, d2)) = nearest else {
+            return clear - penalty;
+        };
+        // GJK stops within a relative 1.1e-3 of the gap; 1 % more bounds its answer too.
+        let above = libm::sqrtf(d2) * GJK_UPPER_FACTOR + PRUNE_SLACK;
+        if above.min(clear) - penalty <= bar {
+            return above.min(clear) - penalty;
+        }
+        // The footprint's box at p, [min x, max x, min y, max y].
+        let moved = [
+            -lo_x + offset.x,
+            hi_x + offset.x,
+            -lo_y + offset.y,
+            hi_y + offset.y,
+        ];
+        let others = core::iter::once(first).chain((0..fs.len()).filter(|&j| j != i && j != first));
+        for j in others {
+            let Some(o) = fs.get(j) else { continue };
             if clear - penalty <= bar {
                 return clear - penalty;
             }
             let between = norm(p - o.centre());
-            clear = clear.min(match self.config.proximity {
-                Proximity::Centroid => between,
-                Proximity::Footprint => {
-                    // Bounding circles bound the gap from below: skip the GJK when even that
-                    // cannot lower the minimum.
-                    if between - f.radius - o.radius >= clear {
-                        continue;
-                    }
-                    clearance::gap(&shift(-offset), &f.hull, &o.hull)
-                }
-            });
+            if between - f.radius - o.radius >= clear {
+                continue;
+            }
+            let [o_lo_x, o_hi_x, o_lo_y, o_hi_y] = o.axis_support();
+            let box_gap = (-o_lo_x - moved[1])
+                .max(moved[0] - o_hi_x)
+                .max(-o_lo_y - moved[3])
+                .max(moved[2] - o_hi_y);
+            if box_gap - PRUNE_SLACK >= clear {
+                continue;
+            }
+            clear = clear.min(clearance::gap(&shift(-offset), &f.hull, &o.hull));
         }
         clear - penalty
     }
 }
+
+/// Slack (m) on the bounds that skip a GJK, above the rounding of the bounds themselves.
+const PRUNE_SLACK: f32 = 1.0e-5;
+
+/// Factor on a centroid distance that keeps it above the GJK gap it bounds.
+const GJK_UPPER_FACTOR: f32 = 1.01;

@@ -26,7 +26,8 @@ pub(super) fn plan<const K: usize, const P: usize>(
             // forward / min_back: once that cannot beat the best, the candidate loses
             // (counted, not checked, as before), and the sweeps stop.
             let bar = best.bar();
-            let Some(forward) = clearance(ctx, object, dir, |free| free / min_back <= bar) else {
+            let Some(forward) = clearance(ctx, object, dir, 0.0, |free| free / min_back <= bar)
+            else {
                 best.offer(ctx, None, f32::NEG_INFINITY, Strictness::Full);
                 continue;
             };
@@ -34,7 +35,7 @@ pub(super) fn plan<const K: usize, const P: usize>(
             let backward = if forward == 0.0 {
                 min_back
             } else {
-                clearance(ctx, object, -dir, |_| false)
+                clearance(ctx, object, -dir, min_back, |_| false)
                     .unwrap_or(0.0)
                     .max(min_back)
             };
@@ -48,11 +49,17 @@ pub(super) fn plan<const K: usize, const P: usize>(
 
 /// How far (m) the footprint of `object` translates along unit `dir` before it meets another
 /// footprint or a wall; 0 when it already touches one that way. `None` as soon as `give_up`
-/// holds for the clearance found so far (it only falls as footprints are visited).
+/// holds for the clearance found so far (it only falls as footprints are visited). Once the
+/// clearance is at most `floor` it is returned as it stands: the caller raises it to `floor`.
+///
+/// A footprint is swept only when its bounding circle lies in the band the object's circle
+/// sweeps, not wholly behind it, and could be met before the clearance found so far; any
+/// other cannot lower the clearance (checked with [`PRUNE_SLACK`] to spare rounding).
 fn clearance<const K: usize, const P: usize>(
     ctx: &Context<'_, K, P>,
     object: usize,
     dir: V2,
+    floor: f32,
     give_up: impl Fn(f32) -> bool,
 ) -> Option<f32> {
     let fs = ctx.scene.footprints();
@@ -68,9 +75,16 @@ fn clearance<const K: usize, const P: usize>(
         if give_up(free.max(0.0)) {
             return None;
         }
-        if free <= 0.0 {
-            // Touching already: no footprint can lower it further.
+        if free <= floor.max(0.0) {
+            // Touching already, or at the floor: no footprint can change the answer.
             break;
+        }
+        let rel = o.centre() - f.centre();
+        let reach = f.radius + o.radius + PRUNE_SLACK;
+        let along = rel.dot(&dir);
+        if (rel.x * dir.y - rel.y * dir.x).abs() > reach || along < -reach || along - reach >= free
+        {
+            continue;
         }
         if let Some(t) = time_of_impact(&identity, &f.hull, &o.hull, dir) {
             free = free.min(t);
@@ -78,3 +92,6 @@ fn clearance<const K: usize, const P: usize>(
     }
     Some(free.max(0.0))
 }
+
+/// Slack (m) on the bounding-circle tests, wide enough for their rounding and GJK's.
+const PRUNE_SLACK: f32 = 1.0e-5;
