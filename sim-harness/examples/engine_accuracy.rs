@@ -1,0 +1,355 @@
+//! budge-sim's half of the matched-accuracy comparison with pybullet
+//! (`scripts/matched-accuracy.py` drives both engines side by side).
+//!
+//! ```sh
+//! cargo run --release -p budge-sim --example engine_accuracy -- cases --heaps 8 --out DIR
+//! cargo run --release -p budge-sim --example engine_accuracy -- run DIR --dt 0.004166667 --iterations 10 --settle-seconds 1
+//! ```
+//! `cases` writes `DIR/cases.json`: the pushes both engines execute from identical states, each
+//! object with its convex pieces (local frame, metres), mass and centre of mass as rapier
+//! computes them, so pybullet builds the same bodies. The cases are the two 5 cm cube pushes of
+//! the README (10 cm past contact, centred and 1.5 cm off centre) and `--heaps` freshly dropped
+//! 10-object heaps of the bundled meshes, each pushed by the cluster-diffusion policy's plan.
+//! Every friction coefficient is 0.5 (objects, floor, walls, pusher), so rapier's averaged pairs
+//! and pybullet's multiplied ones (each set to √0.5) are equal.
+//!
+//! `run` executes every case with a time step and a number of solver substeps and then steps
+//! for `--settle-seconds` of simulated time after the pusher has left, every object awake and
+//! none put to sleep (so both engines do the same work per simulated second and are compared at
+//! the same instant), with the pusher's force limit off (the engines are compared, not the
+//! controller). It prints one JSON object: per case the process CPU seconds and every object's
+//! final pose.
+
+use std::path::{Path, PathBuf};
+
+use rapier3d::na::{Quaternion, UnitQuaternion, Vector3};
+use serde::{Deserialize, Serialize};
+
+use budge_sim::episode::{plan_and_push, PolicyRun};
+use budge_sim::heap::{sample_heap, HeapParams};
+use budge_sim::objects::{Library, ObjectShape, ShapeSpec};
+use budge_sim::push::{execute_push, PushParams, Segment};
+use budge_sim::state::{BinSpec, HeapState, ObjectState};
+use budge_sim::world::{SimParams, World};
+
+/// Every friction coefficient of the comparison.
+const FRICTION: f32 = 0.5;
+/// The README's cube: 5 cm, 800 kg/m^3.
+const CUBE_HALF: f32 = 0.025;
+const DEFAULT_DT: f32 = 1.0 / 240.0;
+
+#[derive(Serialize, Deserialize)]
+struct Case {
+    name: String,
+    bin: BinSpec,
+    pusher: [f32; 3],
+    start: [f32; 3],
+    end: [f32; 3],
+    friction: f32,
+    objects: Vec<Body>,
+    /// The budge-sim heap file the case starts from (relative to the cases folder).
+    heap_file: String,
+}
+
+#[derive(Serialize, Deserialize)]
+struct Body {
+    id: u32,
+    /// Convex pieces, local frame, metres.
+    pieces: Vec<Vec<[f32; 3]>>,
+    mass: f32,
+    /// Centre of mass, local frame, metres.
+    local_com: [f32; 3],
+    translation: [f32; 3],
+    /// Unit quaternion (x, y, z, w).
+    rotation: [f32; 4],
+}
+
+#[derive(Serialize)]
+struct Pose {
+    id: u32,
+    translation: [f32; 3],
+    rotation: [f32; 4],
+}
+
+#[derive(Serialize)]
+struct CaseResult {
+    name: String,
+    cpu_seconds: f64,
+    motion_steps: usize,
+    settle_steps: usize,
+    settled: bool,
+    lost: Vec<u32>,
+    poses: Vec<Pose>,
+}
+
+/// CPU seconds of this process (one thread: rapier runs single-threaded here).
+fn cpu_seconds() -> f64 {
+    cpu_time::ProcessTime::now().as_duration().as_secs_f64()
+}
+
+/// The physics settings at `dt` and `iterations`, with every rule counted in steps held at
+/// the default's duration in seconds.
+fn sim_params(dt: f32, iterations: usize) -> SimParams {
+    let d = SimParams::default();
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+    let steps = |n: usize| {
+        #[allow(clippy::cast_precision_loss)]
+        let seconds = n as f32 * DEFAULT_DT;
+        ((seconds / dt).round() as usize).max(1)
+    };
+    SimParams {
+        dt,
+        solver_iterations: iterations,
+        bin_friction: FRICTION,
+        rest_steps: steps(d.rest_steps),
+        still_window_steps: steps(d.still_window_steps),
+        max_settle_steps: steps(d.max_settle_steps),
+        ..d
+    }
+}
+
+/// [`sim_params`] stepping exactly `settle_seconds` after a push: no rest rule can end the
+/// settle early and nothing sleeps.
+fn fixed_duration(dt: f32, iterations: usize, settle_seconds: f32) -> SimParams {
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+    let steps = ((settle_seconds / dt).round() as usize).max(1);
+    SimParams {
+        rest_steps: steps + 1,
+        still_window_steps: 0,
+        max_settle_steps: steps,
+        sleep_time: f32::INFINITY,
+        ..sim_params(dt, iterations)
+    }
+}
+
+fn push_params(sim: SimParams) -> PushParams {
+    PushParams {
+        friction: FRICTION,
+        max_force: f32::MAX,
+        sim,
+        ..PushParams::default()
+    }
+}
+
+fn shapes_of(
+    lib: &Library,
+    state: &HeapState,
+) -> Result<Vec<ObjectShape>, Box<dyn core::error::Error>> {
+    Ok(state
+        .objects
+        .iter()
+        .map(|o| lib.build(&o.shape))
+        .collect::<Result<_, _>>()?)
+}
+
+fn case_of(
+    name: &str,
+    state: &HeapState,
+    shapes: &[ObjectShape],
+    segment: Segment,
+    heap_file: &str,
+) -> Result<Case, Box<dyn core::error::Error>> {
+    let world = World::from_state(state, shapes, sim_params(DEFAULT_DT, 10))?;
+    let pusher = budge::Pusher::default();
+    let objects = state
+        .objects
+        .iter()
+        .zip(shapes)
+        .map(|(o, s)| {
+            let (mass, com) = world.mass_properties(o.id).ok_or("object without a body")?;
+            let [x, y, z, w] = o.rotation;
+            let r = UnitQuaternion::from_quaternion(Quaternion::new(w, x, y, z));
+            let t = o.translation;
+            let local = r.inverse() * Vector3::new(com[0] - t[0], com[1] - t[1], com[2] - t[2]);
+            Ok(Body {
+                id: o.id,
+                pieces: s.pieces.clone(),
+                mass,
+                local_com: [local.x, local.y, local.z],
+                translation: o.translation,
+                rotation: o.rotation,
+            })
+        })
+        .collect::<Result<_, &str>>()?;
+    Ok(Case {
+        name: name.into(),
+        bin: state.bin,
+        pusher: [pusher.thickness, pusher.width, pusher.height],
+        start: segment.start,
+        end: segment.end,
+        friction: FRICTION,
+        objects,
+        heap_file: heap_file.into(),
+    })
+}
+
+/// A settled cube at (0.15, 0.2) and the push 10 cm past contact along +x, `offset` across.
+fn cube_case(
+    lib: &Library,
+    offset: f32,
+) -> Result<(HeapState, Vec<ObjectShape>, Segment), Box<dyn core::error::Error>> {
+    let spec = ShapeSpec::Cuboid {
+        half_extents: [CUBE_HALF; 3],
+    };
+    let shapes = vec![lib.build(&spec)?];
+    let mut state = HeapState::new(BinSpec::default(), 0);
+    state.objects.push(ObjectState::placed(
+        0,
+        spec,
+        800.0,
+        FRICTION,
+        [0.15, 0.2, CUBE_HALF],
+        [0.0, 0.0, 0.0, 1.0],
+    ));
+    let mut world = World::from_state(&state, &shapes, sim_params(DEFAULT_DT, 10))?;
+    if !world.settle().at_rest {
+        return Err("the cube did not settle".into());
+    }
+    let state = world.state();
+    let pusher = budge::Pusher::default();
+    let [x, y, _] = state.objects[0].translation;
+    let contact = x - CUBE_HALF - 0.5 * pusher.thickness;
+    let segment = Segment {
+        start: [contact - 0.02, y + offset, 0.01],
+        end: [contact + 0.10, y + offset, 0.01],
+    };
+    Ok((state, shapes, segment))
+}
+
+fn write_cases(lib: &Library, heaps: u64, out: &Path) -> Result<(), Box<dyn core::error::Error>> {
+    std::fs::create_dir_all(out)?;
+    let mut cases = Vec::new();
+    for (name, offset) in [("cube-centred", 0.0), ("cube-off-centre", 0.015)] {
+        let (state, shapes, segment) = cube_case(lib, offset)?;
+        let file = format!("{name}.heap.json");
+        state.save(&out.join(&file))?;
+        cases.push(case_of(name, &state, &shapes, segment, &file)?);
+    }
+    let mut seed = 0;
+    while (cases.len() as u64) < heaps + 2 {
+        let params = HeapParams {
+            count: Some(10),
+            friction_mean_std: [FRICTION, 0.0],
+            sim: sim_params(DEFAULT_DT, 10),
+            ..HeapParams::default()
+        };
+        let heap = sample_heap(lib, &params, seed)?;
+        seed += 1;
+        if !heap.report.settled || heap.state.objects.len() < 10 {
+            continue; // compare pushes from settled, complete heaps only
+        }
+        let planner = budge::Config::default();
+        let run: Result<PolicyRun, _> = plan_and_push(
+            &heap.state,
+            &heap.shapes,
+            budge::Policy::ClusterDiffusion,
+            seed,
+            &planner,
+            &push_params(sim_params(DEFAULT_DT, 10)),
+        );
+        let Ok(run) = run else { continue };
+        let name = format!("heap-{}", seed - 1);
+        let file = format!("{name}.heap.json");
+        heap.state.save(&out.join(&file))?;
+        let segment = Segment {
+            start: run.push.start,
+            end: run.push.end,
+        };
+        cases.push(case_of(&name, &heap.state, &heap.shapes, segment, &file)?);
+    }
+    std::fs::write(out.join("cases.json"), serde_json::to_string(&cases)?)?;
+    println!("{} cases in {}", cases.len(), out.display());
+    Ok(())
+}
+
+fn run_cases(
+    lib: &Library,
+    dir: &Path,
+    dt: f32,
+    iterations: usize,
+    settle_seconds: f32,
+) -> Result<(), Box<dyn core::error::Error>> {
+    let cases: Vec<Case> = serde_json::from_str(&std::fs::read_to_string(dir.join("cases.json"))?)?;
+    let params = push_params(fixed_duration(dt, iterations, settle_seconds));
+    params.sim.check()?;
+    let pusher = budge::Pusher::default();
+    let mut results = Vec::new();
+    for case in &cases {
+        let mut state = HeapState::load(&dir.join(&case.heap_file))?;
+        for o in &mut state.objects {
+            o.asleep = false;
+        }
+        let shapes = shapes_of(lib, &state)?;
+        let segment = Segment {
+            start: case.start,
+            end: case.end,
+        };
+        let t = cpu_seconds();
+        let out = execute_push(&state, &shapes, segment, &pusher, &params)?;
+        let cpu = cpu_seconds() - t;
+        results.push(CaseResult {
+            name: case.name.clone(),
+            cpu_seconds: cpu,
+            motion_steps: out.motion_steps,
+            settle_steps: out.report.steps,
+            settled: out.report.settled,
+            lost: out
+                .report
+                .escaped
+                .iter()
+                .chain(&out.report.sunk)
+                .copied()
+                .collect(),
+            poses: out
+                .state
+                .objects
+                .iter()
+                .map(|o| Pose {
+                    id: o.id,
+                    translation: o.translation,
+                    rotation: o.rotation,
+                })
+                .collect(),
+        });
+    }
+    println!(
+        "{}",
+        serde_json::json!({
+            "engine": "budge-sim",
+            "dt": dt,
+            "iterations": iterations,
+            "settle_seconds": settle_seconds,
+            "cases": results,
+        })
+    );
+    Ok(())
+}
+
+fn main() -> Result<(), Box<dyn core::error::Error>> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let value = |flag: &str| {
+        args.iter()
+            .position(|a| a == flag)
+            .and_then(|i| args.get(i + 1))
+            .cloned()
+    };
+    let lib = Library::bundled()?;
+    match args.first().map(String::as_str) {
+        Some("cases") => {
+            let heaps: u64 = value("--heaps").map_or(Ok(8), |v| v.parse())?;
+            let out = PathBuf::from(value("--out").ok_or("cases needs --out DIR")?);
+            write_cases(&lib, heaps, &out)
+        }
+        Some("run") => {
+            let dir = PathBuf::from(args.get(1).ok_or("run needs the cases folder")?);
+            let dt: f32 = value("--dt").map_or(Ok(DEFAULT_DT), |v| v.parse())?;
+            let iterations: usize = value("--iterations").map_or(Ok(10), |v| v.parse())?;
+            let settle: f32 = value("--settle-seconds").map_or(Ok(1.0), |v| v.parse())?;
+            run_cases(&lib, &dir, dt, iterations, settle)
+        }
+        _ => Err(
+            "usage: engine_accuracy cases --heaps N --out DIR | run DIR --dt S --iterations N"
+                .into(),
+        ),
+    }
+}
