@@ -27,46 +27,12 @@ impl<const K: usize, const P: usize> Context<'_, K, P> {
             )
         };
         let mut best = (c, self.free_space_score(i, c, f32::NEG_INFINITY));
-        // The grid point with the highest cheap upper bound is scored first, so the bar that
-        // spares work is high from the start. The scan in grid order still returns the first
-        // best point: before the seed, a point replaces it on an equal score too.
-        let mut seed: Option<(u32, f32)> = None;
         for a in 0..g {
             for b in 0..g {
-                let bound = self.free_space_bound(i, cell(a, b));
-                if seed.is_none_or(|(_, top)| bound > top) {
-                    seed = Some((u32::from(a) * u32::from(g) + u32::from(b), bound));
-                }
-            }
-        }
-        let mut seed_index = u32::MAX;
-        if let Some((m, _)) = seed {
-            let (a, b) = ((m / u32::from(g)) as u16, (m % u32::from(g)) as u16);
-            let p = cell(a, b);
-            let s = self.free_space_score(i, p, best.1);
-            if s > best.1 {
-                best = (p, s);
-                seed_index = m;
-            }
-        }
-        let mut seed_holds = seed_index != u32::MAX;
-        for a in 0..g {
-            for b in 0..g {
-                let m = u32::from(a) * u32::from(g) + u32::from(b);
-                if m == seed_index {
-                    continue;
-                }
-                // Until a later point wins, an earlier one beats the seed at an equal score.
-                let bar = if seed_holds && m < seed_index {
-                    best.1.next_down()
-                } else {
-                    best.1
-                };
                 let p = cell(a, b);
-                let s = self.free_space_score(i, p, bar);
-                if s > bar {
+                let s = self.free_space_score(i, p, best.1);
+                if s > best.1 {
                     best = (p, s);
-                    seed_holds = false;
                 }
             }
         }
@@ -97,29 +63,6 @@ impl<const K: usize, const P: usize> Context<'_, K, P> {
         let p = self.free_space_point(i)?;
         let d = norm(p - c);
         (d > 0.001).then(|| ((p - c) / d, d))
-    }
-
-    /// An upper bound on [`free_space_score`](Self::free_space_score) at `p` without a GJK:
-    /// the walls' clearance, and in footprint mode the distance to the nearest other centroid
-    /// (each centroid lies in its hull, so the gap is at most that).
-    fn free_space_bound(&self, i: usize, p: V2) -> f32 {
-        let fs = self.scene.footprints();
-        let Some(f) = fs.get(i) else {
-            return f32::NEG_INFINITY;
-        };
-        if self.config.proximity == Proximity::Centroid {
-            return self.free_space_score(i, p, f32::NEG_INFINITY);
-        }
-        let offset = p - f.centre();
-        let penalty = self.config.free_space_lambda * offset.norm_squared();
-        let clear = self.wall_clearance(f, offset);
-        let nearest = fs
-            .iter()
-            .enumerate()
-            .filter(|&(j, _)| j != i)
-            .map(|(_, o)| (p - o.centre()).norm_squared())
-            .fold(f32::INFINITY, f32::min);
-        clear.min(libm::sqrtf(nearest) * GJK_UPPER_FACTOR + PRUNE_SLACK) - penalty
     }
 
     /// Gap (m) between footprint `f` moved by `offset` and the nearest wall.
