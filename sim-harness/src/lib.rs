@@ -23,6 +23,7 @@ pub mod exact;
 pub mod geometry;
 pub use budge_grasp as grasp;
 pub mod heap;
+pub mod journal;
 pub mod objects;
 pub mod picture;
 pub mod push;

@@ -1,17 +1,9 @@
-//! The study's journal: `journal.jsonl` in the output folder, one JSON line per finished heap
-//! after a header line with the arguments, appended durably as heaps finish, so an interrupted
-//! study resumes, a sharded one merges, and every output is rebuilt from journals alone.
-//!
-//! Durability: a heap's dataset files are published first (written to a temporary name,
-//! fsynced, renamed), then its line is appended and fsynced; the line is the commit. A line is
-//! written in one piece ending in a newline, so a crash can only leave the last line without
-//! its newline: [`Journal::open`] cuts such a torn line off and its heap is run again. Any
-//! other unreadable line is a corrupt journal, named by file and line.
+//! The study's journal ([`crate::journal`]): `journal.jsonl` in the output folder, one JSON
+//! line per finished heap after a header line with the arguments, so an interrupted study
+//! resumes, a sharded one merges, and every output is rebuilt from journals alone. A heap's
+//! dataset files are published before its line is appended (the line is the commit).
 
-use std::fs::{File, OpenOptions};
-use std::io::Write;
-use std::path::{Path, PathBuf};
-use std::sync::Mutex;
+use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
@@ -19,92 +11,30 @@ use super::analysis::StudySettings;
 use super::dataset::{DatasetEntry, HeapRun, RecordReason};
 use super::rollout::PolicyRecord;
 use super::Qualities;
-use crate::error::{io_err, SimError};
+use crate::error::SimError;
+pub use crate::journal::{publish, Shard, JOURNAL_FILE};
 
-/// The journal's file name inside an output folder.
-pub const JOURNAL_FILE: &str = "journal.jsonl";
 /// Name written in the journal's header line.
 pub const JOURNAL_FORMAT: &str = "budge-sim-study-journal";
 /// Version of the journal layout.
 pub const JOURNAL_FORMAT_VERSION: u32 = 1;
 
-/// Which heaps a process runs: those whose index is `index` modulo `count` (heap i goes to
-/// shard i mod N, so every shard gets an even share of any heap count).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub struct Shard {
-    /// This shard, `0..count`.
-    pub index: usize,
-    /// Shards in all, at least 1.
-    pub count: usize,
-}
-
-impl Shard {
-    /// One process runs every heap.
-    pub const WHOLE: Self = Self { index: 0, count: 1 };
-
-    /// Whether heap `heap_index` is this shard's.
-    pub fn contains(self, heap_index: usize) -> bool {
-        heap_index % self.count == self.index
-    }
-
-    /// Parses `I/N` (`0 <= I < N`).
-    pub fn parse(s: &str) -> Result<Self, String> {
-        let (i, n) = s
-            .split_once('/')
-            .ok_or_else(|| format!("`{s}` is not I/N (e.g. 0/4)"))?;
-        let index: usize = i
-            .trim()
-            .parse()
-            .map_err(|e| format!("shard index `{i}`: {e}"))?;
-        let count: usize = n
-            .trim()
-            .parse()
-            .map_err(|e| format!("shard count `{n}`: {e}"))?;
-        if count == 0 || index >= count {
-            return Err(format!(
-                "shard {index}/{count}: the index must be below the count (0/{count}..{}/{count})",
-                count.saturating_sub(1)
-            ));
-        }
-        Ok(Self { index, count })
-    }
-}
-
-impl core::fmt::Display for Shard {
-    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-        write!(f, "{}/{}", self.index, self.count)
-    }
-}
-
 /// The journal's first line: what the study is (everything that decides its numbers) and
 /// which shard of it this folder holds.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct JournalHeader {
-    /// Always [`JOURNAL_FORMAT`].
-    pub format: String,
-    /// Always [`JOURNAL_FORMAT_VERSION`].
-    pub version: u32,
-    /// The study's arguments.
-    pub settings: StudySettings,
-    /// The heaps this folder runs.
-    pub shard: Shard,
-}
+pub type JournalHeader = crate::journal::Header<StudySettings>;
 
-impl JournalHeader {
-    /// The header of a study with these settings and shard.
-    pub fn new(settings: StudySettings, shard: Shard) -> Self {
-        Self {
-            format: JOURNAL_FORMAT.into(),
-            version: JOURNAL_FORMAT_VERSION,
-            settings,
-            shard,
-        }
+impl crate::journal::Settings for StudySettings {
+    const FORMAT: &'static str = JOURNAL_FORMAT;
+    const VERSION: u32 = JOURNAL_FORMAT_VERSION;
+    const KIND: &'static str = "study";
+    const UNIT: &'static str = "heap";
+
+    fn units(&self) -> usize {
+        self.heaps
     }
 
-    /// The arguments that differ between `self` (a journal) and `other` (this run), each as
-    /// `--name: journal X, now Y`.
-    pub fn differences(&self, other: &Self) -> Vec<String> {
-        let (a, b) = (&self.settings, &other.settings);
+    fn differences(&self, b: &Self) -> Vec<String> {
+        let a = self;
         let mut out = Vec::new();
         let mut cmp = |name: &str, x: String, y: String| {
             if x != y {
@@ -139,8 +69,7 @@ impl JournalHeader {
             format!("{:?}", a.proximity),
             format!("{:?}", b.proximity),
         );
-        cmp("shard", self.shard.to_string(), other.shard.to_string());
-        if out.is_empty() && self != other {
+        if out.is_empty() && a != b {
             out.push("the study's settings (oracle or physics parameters)".into());
         }
         out
@@ -212,22 +141,10 @@ pub struct HeapLine {
     pub records: Vec<PolicyRecord>,
 }
 
-fn corrupt(path: &Path, line: usize, message: &str) -> SimError {
-    SimError::BadFile {
-        path: path.to_path_buf(),
-        message: format!("line {line}: {message}"),
+impl crate::journal::Line for HeapLine {
+    fn index(&self) -> usize {
+        self.heap.heap_index
     }
-}
-
-/// Writes `path` whole or not at all: a temporary file beside it, fsynced, then renamed.
-pub fn publish(path: &Path, bytes: &[u8]) -> Result<(), SimError> {
-    let mut tmp = path.as_os_str().to_owned();
-    tmp.push(".tmp");
-    let tmp = PathBuf::from(tmp);
-    let mut f = File::create(&tmp).map_err(io_err(&tmp))?;
-    f.write_all(bytes).map_err(io_err(&tmp))?;
-    f.sync_all().map_err(io_err(&tmp))?;
-    std::fs::rename(&tmp, path).map_err(io_err(path))
 }
 
 /// Publishes a recorded heap's `heap-SEED.json` and `heap-SEED.entry.json` into `dataset`.
@@ -240,148 +157,13 @@ pub fn publish_entry(entry: &DatasetEntry, dataset: &Path) -> Result<(), SimErro
     publish(&path, text.as_bytes())
 }
 
-/// What a journal file holds.
-#[derive(Clone, Debug, PartialEq)]
-pub struct JournalContents {
-    /// The header.
-    pub header: JournalHeader,
-    /// Every complete heap line, in file order.
-    pub lines: Vec<HeapLine>,
-    /// Bytes of the file up to the end of the last complete line.
-    pub complete_len: u64,
-    /// Whether a torn last line follows them.
-    pub torn: bool,
-}
+/// What a study journal file holds.
+pub type JournalContents = crate::journal::Contents<StudySettings, HeapLine>;
 
-/// Reads the journal `path`: a torn last line (no newline) is reported, not an error; any
-/// other unreadable line, or a heap journaled twice, is.
+/// Reads the study journal `path` ([`crate::journal::read`]).
 pub fn read_journal(path: &Path) -> Result<JournalContents, SimError> {
-    let bytes = std::fs::read(path).map_err(io_err(path))?;
-    let mut header = None;
-    let mut lines = Vec::new();
-    let mut seen = alloc::collections::BTreeSet::new();
-    let mut at = 0usize;
-    let mut n = 0usize;
-    while let Some(end) = bytes[at..].iter().position(|b| *b == b'\n') {
-        n += 1;
-        let text = core::str::from_utf8(&bytes[at..at + end])
-            .map_err(|e| corrupt(path, n, &format!("not UTF-8: {e}")))?;
-        if header.is_none() {
-            let h: JournalHeader = serde_json::from_str(text)
-                .map_err(|e| corrupt(path, n, &format!("not a journal header: {e}")))?;
-            if h.format != JOURNAL_FORMAT || h.version != JOURNAL_FORMAT_VERSION {
-                return Err(corrupt(
-                    path,
-                    n,
-                    &format!(
-                        "not a {JOURNAL_FORMAT} version {JOURNAL_FORMAT_VERSION} journal \
-                         (format `{}`, version {})",
-                        h.format, h.version
-                    ),
-                ));
-            }
-            header = Some(h);
-        } else {
-            let line: HeapLine = serde_json::from_str(text)
-                .map_err(|e| corrupt(path, n, &format!("not a heap line: {e}")))?;
-            if !seen.insert(line.heap.heap_index) {
-                return Err(corrupt(
-                    path,
-                    n,
-                    &format!("heap {} is journaled twice", line.heap.heap_index),
-                ));
-            }
-            lines.push(line);
-        }
-        at += end + 1;
-    }
-    let Some(header) = header else {
-        return Err(SimError::BadFile {
-            path: path.to_path_buf(),
-            message: "no complete header line (the study was stopped before its first write; \
-                      remove the folder and start again)"
-                .into(),
-        });
-    };
-    Ok(JournalContents {
-        header,
-        lines,
-        complete_len: at as u64,
-        torn: at < bytes.len(),
-    })
+    crate::journal::read(path)
 }
 
-/// An open journal that finished heaps are appended to.
-#[derive(Debug)]
-pub struct Journal {
-    path: PathBuf,
-    file: Mutex<File>,
-}
-
-impl Journal {
-    /// Starts a new journal in `dir` with `header`; refuses a folder that already holds one.
-    pub fn create(dir: &Path, header: &JournalHeader) -> Result<Self, SimError> {
-        let path = dir.join(JOURNAL_FILE);
-        if path.exists() {
-            return Err(SimError::InvalidParameter(format!(
-                "{} already holds a study journal: continue it with --resume, or choose another \
-                 --out",
-                dir.display()
-            )));
-        }
-        let mut text = serde_json::to_string(header)
-            .map_err(|e| SimError::Internal(format!("journal header to JSON: {e}")))?;
-        text.push('\n');
-        publish(&path, text.as_bytes())?;
-        Self::append_to(path)
-    }
-
-    /// Opens the journal in `dir` to continue the study `header` describes: refuses a journal
-    /// of other arguments (naming each that differs), cuts off a torn last line, and returns
-    /// the heap lines already done.
-    pub fn open(dir: &Path, header: &JournalHeader) -> Result<(Self, Vec<HeapLine>), SimError> {
-        let path = dir.join(JOURNAL_FILE);
-        let contents = read_journal(&path)?;
-        let diff = contents.header.differences(header);
-        if !diff.is_empty() {
-            return Err(SimError::InvalidParameter(format!(
-                "{} was started with other arguments; --resume needs the same ones: {}",
-                path.display(),
-                diff.join("; ")
-            )));
-        }
-        if contents.torn {
-            let f = OpenOptions::new()
-                .write(true)
-                .open(&path)
-                .map_err(io_err(&path))?;
-            f.set_len(contents.complete_len).map_err(io_err(&path))?;
-            f.sync_all().map_err(io_err(&path))?;
-        }
-        Ok((Self::append_to(path)?, contents.lines))
-    }
-
-    fn append_to(path: PathBuf) -> Result<Self, SimError> {
-        let file = OpenOptions::new()
-            .append(true)
-            .open(&path)
-            .map_err(io_err(&path))?;
-        Ok(Self {
-            path,
-            file: Mutex::new(file),
-        })
-    }
-
-    /// Appends one finished heap durably (written in one piece, then fsynced).
-    pub fn append(&self, line: &HeapLine) -> Result<(), SimError> {
-        let mut text = serde_json::to_string(line)
-            .map_err(|e| SimError::Internal(format!("journal line to JSON: {e}")))?;
-        text.push('\n');
-        let mut f = self
-            .file
-            .lock()
-            .map_err(|_| SimError::Internal("journal lock poisoned".into()))?;
-        f.write_all(text.as_bytes()).map_err(io_err(&self.path))?;
-        f.sync_data().map_err(io_err(&self.path))
-    }
-}
+/// The study's open journal.
+pub type Journal = crate::journal::Journal<HeapLine>;

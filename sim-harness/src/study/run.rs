@@ -9,16 +9,11 @@
 
 use std::path::{Path, PathBuf};
 
-use rayon::prelude::*;
-
 use super::analysis::{analyse, StudyReport, StudySettings};
 use super::dataset::{generate, DatasetParams, Outcome};
 use super::figures::write_figures;
 use super::heap_seed;
-use super::journal::{
-    publish, publish_entry, read_journal, HeapLine, HeapSummary, Journal, JournalHeader, Shard,
-    JOURNAL_FILE,
-};
+use super::journal::{publish, publish_entry, HeapLine, HeapSummary, JournalHeader, Shard};
 use super::rollout::{rollout, PolicyRecord, RolloutParams};
 use super::tables::{records_csv, report_markdown};
 use crate::error::{io_err, SimError};
@@ -47,7 +42,7 @@ impl StudyConfig {
                 "a study needs at least one heap".into(),
             ));
         }
-        if self.shard.count == 0 || self.shard.index >= self.shard.count {
+        if !self.shard.is_valid() {
             return Err(SimError::InvalidParameter(format!(
                 "shard {}: the index must be below the count",
                 self.shard
@@ -145,116 +140,21 @@ pub fn run(
     config.check()?;
     let dataset = dir.join("dataset");
     std::fs::create_dir_all(&dataset).map_err(io_err(&dataset))?;
-    let header = config.header();
-    let (journal, done) = if resume && dir.join(JOURNAL_FILE).exists() {
-        Journal::open(dir, &header)?
-    } else {
-        (Journal::create(dir, &header)?, Vec::new())
-    };
-    let done: alloc::collections::BTreeSet<usize> =
-        done.iter().map(|l| l.heap.heap_index).collect();
-    let pending: Vec<usize> = (0..config.settings.heaps)
-        .filter(|i| config.shard.contains(*i) && !done.contains(i))
-        .collect();
-    pending.into_par_iter().try_for_each(|i| {
-        let line = run_heap(lib, config, i, &dataset)?;
-        journal.append(&line)?;
-        progress(&line);
-        Ok::<(), SimError>(())
-    })?;
-    drop(journal);
-    let path = dir.join(JOURNAL_FILE);
-    let contents = read_journal(&path)?;
-    Ok(StudyResult::of_lines(
-        config.settings.clone(),
-        contents.lines,
-    ))
-}
-
-/// The heaps a shard of a study with `heaps` heaps runs.
-fn shard_heaps(heaps: usize, shard: Shard) -> usize {
-    (0..heaps).filter(|i| shard.contains(*i)).count()
+    let lines = crate::journal::run_units(
+        dir,
+        &config.header(),
+        resume,
+        |i| run_heap(lib, config, i, &dataset),
+        progress,
+    )?;
+    Ok(StudyResult::of_lines(config.settings.clone(), lines))
 }
 
 /// Merges the journals of `dirs` (one whole study, or every shard of one exactly once):
 /// refuses journals of different studies, a shard given twice or missing, and an unfinished
 /// journal, each by folder name. Returns the settings, the merged result, and the folders.
 pub fn merge(dirs: &[PathBuf]) -> Result<(JournalHeader, StudyResult), SimError> {
-    let refuse = |m: String| Err(SimError::InvalidParameter(m));
-    let Some(first_dir) = dirs.first() else {
-        return refuse("analyse needs at least one study folder".into());
-    };
-    let mut first: Option<JournalHeader> = None;
-    let mut by_shard: alloc::collections::BTreeMap<usize, &Path> = Default::default();
-    let mut lines = Vec::new();
-    for dir in dirs {
-        let path = dir.join(JOURNAL_FILE);
-        let contents = read_journal(&path)?;
-        let h = &contents.header;
-        if let Some(f) = &first {
-            let mut a = h.clone();
-            a.shard = f.shard;
-            let diff = f.differences(&a);
-            if !diff.is_empty() {
-                return refuse(format!(
-                    "{} is another study than {}: {}",
-                    dir.display(),
-                    first_dir.display(),
-                    diff.join("; ")
-                ));
-            }
-            if h.shard.count != f.shard.count {
-                return refuse(format!(
-                    "{} is shard {} but {} is shard {}: shards of one split only",
-                    dir.display(),
-                    h.shard,
-                    first_dir.display(),
-                    f.shard
-                ));
-            }
-        } else {
-            first = Some(h.clone());
-        }
-        if let Some(other) = by_shard.insert(h.shard.index, dir) {
-            return refuse(format!(
-                "shard {} is given twice: {} and {}",
-                h.shard,
-                other.display(),
-                dir.display()
-            ));
-        }
-        let want = shard_heaps(h.settings.heaps, h.shard);
-        if contents.lines.len() != want
-            || contents.lines.iter().any(|l| {
-                !h.shard.contains(l.heap.heap_index) || l.heap.heap_index >= h.settings.heaps
-            })
-        {
-            return refuse(format!(
-                "{} (shard {}) holds {} of its {want} heaps: finish it with --resume",
-                dir.display(),
-                h.shard,
-                contents.lines.len()
-            ));
-        }
-        lines.extend(contents.lines);
-    }
-    let Some(header) = first else {
-        return refuse("analyse needs at least one study folder".into());
-    };
-    let missing: Vec<String> = (0..header.shard.count)
-        .filter(|i| !by_shard.contains_key(i))
-        .map(|i| format!("{i}/{}", header.shard.count))
-        .collect();
-    if !missing.is_empty() {
-        return refuse(format!(
-            "shard(s) {} missing (given: {})",
-            missing.join(", "),
-            dirs.iter()
-                .map(|d| d.display().to_string())
-                .collect::<Vec<_>>()
-                .join(", ")
-        ));
-    }
+    let (header, lines) = crate::journal::merge::<StudySettings, HeapLine>(dirs)?;
     let result = StudyResult::of_lines(header.settings.clone(), lines);
     Ok((header, result))
 }
