@@ -23,7 +23,7 @@ Differences left in: pybullet computes a compound's inertia from its bounding bo
 the convex pieces), and its pusher is a 1 kg box dragged by a fixed constraint (maxForce 1000 N),
 as pybullet has no kinematic bodies.
 
-    python3 scripts/matched-accuracy.py --heaps 8 --repeats 3 > matched-accuracy.md
+    python3 scripts/matched-accuracy.py --heaps 8 --repeats 3 > sim-harness/matched-accuracy.md
 
 Needs `pip install pybullet==3.2.7 numpy scipy` and a release build of the example
 (`cargo build --release -p budge-sim --example engine_accuracy`, done here when absent).

@@ -4,6 +4,9 @@ use budge_sim::heap::{sample_heap, HeapParams, ObjectSet};
 use budge_sim::objects::Library;
 use budge_sim::state::{HeapState, HEAP_FORMAT_VERSION};
 
+/// Seeds per sweep.
+const SWEEP: u64 = 8;
+
 fn params(n: usize) -> HeapParams {
     HeapParams {
         count: Some(n),
@@ -22,22 +25,32 @@ fn same_seed_same_heap_bits_and_another_seed_differs() {
     assert_ne!(a.state, c.state);
 }
 
+/// Over a sweep of seeds of both object sets (not one chosen seed): no 8-object heap loses an
+/// object, every object is inside the bin, and every heap that settles is at rest. Settling
+/// itself is a rate (the `settle_sweep` example measures it over 100 10-object heaps, README):
+/// here at most one heap in the sweep may hit the cap, and it must name what still moved.
 #[test]
-fn a_heap_of_n_objects_settles_with_all_n_inside_the_bin() {
+fn heaps_of_n_objects_keep_all_n_inside_the_bin_over_a_seed_sweep() {
     let lib = Library::bundled().unwrap();
-    for (seed, set) in [(7, ObjectSet::Library), (8, ObjectSet::Procedural)] {
+    let sweep = (0..SWEEP).flat_map(|s| [(s, ObjectSet::Library), (s, ObjectSet::Procedural)]);
+    let mut unsettled = Vec::new();
+    for (seed, set) in sweep {
         let p = HeapParams {
-            objects: set,
+            objects: set.clone(),
             ..params(8)
         };
         let h = sample_heap(&lib, &p, seed).unwrap();
-        assert!(h.report.settled, "{}", h.report);
         assert!(
             h.report.escaped.is_empty() && h.report.sunk.is_empty(),
-            "{}",
+            "seed {seed} {set:?}: {}",
             h.report
         );
         assert_eq!(h.state.objects.len(), 8);
+        if !h.report.settled {
+            assert!(!h.report.moving.is_empty(), "{}", h.report);
+            unsettled.push((seed, set));
+            continue;
+        }
         let bin = h.state.bin;
         for o in &h.state.objects {
             let [x, y, z] = o.translation;
@@ -47,6 +60,7 @@ fn a_heap_of_n_objects_settles_with_all_n_inside_the_bin() {
             assert!(v < 0.01, "object {} still moving at {v} m/s", o.id);
         }
     }
+    assert!(unsettled.len() <= 1, "unsettled at the cap: {unsettled:?}");
 }
 
 #[test]

@@ -119,44 +119,52 @@ fn bad_pushes_are_refused() {
     assert!(execute_push(&state, &shapes, seg, &thin, &PushParams::default()).is_err());
 }
 
+/// Over a sweep of heap seeds (not one chosen heap): on every 5-object heap at least three
+/// policies find a push, and every planned push targets an object of the heap, loses none and
+/// keeps the pusher inside the walls.
 #[test]
-fn every_policy_plans_on_ground_truth_and_its_push_runs() {
+fn every_policy_plans_on_ground_truth_and_its_push_runs_over_a_seed_sweep() {
     let lib = Library::bundled().unwrap();
     let params = budge_sim::heap::HeapParams {
         count: Some(5),
         ..budge_sim::heap::HeapParams::default()
     };
-    let heap = budge_sim::heap::sample_heap(&lib, &params, 31).unwrap();
-    let mut pushed = 0;
-    for policy in budge::Policy::ALL {
-        match budge_sim::episode::plan_and_push(
-            &heap.state,
-            &heap.shapes,
-            policy,
-            1,
-            &budge::Config::default(),
-            &PushParams::default(),
-        ) {
-            Ok(run) => {
-                pushed += 1;
-                assert_eq!(run.push.policy, policy.name());
-                assert!(
-                    run.outcome.report.escaped.is_empty(),
-                    "{}",
-                    run.outcome.report
-                );
-                assert!(heap
-                    .state
-                    .objects
-                    .iter()
-                    .any(|o| o.id == run.push.target_id));
-                assert!(!run.outcome.pusher_crossed_wall, "{policy:?}");
+    for seed in 30..36 {
+        let heap = budge_sim::heap::sample_heap(&lib, &params, seed).unwrap();
+        let mut pushed = 0;
+        for policy in budge::Policy::ALL {
+            match budge_sim::episode::plan_and_push(
+                &heap.state,
+                &heap.shapes,
+                policy,
+                1,
+                &budge::Config::default(),
+                &PushParams::default(),
+            ) {
+                Ok(run) => {
+                    pushed += 1;
+                    assert_eq!(run.push.policy, policy.name());
+                    let report = &run.outcome.report;
+                    assert!(
+                        report.escaped.is_empty() && report.sunk.is_empty(),
+                        "heap {seed} {policy:?}: {report}"
+                    );
+                    assert!(heap
+                        .state
+                        .objects
+                        .iter()
+                        .any(|o| o.id == run.push.target_id));
+                    assert!(!run.outcome.pusher_crossed_wall, "heap {seed} {policy:?}");
+                }
+                Err(budge_sim::SimError::Plan(_)) => {}
+                Err(e) => panic!("heap {seed} {policy:?}: {e}"),
             }
-            Err(budge_sim::SimError::Plan(_)) => {}
-            Err(e) => panic!("{policy:?}: {e}"),
         }
+        assert!(
+            pushed >= 3,
+            "heap {seed}: only {pushed} policies found a push"
+        );
     }
-    assert!(pushed >= 3, "only {pushed} policies found a push");
 }
 
 #[test]

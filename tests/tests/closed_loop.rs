@@ -28,16 +28,29 @@ fn tote(lib: &Library) -> (HeapState, Vec<budge_sim::objects::ObjectShape>) {
     (world.state(), shapes)
 }
 
+/// Over a sweep of sampled camera poses (not one chosen pose) and planner seeds.
 #[test]
-fn scan_segment_plan_push() {
+fn scan_segment_plan_push_over_camera_poses() {
     let lib = Library::bundled().unwrap();
     let (state, shapes) = tote(&lib);
-    let camera = Camera::sample(&state.bin, 11);
-    let scan = scan_and_segment(&state, &shapes, &camera, &SegmentParams::default()).unwrap();
+    for seed in 8..14 {
+        scan_segment_plan_push(&state, &shapes, seed);
+    }
+}
+
+/// One camera pose: one cluster per box over its box, and every policy's push moves its
+/// target with nothing leaving the bin.
+fn scan_segment_plan_push(
+    state: &HeapState,
+    shapes: &[budge_sim::objects::ObjectShape],
+    seed: u64,
+) {
+    let camera = Camera::sample(&state.bin, seed);
+    let scan = scan_and_segment(state, shapes, &camera, &SegmentParams::default()).unwrap();
     let seg = &scan.segmented.seg;
     // One cluster per box, each centroid over its box (the camera sees tops and some sides,
     // so the centroid's height is above the box's centre; x and y within 1 cm).
-    assert_eq!(seg.clusters.len(), 4, "{:?}", seg.clusters);
+    assert_eq!(seg.clusters.len(), 4, "camera {seed}: {:?}", seg.clusters);
     let mut target_object = Vec::new();
     for (c, &id) in seg.clusters.iter().zip(&scan.nearest_object) {
         let t = state
@@ -47,7 +60,10 @@ fn scan_segment_plan_push() {
             .unwrap()
             .translation;
         let d = ((c.centroid[0] - t[0]).powi(2) + (c.centroid[1] - t[1]).powi(2)).sqrt();
-        assert!(d < 0.01, "cluster {c:?} is {d} m from object {id}");
+        assert!(
+            d < 0.01,
+            "camera {seed}: cluster {c:?} is {d} m from object {id}"
+        );
         assert!(!target_object.contains(&id), "two clusters on object {id}");
         target_object.push(id);
     }
@@ -56,12 +72,12 @@ fn scan_segment_plan_push() {
     let planner = Planner::new(Config::default()).unwrap();
     let mut executed = 0;
     for policy in Policy::ALL {
-        let Ok(push) = planner.plan(scene, policy, 5) else {
+        let Ok(push) = planner.plan(scene, policy, seed) else {
             continue;
         };
         let outcome = execute_push(
-            &state,
-            &shapes,
+            state,
+            shapes,
             Segment::from(&push),
             &Pusher::default(),
             &PushParams::default(),
@@ -75,7 +91,10 @@ fn scan_segment_plan_push() {
             .find(|(o, _)| *o == id)
             .map(|(_, d)| *d)
             .unwrap();
-        assert!(moved > 0.005, "{policy}: target moved {moved} m");
+        assert!(
+            moved > 0.005,
+            "camera {seed} {policy}: target moved {moved} m"
+        );
         assert_eq!(
             outcome.state.objects.len(),
             4,
@@ -84,5 +103,8 @@ fn scan_segment_plan_push() {
         assert!(!outcome.pusher_crossed_wall, "{policy}");
         executed += 1;
     }
-    assert!(executed >= 4, "only {executed} policies found a push");
+    assert!(
+        executed >= 4,
+        "camera {seed}: only {executed} policies found a push"
+    );
 }
