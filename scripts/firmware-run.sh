@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds the firmware (release), runs it under QEMU mps2-an386 with -icount shift=0, and checks
 # its record lines against firmware/golden/records.txt (--bless rewrites that file instead).
-# Leaves the full log in firmware/target/firmware.log for scripts/bounds-table.sh and for
+# Leaves the full log in firmware/target/firmware.log (and the unit-cost image's in
+# firmware/target/units.log) for scripts/bounds-table.sh and for
 # BUDGE_FIRMWARE_LOG=firmware/target/firmware.log cargo test --test firmware_bits.
 # usage: scripts/firmware-run.sh [--bless]
 set -euo pipefail
@@ -17,6 +18,17 @@ timeout 900 qemu-system-arm -M mps2-an386 -cpu cortex-m4 -nographic -monitor non
 if [[ $status -ne 0 || "$(tail -n 1 "$log")" != "done" ]]; then
   echo "firmware run failed (exit $status); last lines of $log:" >&2
   tail -n 5 "$log" >&2
+  exit 1
+fi
+# The unit-cost image (one GJK gap, sweep, check, free-space search) for the analytic bounds.
+cargo build --release --quiet --features unit-costs --target-dir target/units
+units=target/units.log
+timeout 120 qemu-system-arm -M mps2-an386 -cpu cortex-m4 -nographic -monitor none \
+  -semihosting-config enable=on,target=native -icount shift=0 \
+  -kernel target/units/thumbv7em-none-eabihf/release/budge-firmware >"$units" || status=$?
+if [[ $status -ne 0 || "$(tail -n 1 "$units")" != "done" ]]; then
+  echo "unit-cost run failed (exit $status); last lines of $units:" >&2
+  tail -n 5 "$units" >&2
   exit 1
 fi
 grep -E '^(scene|plan) ' "$log" | sed 's/ | insn [0-9]*$//' >target/records.txt

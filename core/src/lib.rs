@@ -44,3 +44,6 @@ pub use footprint::{Footprint, Hull, HULL_CAPACITY};
 pub use metrics::MetricError;
 pub use policy::{PlanError, Planner, Policy, PushAction};
 pub use scene::{Bin, Pusher, Scene, SceneError};
+
+#[cfg(feature = "unit-costs")]
+pub mod unit;
