@@ -8,6 +8,19 @@
 set -euo pipefail
 cd "$(dirname "$0")/../firmware"
 export CARGO_TARGET_DIR="$PWD/target"
+# The unit-cost image first (one GJK gap, sweep, check, free-space search, for the analytic
+# bounds), in the same target dir so the dependencies build once; the corpus image after it.
+cargo build --release --quiet --features unit-costs
+units=target/units.log
+status=0
+timeout 120 qemu-system-arm -M mps2-an386 -cpu cortex-m4 -nographic -monitor none \
+  -semihosting-config enable=on,target=native -icount shift=0 \
+  -kernel target/thumbv7em-none-eabihf/release/budge-firmware >"$units" || status=$?
+if [[ $status -ne 0 || "$(tail -n 1 "$units")" != "done" ]]; then
+  echo "unit-cost run failed (exit $status); last lines of $units:" >&2
+  tail -n 5 "$units" >&2
+  exit 1
+fi
 cargo build --release --quiet
 elf=target/thumbv7em-none-eabihf/release/budge-firmware
 log=target/firmware.log
@@ -18,17 +31,6 @@ timeout 900 qemu-system-arm -M mps2-an386 -cpu cortex-m4 -nographic -monitor non
 if [[ $status -ne 0 || "$(tail -n 1 "$log")" != "done" ]]; then
   echo "firmware run failed (exit $status); last lines of $log:" >&2
   tail -n 5 "$log" >&2
-  exit 1
-fi
-# The unit-cost image (one GJK gap, sweep, check, free-space search) for the analytic bounds.
-cargo build --release --quiet --features unit-costs --target-dir target/units
-units=target/units.log
-timeout 120 qemu-system-arm -M mps2-an386 -cpu cortex-m4 -nographic -monitor none \
-  -semihosting-config enable=on,target=native -icount shift=0 \
-  -kernel target/units/thumbv7em-none-eabihf/release/budge-firmware >"$units" || status=$?
-if [[ $status -ne 0 || "$(tail -n 1 "$units")" != "done" ]]; then
-  echo "unit-cost run failed (exit $status); last lines of $units:" >&2
-  tail -n 5 "$units" >&2
   exit 1
 fi
 grep -E '^(scene|plan) ' "$log" | sed 's/ | insn [0-9]*$//' >target/records.txt
