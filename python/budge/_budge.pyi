@@ -306,7 +306,7 @@ def read_scan(
     confidence: PathLike | None = None,
     min_confidence: float | None = None,
 ) -> Scan:
-    """Reads a PLY, PCD or depth TIFF scan as ``budge plan --cloud`` does; ``ScanError`` names the file."""
+    """Reads a PLY, PCD or depth TIFF/PNG scan as ``budge plan --cloud`` does; ``ScanError`` names the file."""
 
 def segment(
     scan: Scan,
@@ -316,7 +316,8 @@ def segment(
     above_walls: float = 0.3,
     voxel: float = 0.0,
     cluster_tolerance: float = 0.004,
-    min_cluster_size: int = 500,
+    min_cluster_area: float = 4e-4,
+    min_cluster_size: int | None = None,
     max_cluster_size: int = 10_000_000,
     method: str = "auto",
 ) -> Segmentation:

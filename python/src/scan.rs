@@ -190,7 +190,7 @@ fn units_of(units: &str) -> PyResult<Units> {
 fn read_scan_error(e: FileError) -> PyErr {
     match &e {
         FileError::Read {
-            source: ReadError::UnknownFormat | ReadError::NeedsIntrinsics,
+            source: ReadError::UnknownFormat { .. } | ReadError::NeedsIntrinsics,
             ..
         } => PyValueError::new_err(e.to_string()),
         _ => scan_error(e),
@@ -234,6 +234,7 @@ fn read_scan(
         let t = Instant::now();
         let options = ScanOptions {
             units,
+            depth_scale: None,
             pinhole,
             confidence,
         };
@@ -351,6 +352,7 @@ impl Segmentation {
         d.set_item("above_walls", p.above_walls)?;
         d.set_item("voxel", p.voxel)?;
         d.set_item("cluster_tolerance", p.cluster_tolerance)?;
+        d.set_item("min_cluster_area", p.min_cluster_area)?;
         d.set_item("min_cluster_size", p.min_cluster_size)?;
         d.set_item("max_cluster_size", p.max_cluster_size)?;
         d.set_item("method", "auto")?;
@@ -386,6 +388,7 @@ fn segment_params(kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<(SegmentParams
             "above_walls" => p.above_walls = value.extract()?,
             "voxel" => p.voxel = value.extract()?,
             "cluster_tolerance" => p.cluster_tolerance = value.extract()?,
+            "min_cluster_area" => p.min_cluster_area = value.extract()?,
             "min_cluster_size" => p.min_cluster_size = value.extract()?,
             "max_cluster_size" => p.max_cluster_size = value.extract()?,
             "method" => {
@@ -444,7 +447,8 @@ fn run_segment(
 /// optionally voxel-downsample, extract Euclidean clusters, reduce each to `budge.MAX_POINTS`.
 ///
 /// Keywords (defaults in `budge.Segmentation.defaults()`): `wall_margin`, `floor_tolerance`,
-/// `above_walls`, `voxel`, `cluster_tolerance` (m), `min_cluster_size`, `max_cluster_size`
+/// `above_walls`, `voxel`, `cluster_tolerance` (m), `min_cluster_area` (m², seen from
+/// above), `min_cluster_size` (points, replaces the area when given), `max_cluster_size`
 /// (points), `method` (`"auto"` or `"kdtree"`). Raises `budge.SegmentError` when nothing
 /// usable is found. Runs without the GIL.
 #[pyfunction]

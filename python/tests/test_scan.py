@@ -45,7 +45,8 @@ def test_read_segment_plan(scan_file):
     )
     assert np.array_equal(result.end, push.end)
     assert len(seg2) == 2
-    assert budge.Segmentation.defaults()["min_cluster_size"] == 500
+    assert budge.Segmentation.defaults()["min_cluster_size"] is None
+    assert budge.Segmentation.defaults()["min_cluster_area"] == pytest.approx(4e-4)
 
 
 def test_extrinsics_as_matrix(scan_file):

@@ -41,8 +41,9 @@ pub enum Command {
 /// Where a scan comes from and how to read it.
 #[derive(Debug, Args)]
 pub struct ScanArgs {
-    /// Scan file: PhoXi or plain PLY, PCD, or a float32 depth TIFF in mm (needs intrinsics).
-    #[arg(long, value_name = "SCAN.(ply|pcd|tif)")]
+    /// Scan file: PhoXi, PCL or plain PLY, PCD, or a depth TIFF or PNG (needs intrinsics);
+    /// the format is read from the file's first bytes.
+    #[arg(long, value_name = "SCAN.(ply|pcd|tif|png)")]
     pub cloud: Option<PathBuf>,
     /// Bin geometry (TOML or JSON; bin frame, metres).
     #[arg(long, value_name = "BIN.toml")]
@@ -62,9 +63,14 @@ pub struct ScanArgs {
     /// Threshold for --confidence.
     #[arg(long)]
     pub min_confidence: Option<f32>,
-    /// Units of PLY/PCD coordinates (PhoXi files and depth TIFFs are millimetres).
+    /// Units of PLY/PCD coordinates and float depth images (PhoXi PLY files are
+    /// millimetres; auto: millimetres when the median range exceeds 20 units).
     #[arg(long, value_enum, default_value_t = Units::Auto)]
     pub units: Units,
+    /// Depth-image units per metre: 1000 for millimetres (the default for 16-bit PNG and
+    /// integer TIFF), e.g. 4000 for a RealSense L515's quarter millimetres.
+    #[arg(long, value_name = "UNITS_PER_M")]
+    pub depth_scale: Option<f64>,
     /// Neighbour search for clustering.
     #[arg(long, value_enum, default_value_t = ClusterMethod::Auto)]
     pub method: ClusterMethod,
@@ -236,6 +242,7 @@ fn read_and_segment(scan: &ScanArgs, err: &mut dyn Write) -> Result<ScanScene, C
     };
     let options = ScanOptions {
         units: scan.units,
+        depth_scale: scan.depth_scale,
         pinhole: pinhole(scan)?,
         confidence: scan.confidence.clone().zip(scan.min_confidence),
     };

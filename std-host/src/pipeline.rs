@@ -7,7 +7,7 @@ use serde::Serialize;
 
 use crate::capacity::{HostScene, MAX_CLUSTERS, MAX_POINTS};
 use crate::cloud::{CameraToBin, Cloud};
-use crate::cluster::{kdtree_clusters, organised_clusters};
+use crate::cluster::{kdtree_clusters, organised_clusters, ClusterList};
 use crate::frame::to_bin_frame;
 use crate::reduce::reduce_cluster;
 use crate::scene_file::{
@@ -81,6 +81,11 @@ pub struct Segmentation {
     pub warnings: Vec<String>,
     /// Point counts after each stage.
     pub counts: Vec<(&'static str, usize)>,
+    /// Smallest cluster kept, points: `--min-cluster-size`, or `--min-cluster-area` times
+    /// the measured density.
+    pub min_points: usize,
+    /// Points per m² seen from above in the clustered cloud (after voxels, if any).
+    pub density_per_m2: f64,
 }
 
 impl Segmentation {
@@ -115,16 +120,23 @@ pub enum SegmentError {
         extent: String,
     },
     /// Points in the bin, but no cluster within the size limits.
-    #[error("no cluster found: {above_floor} points above the floor, none in a cluster of {min} to {max} points at {tolerance} m tolerance")]
+    #[error("no cluster found: {above_floor} points above the floor form {components} components at {tolerance} m tolerance, the largest of {largest} points, none within the size limits (at most {max} points){why}")]
     NoCluster {
-        /// Points left after floor removal.
+        /// Points left after floor removal (after voxels, if any).
         above_floor: usize,
-        /// Minimum cluster size.
+        /// Connected components found.
+        components: usize,
+        /// Points in the largest component.
+        largest: usize,
+        /// Minimum cluster size, points (from the area rule: about).
         min: usize,
         /// Maximum cluster size.
         max: usize,
         /// Cluster tolerance, m.
         tolerance: f32,
+        /// Why, in words: the minimum area at the measured density, a tolerance below the
+        /// voxel spacing.
+        why: String,
     },
     /// The clusters found do not make a scene the planner accepts.
     #[error("the segmented scene is refused: {0}")]
@@ -165,6 +177,55 @@ fn summarise(points: &[[f32; 3]], kept: usize) -> ClusterSummary {
     }
 }
 
+/// A dropped component whose top-down extent is at least this on both sides (m), away from
+/// every kept cluster by as much, may be an object and is named in a warning: 2 cm is the
+/// smallest item a bin-picking gripper picks.
+pub const OBJECT_SIZE: f32 = 0.02;
+
+/// Splits components into (kept, too small, too large), each sorted largest first as PCL's.
+fn split_by_size(
+    components: ClusterList,
+    min: usize,
+    max: usize,
+) -> (ClusterList, ClusterList, ClusterList) {
+    let (mut kept, mut small, mut large) = (Vec::new(), Vec::new(), Vec::new());
+    for c in components {
+        if c.len() < min {
+            small.push(c);
+        } else if c.len() > max {
+            large.push(c);
+        } else {
+            kept.push(c);
+        }
+    }
+    (kept, small, large)
+}
+
+/// x-y bounding box (min x, min y, max x, max y) of some points, m.
+fn xy_box(indices: &[u32], points: &[[f32; 3]]) -> [f32; 4] {
+    let mut b = [
+        f32::INFINITY,
+        f32::INFINITY,
+        f32::NEG_INFINITY,
+        f32::NEG_INFINITY,
+    ];
+    for &i in indices {
+        let p = points[i as usize];
+        b = [
+            b[0].min(p[0]),
+            b[1].min(p[1]),
+            b[2].max(p[0]),
+            b[3].max(p[1]),
+        ];
+    }
+    b
+}
+
+fn summarise_indices(indices: &[u32], points: &[[f32; 3]]) -> ClusterSummary {
+    let p: Vec<[f32; 3]> = indices.iter().map(|&i| points[i as usize]).collect();
+    summarise(&p, 0)
+}
+
 /// Floor offsets beyond this (m) get a warning: the extrinsics probably do not put the floor
 /// at z = 0.
 pub const FLOOR_WARNING: f32 = 0.01;
@@ -197,6 +258,12 @@ pub fn segment_cloud(
             extent: all_extent,
         });
     }
+    // Seen from above, the cropped bin (floor and objects) covers its area about once.
+    let m = params.wall_margin;
+    let crop_area = f64::from((bin.max[0] - bin.min[0] - 2.0 * m).max(1e-6))
+        * f64::from((bin.max[1] - bin.min[1] - 2.0 * m).max(1e-6));
+    #[allow(clippy::cast_precision_loss)]
+    let mut density = pts.len() as f64 / crop_area;
     let t = timings.lap("crop", t);
 
     if let Some(z) = floor_offset(&pts) {
@@ -208,53 +275,128 @@ pub fn segment_cloud(
     }
     remove_floor(&mut pts, params);
     counts.push(("above_floor", pts.len()));
-    let above_floor = pts.len();
     let t = timings.lap("floor", t);
 
-    let (clusters, method_used, pts) = if params.voxel > 0.0 {
+    let mut why = String::new();
+    // All components: the size limits are applied below, where the dropped ones are seen.
+    let (components, method_used, pts) = if params.voxel > 0.0 {
         let down = voxel_downsample(&pts, params.voxel);
+        #[allow(clippy::cast_precision_loss)]
+        if !pts.is_empty() {
+            density *= down.len() as f64 / pts.len() as f64;
+        }
         counts.push(("voxels", down.len()));
+        if params.cluster_tolerance < params.voxel {
+            let w = format!(
+                "the cluster tolerance {} m is below the voxel size {} m: neighbouring voxels' points lie about one voxel apart, so most are not joined (use a tolerance of at least 1.5 voxels)",
+                params.cluster_tolerance, params.voxel
+            );
+            why = format!("; {w}");
+            warnings.push(w);
+        }
         let t = timings.lap("voxel", t);
-        let c = kdtree_clusters(
-            &down.points_bin,
-            params.cluster_tolerance,
-            params.min_cluster_size,
-            params.max_cluster_size,
-        );
+        let c = kdtree_clusters(&down.points_bin, params.cluster_tolerance, 1, usize::MAX);
         timings.lap("cluster", t);
         (c, "kdtree", down)
     } else {
         let organised = match method {
-            ClusterMethod::Auto => organised_clusters(
-                &pts,
-                cloud,
-                params.cluster_tolerance,
-                params.min_cluster_size,
-                params.max_cluster_size,
-            ),
+            ClusterMethod::Auto => {
+                organised_clusters(&pts, cloud, params.cluster_tolerance, 1, usize::MAX)
+            }
             ClusterMethod::Kdtree => None,
         };
         let (c, m) = match organised {
             Some(c) => (c, "organised"),
             None => (
-                kdtree_clusters(
-                    &pts.points_bin,
-                    params.cluster_tolerance,
-                    params.min_cluster_size,
-                    params.max_cluster_size,
-                ),
+                kdtree_clusters(&pts.points_bin, params.cluster_tolerance, 1, usize::MAX),
                 "kdtree",
             ),
         };
         timings.lap("cluster", t);
         (c, m, pts)
     };
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+    let min_points = params
+        .min_cluster_size
+        .unwrap_or_else(|| ((f64::from(params.min_cluster_area) * density).ceil() as usize).max(2));
+    let (clusters, too_small, too_large) =
+        split_by_size(components, min_points, params.max_cluster_size);
+    // A dropped component that could be an object: object-sized seen from above, and not
+    // around a kept cluster (the side fragments of a box surround the box's own cluster).
+    let kept_boxes: Vec<[f32; 4]> = clusters
+        .iter()
+        .map(|c| xy_box(c, &pts.points_bin))
+        .collect();
+    let object_sized: Vec<String> = too_small
+        .iter()
+        .filter_map(|c| {
+            let b = xy_box(c, &pts.points_bin);
+            let (dx, dy) = (b[2] - b[0], b[3] - b[1]);
+            let s = summarise_indices(c, &pts.points_bin);
+            let beside_kept = kept_boxes.iter().any(|k| {
+                let (x, y) = (s.centroid[0], s.centroid[1]);
+                x >= k[0] - OBJECT_SIZE
+                    && x <= k[2] + OBJECT_SIZE
+                    && y >= k[1] - OBJECT_SIZE
+                    && y <= k[3] + OBJECT_SIZE
+            });
+            (dx >= OBJECT_SIZE && dy >= OBJECT_SIZE && !beside_kept).then(|| {
+                format!(
+                    "{} points, {:.0} x {:.0} mm at ({:.3}, {:.3}, {:.3})",
+                    c.len(),
+                    dx * 1e3,
+                    dy * 1e3,
+                    s.centroid[0],
+                    s.centroid[1],
+                    s.centroid[2]
+                )
+            })
+        })
+        .collect();
+    let min_rule = match params.min_cluster_size {
+        Some(n) => format!("{n} points (--min-cluster-size)"),
+        None => format!(
+            "{:.1} cm² seen from above (--min-cluster-area; about {min_points} points at the measured {:.3} points/mm²)",
+            params.min_cluster_area * 1e4,
+            density * 1e-6
+        ),
+    };
+    if !object_sized.is_empty() {
+        const LISTED: usize = 5;
+        let more = object_sized.len().saturating_sub(LISTED);
+        warnings.push(format!(
+            "{} object-sized components (at least {:.0} x {:.0} mm seen from above) are below the minimum of {min_rule} and dropped: {}{}",
+            object_sized.len(),
+            OBJECT_SIZE * 1e3,
+            OBJECT_SIZE * 1e3,
+            object_sized[..object_sized.len().min(LISTED)].join("; "),
+            if more > 0 { format!("; and {more} more") } else { String::new() }
+        ));
+    }
+    if !too_large.is_empty() {
+        let sizes: Vec<String> = too_large.iter().map(|c| c.len().to_string()).collect();
+        warnings.push(format!(
+            "{} components above the maximum of {} points are dropped (not split): {} points",
+            too_large.len(),
+            params.max_cluster_size,
+            sizes.join(", ")
+        ));
+    }
     if clusters.is_empty() {
+        let largest = too_small
+            .iter()
+            .chain(&too_large)
+            .map(Vec::len)
+            .max()
+            .unwrap_or(0);
         return Err(SegmentError::NoCluster {
-            above_floor,
-            min: params.min_cluster_size,
+            above_floor: pts.len(),
+            components: too_small.len() + too_large.len(),
+            largest,
+            min: min_points,
             max: params.max_cluster_size,
             tolerance: params.cluster_tolerance,
+            why: format!("; the minimum is {min_rule}{why}"),
         });
     }
 
@@ -296,6 +438,8 @@ pub fn segment_cloud(
         method: method_used,
         warnings,
         counts,
+        min_points,
+        density_per_m2: density,
     })
 }
 

@@ -28,15 +28,24 @@ pub struct SegmentParams {
     /// Euclidean cluster tolerance (PCL `setClusterTolerance`), m.
     #[arg(long, default_value_t = 0.004)]
     pub cluster_tolerance: f32,
-    /// Smallest cluster kept, points (PCL `setMinClusterSize`). 500 points are about 4 cm²
-    /// of surface in a 1032 x 772 PhoXi frame from 1 m: smaller clusters are the fragments
-    /// that steep object sides break into, not objects.
-    #[arg(long, default_value_t = 500)]
-    pub min_cluster_size: usize,
+    /// Smallest cluster kept, as visible surface seen from above, m² (default 4 cm²): a
+    /// number of points from the measured point density of the cropped scan, so a
+    /// downsampled or higher-resolution cloud keeps the same objects. Smaller components are
+    /// the fragments that steep object sides break into, not objects.
+    #[arg(long, default_value_t = DEFAULT_MIN_CLUSTER_AREA, value_name = "M2")]
+    pub min_cluster_area: f32,
+    /// Smallest cluster kept, points (PCL `setMinClusterSize`); replaces
+    /// `--min-cluster-area` when given.
+    #[arg(long, value_name = "N")]
+    pub min_cluster_size: Option<usize>,
     /// Largest cluster kept, points (PCL `setMaxClusterSize`); larger ones are dropped.
     #[arg(long, default_value_t = 10_000_000)]
     pub max_cluster_size: usize,
 }
+
+/// Default smallest cluster, m² seen from above: 4 cm², about 500 points in a 1032 x 772
+/// PhoXi frame from 1 m.
+pub const DEFAULT_MIN_CLUSTER_AREA: f32 = 4e-4;
 
 impl Default for SegmentParams {
     fn default() -> Self {
@@ -46,7 +55,8 @@ impl Default for SegmentParams {
             above_walls: 0.3,
             voxel: 0.0,
             cluster_tolerance: 0.004,
-            min_cluster_size: 500,
+            min_cluster_area: DEFAULT_MIN_CLUSTER_AREA,
+            min_cluster_size: None,
             max_cluster_size: 10_000_000,
         }
     }
@@ -74,10 +84,17 @@ impl SegmentParams {
                 self.cluster_tolerance
             ));
         }
-        if self.min_cluster_size < 2 || self.min_cluster_size > self.max_cluster_size {
+        if !(self.min_cluster_area.is_finite() && self.min_cluster_area >= 0.0) {
             return Err(format!(
-                "cluster sizes must satisfy 2 <= min ({}) <= max ({})",
-                self.min_cluster_size, self.max_cluster_size
+                "the minimum cluster area must be a finite area >= 0 m², not {}",
+                self.min_cluster_area
+            ));
+        }
+        let min = self.min_cluster_size.unwrap_or(2);
+        if min < 2 || min > self.max_cluster_size {
+            return Err(format!(
+                "cluster sizes must satisfy 2 <= min ({min}) <= max ({})",
+                self.max_cluster_size
             ));
         }
         Ok(())

@@ -175,29 +175,106 @@ fn segmentation_is_deterministic_and_search_independent() {
     );
 }
 
-#[test]
-fn voxel_downsampling_keeps_the_ten_boxes() {
+/// How many of the ten boxes have a cluster among the ten largest whose centroid is within
+/// 1 cm (x, y) of the box's footprint centre.
+fn boxes_among_the_ten_largest(seg: &budge_host::pipeline::Segmentation) -> usize {
+    ten_boxes()
+        .iter()
+        .filter(|b| {
+            seg.clusters.iter().take(10).any(|c| {
+                let dx = f64::from(c.centroid[0]) - b.centre[0];
+                let dy = f64::from(c.centroid[1]) - b.centre[1];
+                (dx * dx + dy * dy).sqrt() < 0.01
+            })
+        })
+        .count()
+}
+
+fn segment_with(
+    params: &SegmentParams,
+) -> Result<budge_host::pipeline::Segmentation, budge_host::pipeline::SegmentError> {
     let s = scan();
-    let params = SegmentParams {
-        voxel: 0.004,
-        cluster_tolerance: 0.007,
-        min_cluster_size: 150,
-        ..SegmentParams::default()
-    };
     let mut t = Timings::default();
-    let seg = segment_cloud(
+    segment_cloud(
         &s.cloud,
         &s.camera_to_bin,
         &BIN,
-        &params,
+        params,
         ClusterMethod::Auto,
         &mut t,
     )
-    .unwrap();
-    assert_eq!(seg.method, "kdtree");
-    assert_eq!(seg.clusters.len(), 10, "{:?}", seg.clusters);
-    assert!(t.0.iter().any(|s| s.stage == "voxel"));
-    let voxels = seg.counts.iter().find(|c| c.0 == "voxels").unwrap().1;
-    let above = seg.counts.iter().find(|c| c.0 == "above_floor").unwrap().1;
-    assert!(voxels < above, "{voxels} voxels from {above} points");
+}
+
+#[test]
+fn voxel_downsampling_keeps_the_ten_boxes() {
+    // The minimum is an area (4 cm² seen from above) at the measured density, so the boxes
+    // survive downsampling at the default settings; a fixed point count (500) lost them.
+    for (voxel, tolerance) in [(0.003, 0.004), (0.004, 0.007)] {
+        let params = SegmentParams {
+            voxel,
+            cluster_tolerance: tolerance,
+            ..SegmentParams::default()
+        };
+        let seg = segment_with(&params).unwrap();
+        assert_eq!(seg.method, "kdtree");
+        assert_eq!(
+            boxes_among_the_ten_largest(&seg),
+            10,
+            "voxel {voxel}: {:?}",
+            seg.clusters
+        );
+        let voxels = seg.counts.iter().find(|c| c.0 == "voxels").unwrap().1;
+        let above = seg.counts.iter().find(|c| c.0 == "above_floor").unwrap().1;
+        assert!(voxels < above, "{voxels} voxels from {above} points");
+        // 4 cm² at one point per voxel face: about 4e-4 / voxel² points.
+        let expected = 4e-4 / (voxel * voxel);
+        assert!(
+            (f64::from(seg.min_points as u32) / f64::from(expected)) > 0.5
+                && (f64::from(seg.min_points as u32) / f64::from(expected)) < 2.0,
+            "min {} points at voxel {voxel}, expected about {expected}",
+            seg.min_points
+        );
+    }
+}
+
+#[test]
+fn a_voxel_larger_than_the_tolerance_is_named_when_nothing_is_found() {
+    let params = SegmentParams {
+        voxel: 0.005,
+        ..SegmentParams::default()
+    };
+    match segment_with(&params) {
+        Err(e) => {
+            let m = e.to_string();
+            assert!(m.contains("below the voxel size 0.005 m"), "{m}");
+            assert!(m.contains("the largest of"), "{m}");
+        }
+        Ok(seg) => assert!(
+            seg.warnings
+                .iter()
+                .any(|w| w.contains("below the voxel size")),
+            "{:?}",
+            seg.warnings
+        ),
+    }
+}
+
+#[test]
+fn an_object_sized_component_below_the_minimum_is_named_in_a_warning() {
+    // A 10 cm² minimum drops the smaller box tops that stand apart from the kept ones.
+    let params = SegmentParams {
+        min_cluster_size: Some(1300),
+        ..SegmentParams::default()
+    };
+    let seg = segment_with(&params).unwrap();
+    assert!(seg.clusters.len() < 10);
+    let w = seg
+        .warnings
+        .iter()
+        .find(|w| w.contains("object-sized components"))
+        .unwrap_or_else(|| panic!("{:?}", seg.warnings));
+    assert!(w.contains("1300 points (--min-cluster-size)"), "{w}");
+    // The default run warns of none: the dropped side fragments surround their boxes.
+    let seg = segment_with(&SegmentParams::default()).unwrap();
+    assert!(seg.warnings.is_empty(), "{:?}", seg.warnings);
 }

@@ -7,6 +7,7 @@ pub mod config;
 pub mod lens;
 pub mod pcd;
 pub mod ply;
+pub mod png;
 pub mod tiff;
 
 use std::path::{Path, PathBuf};
@@ -17,13 +18,13 @@ use tiff::Pinhole;
 /// Length unit of coordinates in a file.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, clap::ValueEnum)]
 pub enum Units {
-    /// Millimetres (PhoXi exports and depth maps).
+    /// Millimetres (PhoXi exports).
     Millimetres,
     /// Metres.
     Metres,
-    /// PhoXi files and depth maps are millimetres; for other files, millimetres when the
-    /// median distance of the valid points from the camera exceeds 20 units (a bin camera
-    /// sees nothing 20 m away).
+    /// PhoXi PLY files are millimetres; for other files and float depth images,
+    /// millimetres when the median distance of the valid points from the camera exceeds
+    /// 20 units (a bin camera sees nothing 20 m away), else metres.
     #[default]
     Auto,
 }
@@ -71,6 +72,9 @@ pub enum ReadError {
     /// The TIFF decoder refused the bytes.
     #[error("malformed TIFF: {0}")]
     Tiff(String),
+    /// The PNG decoder refused the bytes.
+    #[error("malformed PNG: {0}")]
+    Png(String),
     /// The header promises more data than the file holds.
     #[error("the header declares {declared} bytes of {what} but only {available} bytes follow it (truncated file or a header that lies about its size)")]
     Truncated {
@@ -107,12 +111,28 @@ pub enum ReadError {
     /// A value that cannot be right (non-finite intrinsics, zero size...).
     #[error("invalid value: {0}")]
     Invalid(String),
-    /// The file is of no scan format this reader knows.
-    #[error("unknown scan format (expected .ply, .pcd, .tif or .tiff)")]
-    UnknownFormat,
+    /// The file is of no scan format this reader knows, by its first bytes.
+    #[error("unknown scan format: the file starts with {start} (expected PLY `ply`, PCD `# .PCD` or `VERSION`, TIFF `II*` or `MM*`, PNG or MCAP magic bytes)")]
+    UnknownFormat {
+        /// The first bytes, escaped.
+        start: String,
+    },
     /// A depth image without the camera intrinsics that turn it into points.
-    #[error("a depth TIFF needs --intrinsics I.toml or --camera fx,fy,cx,cy (the pinhole that deprojects it)")]
+    #[error("a depth image needs --intrinsics I.toml or --camera fx,fy,cx,cy (the pinhole that deprojects it)")]
     NeedsIntrinsics,
+    /// A ROS 2 bag given where a single scan file is expected.
+    #[error("this is an MCAP bag, not a single scan: read it with --bag BAG --topic TOPIC (`budge bag-info BAG` lists its topics)")]
+    IsBag,
+    /// A reader's error on a file whose name promises another format.
+    #[error("{source} (the file's content is {detected} although its name says {named})")]
+    Mismatch {
+        /// Format found from the magic bytes.
+        detected: &'static str,
+        /// Format its extension names.
+        named: &'static str,
+        /// The reader's error.
+        source: Box<ReadError>,
+    },
 }
 
 /// A reader or writer error with the file it concerns: one sentence naming the file.
@@ -153,27 +173,131 @@ pub(crate) fn at(path: &Path) -> impl FnOnce(ReadError) -> FileError + '_ {
     }
 }
 
-/// Scan file kinds the host reads, chosen by extension.
+/// Scan file kinds the host reads, recognised by their first bytes ([`ScanFormat::sniff`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ScanFormat {
-    /// `.ply`: PhoXi export or plain point cloud.
+    /// `ply`: PhoXi export, PCL organised PLY or plain point cloud.
     Ply,
-    /// `.pcd`: PCL point cloud.
+    /// `# .PCD` / `VERSION`: PCL point cloud.
     Pcd,
-    /// `.tif` / `.tiff`: float32 depth map in millimetres (needs intrinsics).
+    /// TIFF depth map (needs intrinsics).
     DepthTiff,
+    /// PNG depth map, 8 or 16 bits (needs intrinsics).
+    DepthPng,
+    /// MCAP (ROS 2 bag storage): read through [`bag`], not as a single scan.
+    Mcap,
 }
 
+const PNG_MAGIC: &[u8] = b"\x89PNG\r\n\x1a\n";
+/// MCAP's magic (`\x89MCAP0\r\n`), the same as the `mcap` crate checks.
+pub const MCAP_MAGIC: &[u8] = b"\x89MCAP0\r\n";
+
 impl ScanFormat {
-    /// The format of a path by its extension, case-insensitively.
+    /// The format a path's extension names, case-insensitively.
     pub fn of(path: &Path) -> Option<Self> {
         let ext = path.extension()?.to_str()?.to_ascii_lowercase();
         match ext.as_str() {
             "ply" => Some(Self::Ply),
             "pcd" => Some(Self::Pcd),
             "tif" | "tiff" => Some(Self::DepthTiff),
+            "png" => Some(Self::DepthPng),
+            "mcap" => Some(Self::Mcap),
             _ => None,
         }
+    }
+
+    /// The format of a file's contents, from its magic bytes: `ply` and a line end, PCD's
+    /// `# .PCD` comment or (comments skipped) its `VERSION` line, TIFF's `II*\0` / `MM\0*`
+    /// (and BigTIFF's `+`), PNG's and MCAP's signatures.
+    pub fn sniff(bytes: &[u8]) -> Option<Self> {
+        if bytes.starts_with(b"ply\n") || bytes.starts_with(b"ply\r\n") {
+            return Some(Self::Ply);
+        }
+        if [b"II*\0", b"MM\0*", b"II+\0", b"MM\0+"]
+            .iter()
+            .any(|m| bytes.starts_with(*m))
+        {
+            return Some(Self::DepthTiff);
+        }
+        if bytes.starts_with(PNG_MAGIC) {
+            return Some(Self::DepthPng);
+        }
+        if bytes.starts_with(MCAP_MAGIC) {
+            return Some(Self::Mcap);
+        }
+        // PCD: comment lines (PCL writes `# .PCD v0.7 - Point Cloud Data file format`),
+        // then the `VERSION` line. Only the first 4 KiB are looked at.
+        let head = &bytes[..bytes.len().min(4096)];
+        for line in head.split(|&b| b == b'\n') {
+            let line = line.strip_suffix(b"\r").unwrap_or(line);
+            if line.starts_with(b"# .PCD") || line.starts_with(b"VERSION") {
+                return Some(Self::Pcd);
+            }
+            if !(line.starts_with(b"#") || line.iter().all(u8::is_ascii_whitespace)) {
+                break;
+            }
+        }
+        None
+    }
+
+    /// The format's name in messages.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Ply => "PLY",
+            Self::Pcd => "PCD",
+            Self::DepthTiff => "TIFF",
+            Self::DepthPng => "PNG",
+            Self::Mcap => "MCAP",
+        }
+    }
+}
+
+/// The first bytes of a file, escaped for a message.
+fn leading_bytes(bytes: &[u8]) -> String {
+    if bytes.is_empty() {
+        return "nothing (empty file)".into();
+    }
+    let head = &bytes[..bytes.len().min(8)];
+    format!("`{}`", head.escape_ascii())
+}
+
+/// How depth-image samples become metres.
+///
+/// Integer samples (8/16-bit PNG, uint8/uint16 TIFF) are `depth_scale` units per metre,
+/// 1000 (millimetres) unless given, as Open3D, librealsense and OpenCV write them. Float
+/// samples (float32/64 TIFF) are `depth_scale` units per metre when it is given, else in
+/// `units` ([`Units::Auto`]: millimetres when the median depth exceeds 20, else metres).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct DepthUnits {
+    /// Units of float samples without `depth_scale`.
+    pub units: Units,
+    /// Sample units per metre (1000 for millimetres).
+    pub depth_scale: Option<f64>,
+}
+
+/// Integer depth images' default units per metre: millimetres.
+pub const DEFAULT_DEPTH_SCALE: f64 = 1000.0;
+
+impl DepthUnits {
+    /// Metres per sample for a depth image's samples.
+    pub fn metres_per_sample(&self, samples: &[f32], integer: bool) -> Result<f64, ReadError> {
+        if let Some(s) = self.depth_scale {
+            if !(s.is_finite() && s > 0.0) {
+                return Err(ReadError::Invalid(format!(
+                    "depth scale {s} (units per metre must be positive and finite)"
+                )));
+            }
+            return Ok(1.0 / s);
+        }
+        if integer {
+            return Ok(1.0 / DEFAULT_DEPTH_SCALE);
+        }
+        // Depth along the optical axis stands in for the range: the same 20-unit rule.
+        let depths = samples
+            .iter()
+            .filter(|d| d.is_finite() && **d > 0.0)
+            .map(|&d| [0.0, 0.0, d]);
+        Ok(f64::from(self.units.scale_for(depths)))
     }
 }
 
@@ -220,8 +344,11 @@ pub(crate) fn compact_unorganised(cloud: &mut Cloud) {
 /// How to read a scan file: what [`read_scan`] cannot tell from the file itself.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct ScanOptions {
-    /// Units of PLY/PCD coordinates.
+    /// Units of PLY/PCD coordinates and of float depth images.
     pub units: Units,
+    /// Units per metre of depth-image samples (see [`DepthUnits`]); `None`: 1000 for
+    /// integer images, `units` for float ones.
+    pub depth_scale: Option<f64>,
     /// The camera's pinhole: needed by depth images, attached to organised clouds (for the
     /// organised neighbour search).
     pub pinhole: Option<Pinhole>,
@@ -230,27 +357,47 @@ pub struct ScanOptions {
     pub confidence: Option<(PathBuf, f32)>,
 }
 
-/// Reads a scan file of any format the host knows into a camera-frame cloud in metres,
-/// naming the file in every error.
-pub fn read_scan(path: &Path, options: &ScanOptions) -> Result<Cloud, FileError> {
-    let format = ScanFormat::of(path).ok_or_else(|| at(path)(ReadError::UnknownFormat))?;
-    let mut cloud = match format {
-        ScanFormat::Ply => ply::read_ply_file(path, options.units)?,
-        ScanFormat::Pcd => pcd::read_pcd_file(path, options.units)?,
-        ScanFormat::DepthTiff => {
-            let k = options
-                .pinhole
-                .as_ref()
-                .ok_or_else(|| at(path)(ReadError::NeedsIntrinsics))?;
-            let mut c = tiff::read_depth_tiff_file(path, k)?;
-            if let Some((conf_path, min)) = &options.confidence {
-                let (w, h, conf) = tiff::read_confidence_tiff_file(conf_path)?;
-                tiff::apply_confidence(&mut c, w, h, conf, *min).map_err(at(conf_path))?;
-            }
-            c
-        }
+/// Reads a scan from bytes of any format the host knows (by its magic bytes) into a
+/// camera-frame cloud in metres. `named` is the format the file's name promises, for the
+/// message when the contents are another format and fail to read.
+pub fn read_scan_bytes(
+    bytes: &[u8],
+    named: Option<ScanFormat>,
+    options: &ScanOptions,
+) -> Result<Cloud, ReadError> {
+    let format = ScanFormat::sniff(bytes).ok_or_else(|| ReadError::UnknownFormat {
+        start: leading_bytes(bytes),
+    })?;
+    let depth_units = DepthUnits {
+        units: options.units,
+        depth_scale: options.depth_scale,
     };
-    if format != ScanFormat::DepthTiff {
+    let result = match format {
+        ScanFormat::Ply => ply::read_ply_with_units(bytes, options.units),
+        ScanFormat::Pcd => pcd::read_pcd_with_units(bytes, options.units),
+        ScanFormat::DepthTiff | ScanFormat::DepthPng => {
+            let k = options.pinhole.as_ref().ok_or(ReadError::NeedsIntrinsics)?;
+            if format == ScanFormat::DepthTiff {
+                tiff::read_depth_tiff_with(bytes, k, depth_units)
+            } else {
+                png::read_depth_png(bytes, k, depth_units)
+            }
+        }
+        ScanFormat::Mcap => Err(ReadError::IsBag),
+    };
+    let mut cloud = match (result, named) {
+        (Ok(c), _) => c,
+        (Err(e @ ReadError::IsBag), _) => return Err(e),
+        (Err(e), Some(n)) if n != format => {
+            return Err(ReadError::Mismatch {
+                detected: format.name(),
+                named: n.name(),
+                source: Box::new(e),
+            })
+        }
+        (Err(e), _) => return Err(e),
+    };
+    if !matches!(format, ScanFormat::DepthTiff | ScanFormat::DepthPng) {
         if let (Some(k), true) = (&options.pinhole, cloud.is_organised()) {
             cloud.intrinsics = Some(Intrinsics {
                 width: u32::try_from(cloud.width).unwrap_or(u32::MAX),
@@ -261,6 +408,23 @@ pub fn read_scan(path: &Path, options: &ScanOptions) -> Result<Cloud, FileError>
                 cy: k.cy,
             });
         }
+    }
+    Ok(cloud)
+}
+
+/// Reads a scan file of any format the host knows (recognised by its magic bytes, not its
+/// name) into a camera-frame cloud in metres, naming the file in every error.
+pub fn read_scan(path: &Path, options: &ScanOptions) -> Result<Cloud, FileError> {
+    let bytes = read_bytes(path)?;
+    let mut cloud = read_scan_bytes(&bytes, ScanFormat::of(path), options).map_err(at(path))?;
+    if let Some((conf_path, min)) = &options.confidence {
+        if !cloud.is_organised() {
+            return Err(at(path)(ReadError::Unsupported(
+                "--confidence needs an organised scan (a depth image)".into(),
+            )));
+        }
+        let (w, h, conf) = tiff::read_confidence_tiff_file(conf_path)?;
+        tiff::apply_confidence(&mut cloud, w, h, conf, *min).map_err(at(conf_path))?;
     }
     Ok(cloud)
 }

@@ -136,6 +136,50 @@ impl PropertyAccess for Record {
     }
 }
 
+/// One cell of PCL's `range_grid`: the vertex seen at this pixel, if any (the list
+/// `vertex_indices` holds zero or one index).
+#[derive(Clone, Copy, Debug, Default)]
+struct RangeCell {
+    vertex: Option<i64>,
+}
+
+impl PropertyAccess for RangeCell {
+    fn new() -> Self {
+        Self::default()
+    }
+    fn set_property(
+        &mut self,
+        key: &str,
+        property: ply_rs_bw::ply::Property,
+    ) -> PropertyAccessResult {
+        use ply_rs_bw::ply::Property as P;
+        if key != "vertex_indices" {
+            return PropertyAccessResult::Ignored;
+        }
+        self.vertex = match property {
+            P::ListInt(v) => v.first().map(|&i| i64::from(i)),
+            P::ListUInt(v) => v.first().map(|&i| i64::from(i)),
+            P::ListShort(v) => v.first().map(|&i| i64::from(i)),
+            P::ListUShort(v) => v.first().map(|&i| i64::from(i)),
+            P::ListChar(v) => v.first().map(|&i| i64::from(i)),
+            P::ListUChar(v) => v.first().map(|&i| i64::from(i)),
+            _ => return PropertyAccessResult::Ignored,
+        };
+        PropertyAccessResult::Set
+    }
+}
+
+/// PCL's organised PLY header lines `obj_info num_cols W` and `obj_info num_rows H`.
+fn pcl_raster(obj_infos: &[String]) -> Option<(usize, usize)> {
+    let value = |key: &str| {
+        obj_infos.iter().find_map(|o| {
+            let mut it = o.split_whitespace();
+            (it.next()? == key).then(|| it.next()?.parse::<usize>().ok())?
+        })
+    };
+    Some((value("num_cols")?, value("num_rows")?))
+}
+
 fn scalar_size(t: &ScalarType) -> u64 {
     match t {
         ScalarType::Char | ScalarType::UChar => 1,
@@ -236,6 +280,7 @@ pub fn read_ply_with_units(bytes: &[u8], units: Units) -> Result<Cloud, ReadErro
     let mut vertices: Vec<Vertex> = Vec::new();
     let mut camera: Option<Record> = None;
     let mut frame: Option<Record> = None;
+    let mut range_grid: Option<Vec<RangeCell>> = None;
     for e in header.elements.values() {
         match e.name.as_str() {
             "vertex" => {
@@ -258,6 +303,13 @@ pub fn read_ply_with_units(bytes: &[u8], units: Units) -> Result<Cloud, ReadErro
                     _ => {}
                 }
             }
+            "range_grid" => {
+                range_grid = Some(
+                    Parser::<RangeCell>::new()
+                        .read_payload_for_element(&mut reader, e, &header)
+                        .map_err(ply_err)?,
+                );
+            }
             _ => {
                 // Faces or vendor elements: parsed to stay in step with the payload, then dropped.
                 dparser
@@ -279,6 +331,52 @@ pub fn read_ply_with_units(bytes: &[u8], units: Units) -> Result<Cloud, ReadErro
             ))
         });
     let phoxi = raster.is_some();
+    // PCL's organised PLY (`PLYWriter` without camera element): the raster size in
+    // `obj_info`, the valid points as vertices and, per pixel, a `range_grid` cell naming
+    // its vertex; without the grid, the vertices are the raster in row order.
+    let pcl = if phoxi {
+        None
+    } else {
+        pcl_raster(&header.obj_infos).filter(|&(_, h)| h > 1)
+    };
+    if let (Some((w, h)), Some(grid)) = (pcl, &range_grid) {
+        let expected = (w as u64).saturating_mul(h as u64);
+        if expected != grid.len() as u64 || w == 0 {
+            return Err(ReadError::RasterMismatch {
+                width: w,
+                height: h,
+                expected,
+                found: grid.len() as u64,
+            });
+        }
+        let mut cells = Vec::with_capacity(grid.len());
+        for (pixel, cell) in grid.iter().enumerate() {
+            cells.push(match cell.vertex {
+                None => None,
+                Some(i) => match usize::try_from(i).ok().filter(|&i| i < vertices.len()) {
+                    Some(i) => Some(vertices[i]),
+                    None => {
+                        return Err(ReadError::Invalid(format!(
+                            "range_grid cell {pixel} names vertex {i} of {}",
+                            vertices.len()
+                        )))
+                    }
+                },
+            });
+        }
+        // Missing pixels as NaN, which `to_metres` marks as missing.
+        vertices = cells
+            .into_iter()
+            .map(|c| {
+                c.unwrap_or(Vertex {
+                    p: [f32::NAN; 3],
+                    n: [f32::NAN; 3],
+                    conf: 0.0,
+                })
+            })
+            .collect();
+    }
+    let raster = raster.or(pcl);
 
     let (width, height) = match raster {
         Some((w, h)) => {

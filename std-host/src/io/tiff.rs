@@ -1,5 +1,5 @@
 //! Depth maps as single-channel TIFF (PhoXi: float32, millimetres along the optical axis,
-//! 0 = no return) with pinhole intrinsics, and optional confidence maps of the same size.
+//! 0 = no return; float metres and integer maps are read too, see [`DepthUnits`]) with pinhole intrinsics, and optional confidence maps of the same size.
 //! Built on the maintained `tiff` crate.
 //!
 //! Deprojection uses OpenCV's convention: integer pixel (u, v) is the pixel centre, and
@@ -13,7 +13,7 @@ use tiff::decoder::{Decoder, DecodingResult};
 use tiff::encoder::{colortype, TiffEncoder};
 
 pub use super::lens::Distortion;
-use super::{at, read_bytes, FileError, ReadError};
+use super::{at, read_bytes, DepthUnits, FileError, ReadError};
 use crate::cloud::{Cloud, Intrinsics};
 
 /// Pinhole parameters without the image size (the TIFF supplies it), pixels, and the lens
@@ -78,6 +78,11 @@ fn tiff_err(e: tiff::TiffError) -> ReadError {
 
 /// Decodes a single-channel TIFF to (width, height, values as f32).
 pub fn read_gray_tiff(bytes: &[u8]) -> Result<(usize, usize, Vec<f32>), ReadError> {
+    read_gray_tiff_samples(bytes).map(|(w, h, v, _)| (w, h, v))
+}
+
+/// Decodes a single-channel TIFF to (width, height, values as f32, true for integer samples).
+pub fn read_gray_tiff_samples(bytes: &[u8]) -> Result<(usize, usize, Vec<f32>, bool), ReadError> {
     let mut dec = Decoder::new(Cursor::new(bytes)).map_err(tiff_err)?;
     let (w, h) = dec.dimensions().map_err(tiff_err)?;
     match dec.colortype().map_err(tiff_err)? {
@@ -88,12 +93,12 @@ pub fn read_gray_tiff(bytes: &[u8]) -> Result<(usize, usize, Vec<f32>), ReadErro
             )))
         }
     }
-    #[allow(clippy::cast_possible_truncation)] // f64 depth in mm fits f32 exactly enough
-    let values: Vec<f32> = match dec.read_image().map_err(tiff_err)? {
-        DecodingResult::F32(v) => v,
-        DecodingResult::F64(v) => v.into_iter().map(|x| x as f32).collect(),
-        DecodingResult::U16(v) => v.into_iter().map(f32::from).collect(),
-        DecodingResult::U8(v) => v.into_iter().map(f32::from).collect(),
+    #[allow(clippy::cast_possible_truncation)] // f64 depth fits f32 exactly enough
+    let (values, integer): (Vec<f32>, bool) = match dec.read_image().map_err(tiff_err)? {
+        DecodingResult::F32(v) => (v, false),
+        DecodingResult::F64(v) => (v.into_iter().map(|x| x as f32).collect(), false),
+        DecodingResult::U16(v) => (v.into_iter().map(f32::from).collect(), true),
+        DecodingResult::U8(v) => (v.into_iter().map(f32::from).collect(), true),
         _ => {
             return Err(ReadError::Unsupported(
                 "TIFF sample type (expected float32, float64, uint16 or uint8)".into(),
@@ -109,14 +114,37 @@ pub fn read_gray_tiff(bytes: &[u8]) -> Result<(usize, usize, Vec<f32>), ReadErro
             found: values.len() as u64,
         });
     }
-    Ok((w, h, values))
+    Ok((w, h, values, integer))
 }
 
-/// Reads a depth map (millimetres) and deprojects it to an organised cloud in metres.
-/// Pixels with depth <= 0 or non-finite are missing.
+/// Reads a depth map and deprojects it to an organised cloud in metres, float samples in
+/// millimetres or metres as [`DepthUnits::default`] guesses them, integer samples in
+/// millimetres. Pixels with depth <= 0 or non-finite are missing.
 pub fn read_depth_tiff(bytes: &[u8], pinhole: &Pinhole) -> Result<Cloud, ReadError> {
+    read_depth_tiff_with(bytes, pinhole, DepthUnits::default())
+}
+
+/// Reads a depth map with the given units (see [`DepthUnits`]) and deprojects it.
+pub fn read_depth_tiff_with(
+    bytes: &[u8],
+    pinhole: &Pinhole,
+    units: DepthUnits,
+) -> Result<Cloud, ReadError> {
     pinhole.check()?;
-    let (w, h, depth) = read_gray_tiff(bytes)?;
+    let (w, h, depth, integer) = read_gray_tiff_samples(bytes)?;
+    depth_image_cloud(w, h, &depth, integer, pinhole, units)
+}
+
+/// A decoded depth raster (any format) to an organised cloud: at least two rows, samples
+/// scaled to metres by `units`, at least one valid pixel.
+pub(crate) fn depth_image_cloud(
+    w: usize,
+    h: usize,
+    depth: &[f32],
+    integer: bool,
+    pinhole: &Pinhole,
+    units: DepthUnits,
+) -> Result<Cloud, ReadError> {
     // A depth map is a raster; one row would read as an unorganised cloud, which may not
     // hold invalid pixels (found by the tiff fuzz target).
     if h < 2 {
@@ -124,7 +152,8 @@ pub fn read_depth_tiff(bytes: &[u8], pinhole: &Pinhole) -> Result<Cloud, ReadErr
             "a depth map of {w} x {h} pixels: at least two rows are needed"
         )));
     }
-    let cloud = deproject(w, h, &depth, pinhole)?;
+    let to_metres = units.metres_per_sample(depth, integer)?;
+    let cloud = deproject_scaled(w, h, depth, to_metres, pinhole)?;
     if cloud.valid_count() == 0 {
         return Err(ReadError::Empty);
     }
@@ -134,32 +163,43 @@ pub fn read_depth_tiff(bytes: &[u8], pinhole: &Pinhole) -> Result<Cloud, ReadErr
 /// Deprojects a depth raster (millimetres, row-major) to an organised cloud in metres. With
 /// lens distortion, a pixel whose ray the model cannot invert (far outside the calibrated
 /// field) is missing.
-#[allow(clippy::cast_possible_truncation)]
 pub fn deproject(
     width: usize,
     height: usize,
     depth_mm: &[f32],
     pinhole: &Pinhole,
 ) -> Result<Cloud, ReadError> {
+    deproject_scaled(width, height, depth_mm, 1e-3, pinhole)
+}
+
+/// Deprojects a depth raster of samples that are `metres_per_sample` metres each.
+#[allow(clippy::cast_possible_truncation)]
+pub fn deproject_scaled(
+    width: usize,
+    height: usize,
+    depth: &[f32],
+    metres_per_sample: f64,
+    pinhole: &Pinhole,
+) -> Result<Cloud, ReadError> {
     pinhole.check()?;
-    if depth_mm.len() != width * height {
+    if depth.len() != width * height {
         return Err(ReadError::RasterMismatch {
             width,
             height,
             expected: (width * height) as u64,
-            found: depth_mm.len() as u64,
+            found: depth.len() as u64,
         });
     }
-    let mut points_cam = Vec::with_capacity(depth_mm.len());
+    let mut points_cam = Vec::with_capacity(depth.len());
     for v in 0..height {
         let yd = (v as f64 - pinhole.cy) / pinhole.fy;
         for u in 0..width {
-            let d = depth_mm[v * width + u];
+            let d = depth[v * width + u];
             if !(d.is_finite() && d > 0.0) {
                 points_cam.push(None);
                 continue;
             }
-            let z = f64::from(d) * 1e-3;
+            let z = f64::from(d) * metres_per_sample;
             let xd = (u as f64 - pinhole.cx) / pinhole.fx;
             let ray = pinhole.distortion.undistort(xd, yd);
             points_cam.push(ray.map(|(rx, ry)| [(rx * z) as f32, (ry * z) as f32, z as f32]));
@@ -210,7 +250,7 @@ pub fn apply_confidence(
     Ok(dropped)
 }
 
-/// Reads a depth TIFF file, naming it in the error.
+/// Reads a depth TIFF file ([`read_depth_tiff`]'s units), naming it in the error.
 pub fn read_depth_tiff_file(path: &Path, pinhole: &Pinhole) -> Result<Cloud, FileError> {
     let bytes = read_bytes(path)?;
     read_depth_tiff(&bytes, pinhole).map_err(at(path))
