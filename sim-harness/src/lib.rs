@@ -18,6 +18,7 @@ extern crate alloc;
 pub mod camera;
 pub mod cli;
 pub mod episode;
+pub mod episodes;
 pub mod error;
 pub mod exact;
 pub mod geometry;

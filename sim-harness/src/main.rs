@@ -31,6 +31,10 @@ enum Command {
     /// The paper's §VI study: Algorithm 1 on N heaps, every policy rolled out on each
     /// recorded heap, improvable heaps, statistics, records.csv, report.json/.md, Fig. 2 and 3.
     Study(budge_sim::cli::study::StudyArgs),
+    /// Closed-loop bin clearing: whole episodes from freshly dropped heaps, grasp-only
+    /// against grasp-or-push under the threshold or Ψ rule, paired by heap; episodes.csv,
+    /// report.json/.md and two charts.
+    Episodes(budge_sim::cli::episodes::EpisodesArgs),
 }
 
 fn main() -> ExitCode {
@@ -44,6 +48,7 @@ fn main() -> ExitCode {
         Command::Render(a) => cli::run_render(a, &mut out),
         Command::Quality(a) => budge_sim::cli::quality::run_quality(a, &mut out),
         Command::Study(a) => budge_sim::cli::study::run_study(a, &mut out),
+        Command::Episodes(a) => budge_sim::cli::episodes::run_episodes(a, &mut out),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

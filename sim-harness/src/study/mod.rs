@@ -43,6 +43,8 @@ pub enum Stream {
     /// of the [`Stream::Oracle`] seed that selected the heap, so a gain carries no regression
     /// to the mean of that selection.
     Measure = 6,
+    /// The oracle's seeds scoring the states an episode's Ψ rule looks ahead to (two per step).
+    Lookahead = 7,
 }
 
 /// SplitMix64's finaliser: a bijection of u64 with good avalanche.

@@ -1,0 +1,423 @@
+//! Metrics of an episodes run per arm, paired differences against grasp-only with 95 %
+//! confidence intervals (episodes paired by heap seed), a repeated-measures ANOVA across arms
+//! (the study's [`crate::study::stats`]), and the `episodes.csv` / `report.json` /
+//! `report.md` texts.
+//!
+//! Heaps left empty by the drop have no episode to measure and are counted, not analysed.
+
+use serde::{Deserialize, Serialize};
+use statrs::distribution::{ContinuousCDF, StudentsT};
+
+use super::{Episode, EpisodeSettings, HeapEpisodes, Rule, Stop};
+use crate::study::stats::{repeated_measures_anova, Anova, Observation};
+
+/// Name written in `report.json`.
+pub const REPORT_FORMAT: &str = "budge-sim-episodes-report";
+/// Version of the report layout.
+pub const REPORT_FORMAT_VERSION: u32 = 1;
+
+/// The per-episode metrics that get paired differences and the ANOVA.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Metric {
+    /// Objects lifted out of the bin.
+    Picks,
+    /// Picks per hour from the documented action durations.
+    PicksPerHour,
+    /// 1 if the bin was emptied, else 0 (VPG's completion).
+    Cleared,
+    /// Pushes executed.
+    Pushes,
+}
+
+impl Metric {
+    /// All, in report order.
+    pub const ALL: [Metric; 4] = [
+        Metric::Picks,
+        Metric::PicksPerHour,
+        Metric::Cleared,
+        Metric::Pushes,
+    ];
+
+    /// The metric's name in tables.
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::Picks => "objects picked",
+            Self::PicksPerHour => "picks per hour",
+            Self::Cleared => "bin cleared",
+            Self::Pushes => "pushes",
+        }
+    }
+
+    /// The metric of one episode.
+    pub fn value(self, e: &Episode, s: &EpisodeSettings) -> f64 {
+        match self {
+            Self::Picks => count(e.picks()),
+            Self::PicksPerHour => picks_per_hour(e, s),
+            Self::Cleared => f64::from(u8::from(e.stop == Stop::Cleared)),
+            Self::Pushes => count(e.pushes()),
+        }
+    }
+}
+
+#[allow(clippy::cast_precision_loss)] // counts are far below 2^52
+fn count(n: usize) -> f64 {
+    n as f64
+}
+
+/// Picks per hour of one episode: picks × 3600 over the time its grasps and pushes take.
+pub fn picks_per_hour(e: &Episode, s: &EpisodeSettings) -> f64 {
+    let time = count(e.grasps()) * s.grasp_seconds + count(e.pushes()) * s.push_seconds;
+    if time > 0.0 {
+        count(e.picks()) * 3600.0 / time
+    } else {
+        0.0
+    }
+}
+
+/// Mean with a 95 % confidence interval (Student's t; `None` bounds below two values).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Interval {
+    /// Values.
+    pub n: usize,
+    /// Sample mean.
+    pub mean: f64,
+    /// Lower 95 % bound.
+    pub low: Option<f64>,
+    /// Upper 95 % bound.
+    pub high: Option<f64>,
+}
+
+impl Interval {
+    /// The mean and t interval of `values`.
+    pub fn of(values: &[f64]) -> Self {
+        let n = values.len();
+        let mean = if n == 0 {
+            0.0
+        } else {
+            values.iter().sum::<f64>() / count(n)
+        };
+        let (mut low, mut high) = (None, None);
+        if n >= 2 {
+            let ss: f64 = values.iter().map(|v| (v - mean) * (v - mean)).sum();
+            let sem = (ss / count(n - 1)).sqrt() / count(n).sqrt();
+            if let Ok(t) = StudentsT::new(0.0, 1.0, count(n - 1)) {
+                let half = t.inverse_cdf(0.975) * sem;
+                low = Some(mean - half);
+                high = Some(mean + half);
+            }
+        }
+        Self { n, mean, low, high }
+    }
+}
+
+/// One arm's metrics over its episodes.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ArmReport {
+    /// `grasp-only` or `RULE/POLICY` (psi arms say they are an oracle upper bound).
+    pub arm: String,
+    /// The rule.
+    pub rule: Rule,
+    /// The push policy.
+    pub policy: Option<String>,
+    /// Whether the arm decides with the simulator as its model (not available to a robot).
+    pub oracle_upper_bound: bool,
+    /// Episodes.
+    pub episodes: usize,
+    /// Objects picked per episode.
+    pub picks: Interval,
+    /// Fraction of bins cleared.
+    pub cleared: Interval,
+    /// Picks over grasps attempted, all episodes pooled.
+    pub pick_success_rate: f64,
+    /// Actions over picks, all episodes pooled (VPG's action efficiency, inverted).
+    pub actions_per_pick: Option<f64>,
+    /// Pushes per episode.
+    pub pushes: Interval,
+    /// Picks per hour per episode.
+    pub picks_per_hour: Interval,
+    /// Mean cumulative picks after k actions (k = 0..), an ended episode carrying its total.
+    pub cumulative_picks: Vec<Interval>,
+}
+
+/// One arm's paired difference against grasp-only on one metric.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PairedDifference {
+    /// The arm.
+    pub arm: String,
+    /// The metric.
+    pub metric: Metric,
+    /// Mean of (arm − grasp-only) over heaps, with its 95 % interval.
+    pub difference: Interval,
+}
+
+/// The repeated-measures ANOVA of one metric across every arm, or why it was not computed.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MetricTest {
+    /// The metric.
+    pub metric: Metric,
+    /// The test.
+    pub anova: Option<Anova>,
+    /// Why there is none.
+    pub not_computed: Option<String>,
+}
+
+/// What `report.json` holds.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EpisodesReport {
+    /// Always [`REPORT_FORMAT`].
+    pub format: String,
+    /// Always [`REPORT_FORMAT_VERSION`].
+    pub version: u32,
+    /// The run's arguments.
+    pub settings: EpisodeSettings,
+    /// Heaps run.
+    pub heaps: usize,
+    /// Of those, left empty by the drop (not analysed).
+    pub empty_heaps: usize,
+    /// One per arm, in the settings' order.
+    pub arms: Vec<ArmReport>,
+    /// Per arm other than grasp-only and per metric.
+    pub differences: Vec<PairedDifference>,
+    /// Per metric.
+    pub tests: Vec<MetricTest>,
+}
+
+/// The report of a run's heaps (sorted by heap index).
+pub fn analyse(settings: &EpisodeSettings, heaps: &[HeapEpisodes]) -> EpisodesReport {
+    let used: Vec<&HeapEpisodes> = heaps
+        .iter()
+        .filter(|h| h.objects > 0 && h.episodes.len() == settings.arms.len())
+        .collect();
+    let arm_episodes = |a: usize| used.iter().map(move |h| &h.episodes[a]);
+    let mut arms = Vec::new();
+    for (a, arm) in settings.arms.iter().enumerate() {
+        let eps: Vec<&Episode> = arm_episodes(a).collect();
+        let values = |m: Metric| eps.iter().map(|e| m.value(e, settings)).collect::<Vec<_>>();
+        let picks: usize = eps.iter().map(|e| e.picks()).sum();
+        let grasps: usize = eps.iter().map(|e| e.grasps()).sum();
+        let actions: usize = eps.iter().map(|e| e.steps.len()).sum();
+        let longest = eps.iter().map(|e| e.steps.len()).max().unwrap_or(0);
+        let cumulative_picks = (0..=longest)
+            .map(|k| {
+                let v: Vec<f64> = eps
+                    .iter()
+                    .map(|e| {
+                        count(
+                            e.steps
+                                .iter()
+                                .take(k)
+                                .filter(|s| s.action == super::Action::Grasp && s.success)
+                                .count(),
+                        )
+                    })
+                    .collect();
+                Interval::of(&v)
+            })
+            .collect();
+        arms.push(ArmReport {
+            arm: arm.label(),
+            rule: arm.rule,
+            policy: arm.policy.clone(),
+            oracle_upper_bound: arm.rule == Rule::Psi,
+            episodes: eps.len(),
+            picks: Interval::of(&values(Metric::Picks)),
+            cleared: Interval::of(&values(Metric::Cleared)),
+            pick_success_rate: if grasps > 0 {
+                count(picks) / count(grasps)
+            } else {
+                0.0
+            },
+            actions_per_pick: (picks > 0).then(|| count(actions) / count(picks)),
+            pushes: Interval::of(&values(Metric::Pushes)),
+            picks_per_hour: Interval::of(&values(Metric::PicksPerHour)),
+            cumulative_picks,
+        });
+    }
+    let mut differences = Vec::new();
+    for (a, arm) in settings.arms.iter().enumerate().skip(1) {
+        for m in Metric::ALL {
+            let d: Vec<f64> = used
+                .iter()
+                .map(|h| m.value(&h.episodes[a], settings) - m.value(&h.episodes[0], settings))
+                .collect();
+            differences.push(PairedDifference {
+                arm: arm.label(),
+                metric: m,
+                difference: Interval::of(&d),
+            });
+        }
+    }
+    let tests = Metric::ALL
+        .into_iter()
+        .map(|m| {
+            let obs: Vec<Observation> = used
+                .iter()
+                .flat_map(|h| {
+                    h.episodes
+                        .iter()
+                        .enumerate()
+                        .map(move |(a, e)| Observation {
+                            heap: h.heap_seed,
+                            policy: a,
+                            value: m.value(e, settings),
+                        })
+                })
+                .collect();
+            match repeated_measures_anova(&obs, settings.arms.len()) {
+                Ok(anova) => MetricTest {
+                    metric: m,
+                    anova: Some(anova),
+                    not_computed: None,
+                },
+                Err(e) => MetricTest {
+                    metric: m,
+                    anova: None,
+                    not_computed: Some(e.to_string()),
+                },
+            }
+        })
+        .collect();
+    EpisodesReport {
+        format: REPORT_FORMAT.into(),
+        version: REPORT_FORMAT_VERSION,
+        settings: settings.clone(),
+        heaps: heaps.len(),
+        empty_heaps: heaps.len() - used.len(),
+        arms,
+        differences,
+        tests,
+    }
+}
+
+/// Columns of `episodes.csv`, one row per action.
+pub const CSV_HEADER: &str = "heap_index,heap_seed,arm,rule,policy,objects_at_start,stop,step,\
+action,target,success,objects_left,quality_before,sim_seconds,lost,psi_push,psi_grasp";
+
+/// `episodes.csv`: one row per action of every episode, heaps in index order, arms in the
+/// settings' order. Written by hand as the study's records are: every field is a number or a
+/// name without commas or quotes.
+pub fn episodes_csv(heaps: &[HeapEpisodes]) -> String {
+    let mut out = String::from(CSV_HEADER);
+    out.push('\n');
+    for h in heaps {
+        for e in &h.episodes {
+            for s in &e.steps {
+                let stop = serde_json::to_value(e.stop)
+                    .ok()
+                    .and_then(|v| v.as_str().map(str::to_owned))
+                    .unwrap_or_default();
+                let fields = [
+                    h.heap_index.to_string(),
+                    h.heap_seed.to_string(),
+                    e.arm.label(),
+                    e.arm.rule.name().into(),
+                    s.policy.clone().unwrap_or_default(),
+                    e.objects.to_string(),
+                    stop,
+                    s.step.to_string(),
+                    match s.action {
+                        super::Action::Grasp => "grasp".into(),
+                        super::Action::Push => "push".into(),
+                    },
+                    s.target.map_or(String::new(), |t| t.to_string()),
+                    u8::from(s.success).to_string(),
+                    s.objects_left.to_string(),
+                    s.quality_before.to_string(),
+                    s.sim_seconds.to_string(),
+                    s.lost.to_string(),
+                    s.psi.map_or(String::new(), |p| p.psi_push.to_string()),
+                    s.psi.map_or(String::new(), |p| p.psi_grasp.to_string()),
+                ];
+                out.push_str(&fields.join(","));
+                out.push('\n');
+            }
+        }
+    }
+    out
+}
+
+fn interval(i: &Interval, digits: usize) -> String {
+    match (i.low, i.high) {
+        (Some(l), Some(h)) => format!("{:.digits$} [{l:.digits$}, {h:.digits$}]", i.mean),
+        _ => format!("{:.digits$}", i.mean),
+    }
+}
+
+/// `report.md`: the settings, one table of metrics per arm, the paired differences and the
+/// tests, with the psi arms labelled an oracle upper bound.
+pub fn report_markdown(r: &EpisodesReport) -> String {
+    let s = &r.settings;
+    let mut md = String::from("# Closed-loop bin clearing episodes\n\n");
+    md.push_str(&format!(
+        "Seed {}, {} heaps ({} empty after the drop, not analysed), objects: {}, perception: \
+         {:?}, τ = {}, max actions {}, max failures {}, {} s per grasp, {} s per push.\n\n",
+        s.seed,
+        r.heaps,
+        r.empty_heaps,
+        s.objects,
+        s.perception,
+        s.threshold,
+        s.max_actions
+            .map_or("3 × objects".to_string(), |a| a.to_string()),
+        s.max_failures,
+        s.grasp_seconds,
+        s.push_seconds
+    ));
+    md.push_str(
+        "Ψ rules (§III-C): Ψ_p = Q(u*_g,1, x_p,1), Ψ_g = q0 + q0·Q(x_lift) + (1 − q0)·Q(x0); push \
+         when Ψ_p > Ψ_g. `psi` predicts x_p,1 and x_lift by simulating the push and the lift: \
+         **an oracle upper bound** (a robot has no such model). `psi-core` decides through the \
+         core's `prefer_push` with both predicted without simulation.\n\n",
+    );
+    md.push_str(
+        "Means with 95 % t intervals.\n\n| arm | episodes | picks | cleared | pick success | \
+         actions/pick | pushes | picks/hour |\n|---|---|---|---|---|---|---|---|\n",
+    );
+    for a in &r.arms {
+        md.push_str(&format!(
+            "| {} | {} | {} | {} | {:.3} | {} | {} | {} |\n",
+            a.arm,
+            a.episodes,
+            interval(&a.picks, 2),
+            interval(&a.cleared, 2),
+            a.pick_success_rate,
+            a.actions_per_pick
+                .map_or("-".to_string(), |v| format!("{v:.2}")),
+            interval(&a.pushes, 2),
+            interval(&a.picks_per_hour, 1)
+        ));
+    }
+    md.push_str(
+        "\n## Paired differences against grasp-only (same heaps)\n\n| arm | metric | \
+         difference [95 % CI] |\n|---|---|---|\n",
+    );
+    for d in &r.differences {
+        md.push_str(&format!(
+            "| {} | {} | {} |\n",
+            d.arm,
+            d.metric.label(),
+            interval(&d.difference, 3)
+        ));
+    }
+    md.push_str("\n## Repeated-measures ANOVA across arms\n\n");
+    for t in &r.tests {
+        match (&t.anova, &t.not_computed) {
+            (Some(a), _) => md.push_str(&format!(
+                "- {}: F({}, {}) = {:.3}, p = {:.4} ({} heaps)\n",
+                t.metric.label(),
+                a.df_treatment,
+                a.df_error,
+                a.f,
+                a.p,
+                a.subjects
+            )),
+            (None, why) => md.push_str(&format!(
+                "- {}: not computed ({})\n",
+                t.metric.label(),
+                why.as_deref().unwrap_or("")
+            )),
+        }
+    }
+    md
+}
