@@ -314,6 +314,16 @@ fn outputs_are_identical_across_threads_shards_and_resumes() {
         format!("{}{}", lines[0], &lines[1][..lines[1].len() / 2]),
     )
     .unwrap();
+    // Before the resume, --partial reports the heaps journaled so far and says so.
+    ok(&budge_sim()
+        .args(["episodes", "analyse", "--partial"])
+        .arg(d.join("torn"))
+        .arg("--out")
+        .arg(d.join("partial"))
+        .output()
+        .unwrap());
+    let md = std::fs::read_to_string(d.join("partial/report.md")).unwrap();
+    assert!(md.contains("Partial run: 0 of its 3 heaps"), "{md}");
     ok(&run_in(&d.join("torn"), &["--resume"], "2"));
     same_outputs(&d.join("one"), &d.join("torn"));
     let o = run_in(&d.join("torn"), &["--resume", "--threshold", "0.4"], "2");

@@ -117,6 +117,10 @@ pub struct AnalyseArgs {
     /// Output folder (default: the run folder, when there is one).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Analyse the heaps one unfinished run folder has journaled so far (the report says how
+    /// many of how many); a run still going on keeps appending.
+    #[arg(long)]
+    pub partial: bool,
 }
 
 /// The run's settings and configuration from the arguments (the mesh folder, if any, named).
@@ -261,7 +265,21 @@ pub fn run_analyse(args: &AnalyseArgs, out: &mut dyn Write) -> Result<(), SimErr
             ))
         }
     };
-    let (settings, heaps) = merge(&args.dirs)?;
+    let (settings, heaps) = if args.partial {
+        let [dir] = args.dirs.as_slice() else {
+            return Err(SimError::InvalidParameter(
+                "--partial analyses one run folder".into(),
+            ));
+        };
+        let contents = crate::journal::read::<EpisodeSettings, crate::episodes::HeapEpisodes>(
+            &dir.join(crate::journal::JOURNAL_FILE),
+        )?;
+        let mut heaps = contents.lines;
+        heaps.sort_by_key(|h| h.heap_index);
+        (contents.header.settings, heaps)
+    } else {
+        merge(&args.dirs)?
+    };
     finish(&settings, &heaps, &target, out)?;
     writeln!(out, "wrote {}", target.display()).map_err(io_err(&target))
 }

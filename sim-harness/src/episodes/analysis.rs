@@ -364,6 +364,12 @@ pub fn report_markdown(r: &EpisodesReport) -> String {
         s.grasp_seconds,
         s.push_seconds
     ));
+    if r.heaps < s.heaps {
+        md.push_str(&format!(
+            "**Partial run: {} of its {} heaps journaled when this was written.**\n\n",
+            r.heaps, s.heaps
+        ));
+    }
     md.push_str(
         "Ψ rules (§III-C): Ψ_p = Q(u*_g,1, x_p,1), Ψ_g = q0 + q0·Q(x_lift) + (1 − q0)·Q(x0); push \
          when Ψ_p > Ψ_g. `psi` predicts x_p,1 and x_lift by simulating the push and the lift: \
