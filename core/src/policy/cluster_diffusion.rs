@@ -10,7 +10,7 @@
 //! When every object is alone, each is pushed toward its free-space point instead (score 1).
 
 use super::{footprint_gap, Best, Context, PlanError, Policy, PushAction};
-use crate::clearance::Strictness;
+use crate::clearance::{self, Strictness};
 use crate::geometry::{cosine, unit, V2};
 
 /// Work: `n²/2` GJKs for the gaps, at most `n - 1` merge rounds of `n²/2` comparisons, at
@@ -30,32 +30,47 @@ pub(super) fn plan<const K: usize, const P: usize>(
         if clustered && members(labels, l) < 2 {
             continue;
         }
-        let free = ctx.free_space_direction(i).map(|(d, _)| d);
-        let (dir, score) = if clustered {
-            // Step 1: the cluster's centroid m, mean of its members' centroids.
-            let mut m = V2::zeros();
-            let mut count = 0.0f32;
-            for (k, o) in fs.iter().enumerate() {
-                if at(labels, k) == l {
-                    m += o.centre();
-                    count += 1.0;
-                }
-            }
-            m /= count;
-            // Step 2: m → c; skip an object sitting on its cluster's centroid.
-            let Some(dir) = unit(f.centre() - m) else {
+        if !clustered {
+            // Every object alone: each is pushed toward its free-space point (score 1).
+            let Some((dir, _)) = ctx.free_space_direction(i) else {
                 continue;
             };
-            // Step 3: cosine similarity with the free-space direction.
-            (dir, free.map_or(0.0, |fd| cosine(dir, fd)))
-        } else {
-            match free {
-                Some(fd) => (fd, 1.0),
-                None => continue,
+            let candidate = ctx.candidate(i, dir, ctx.config.push_length);
+            best.offer(ctx, candidate, 1.0, Strictness::Full);
+            continue;
+        }
+        // Step 1: the cluster's centroid m, mean of its members' centroids.
+        let mut m = V2::zeros();
+        let mut count = 0.0f32;
+        for (k, o) in fs.iter().enumerate() {
+            if at(labels, k) == l {
+                m += o.centre();
+                count += 1.0;
             }
+        }
+        m /= count;
+        // Step 2: m → c; skip an object sitting on its cluster's centroid.
+        let Some(dir) = unit(f.centre() - m) else {
+            continue;
         };
-        let candidate = ctx.candidate(i, dir, ctx.config.push_length);
-        best.offer(ctx, candidate, score, Strictness::Full);
+        let Some(candidate) = ctx.candidate(i, dir, ctx.config.push_length) else {
+            best.offer(ctx, None, f32::NEG_INFINITY, Strictness::Full);
+            continue;
+        };
+        // Checked before it is scored: an inadmissible push needs no free-space search.
+        let verdict = clearance::check(
+            ctx.scene,
+            ctx.config,
+            candidate.target,
+            candidate.start,
+            candidate.end,
+            Strictness::Full,
+        );
+        // Step 3: cosine similarity with the free-space direction.
+        best.offer_checked(candidate, verdict, || {
+            ctx.free_space_direction(i)
+                .map_or(0.0, |(fd, _)| cosine(dir, fd))
+        });
     }
     best.finish()
 }

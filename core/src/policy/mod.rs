@@ -278,6 +278,27 @@ impl Best {
         }
     }
 
+    /// Counts one generated candidate whose check `verdict` the caller already has, and keeps
+    /// it when admissible and its score beats the best. A policy whose score is dear (a
+    /// free-space search) checks first and scores only admissible candidates; every checked
+    /// candidate is counted in `checked`.
+    pub(crate) fn offer_checked(
+        &mut self,
+        candidate: Candidate,
+        verdict: Result<Contact, clearance::Inadmissible>,
+        score: impl FnOnce() -> f32,
+    ) {
+        self.candidates = self.candidates.saturating_add(1);
+        self.checked = self.checked.saturating_add(1);
+        let Ok(contact) = verdict else {
+            return;
+        };
+        let score = score();
+        if !score.is_nan() && score > self.bar() {
+            self.found = Some((candidate, contact, score));
+        }
+    }
+
     pub(crate) fn finish(self) -> Result<PushAction, PlanError> {
         let (c, contact, score) = self.found.ok_or(PlanError::NoAdmissiblePush {
             candidates: self.candidates,

@@ -116,6 +116,28 @@ fn cluster_diffusion_on_three_in_a_row_pushes_an_end_outward() {
     let outward = if p.target == 0 { -1.0 } else { 1.0 };
     assert!(dir(&p).x * outward > 0.9999, "{p:?}");
     assert_admissible(&s, &p, Strictness::Full);
+    // Two candidates (the ends), each checked before it is scored.
+    assert_eq!((p.candidates, p.checked), (2, 2), "{p:?}");
+}
+
+#[test]
+fn cluster_diffusion_scores_only_admissible_pushes() {
+    // A pair 1 cm apart: pushing either box away from the pair's centre lowers the pusher
+    // into that gap, so both candidates are checked, refused, and the plan reports both.
+    let bin = crate::Bin {
+        min: [0.0, 0.0],
+        max: [0.12, 0.06],
+        wall_height: 0.12,
+    };
+    let mut s: Scene<8, 32> = Scene::new(bin, crate::Pusher::default()).unwrap();
+    s.add_cluster(&box_points(0.035, 0.03, 0.02, 0.02, 0.04))
+        .unwrap();
+    s.add_cluster(&box_points(0.085, 0.03, 0.02, 0.02, 0.04))
+        .unwrap();
+    assert_eq!(
+        planner().plan(&s, Policy::ClusterDiffusion, 0),
+        Err(PlanError::NoAdmissiblePush { candidates: 2 })
+    );
 }
 
 #[test]
