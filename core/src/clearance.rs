@@ -417,6 +417,30 @@ mod tests {
     }
 
     #[test]
+    fn each_reason_reads_as_a_sentence() {
+        extern crate alloc;
+        use alloc::string::ToString;
+        let reasons = [
+            (Inadmissible::NoSuchTarget, "the target names no cluster"),
+            (
+                Inadmissible::StartOverlaps { cluster: 3 },
+                "the lowered pusher touches cluster 3",
+            ),
+            (
+                Inadmissible::FirstContact { cluster: 2 },
+                "the sweep meets cluster 2 before the target",
+            ),
+            (
+                Inadmissible::TargetIntoWall,
+                "the push carries the target into a wall",
+            ),
+        ];
+        for (reason, text) in reasons {
+            assert_eq!(reason.to_string(), text);
+        }
+    }
+
+    #[test]
     fn low_objects_pass_under_the_fingers() {
         let c = Config::default();
         let s = scene(&[
