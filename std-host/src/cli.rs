@@ -8,6 +8,7 @@ use clap::{Args, Parser, Subcommand};
 use serde::Serialize;
 
 use crate::cloud::CameraToBin;
+use crate::io::bag::{attach_intrinsics, Bag, BagError, Selection};
 use crate::io::config::{read_bin_file, read_extrinsics_file, read_intrinsics_file, ConfigError};
 use crate::io::tiff::Pinhole;
 use crate::io::{read_scan, FileError, ScanOptions, Units};
@@ -36,6 +37,20 @@ pub enum Command {
     Plan(PlanArgs),
     /// Segment a scan into clusters and write them as a scene JSON file.
     Segment(SegmentArgs),
+    /// List the topics of a ROS 2 bag (.mcap file or rosbag2 folder): point cloud sizes,
+    /// frames and fields, message counts.
+    BagInfo(BagInfoArgs),
+}
+
+/// Arguments of `budge bag-info`.
+#[derive(Debug, Args)]
+pub struct BagInfoArgs {
+    /// The bag: a .mcap file or a rosbag2 folder (metadata.yaml beside .mcap files).
+    #[arg(value_name = "BAG")]
+    pub bag: PathBuf,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// Where a scan comes from and how to read it.
@@ -43,8 +58,32 @@ pub enum Command {
 pub struct ScanArgs {
     /// Scan file: PhoXi, PCL or plain PLY, PCD, or a depth TIFF or PNG (needs intrinsics);
     /// the format is read from the file's first bytes.
-    #[arg(long, value_name = "SCAN.(ply|pcd|tif|png)")]
+    #[arg(long, value_name = "SCAN.(ply|pcd|tif|png)", conflicts_with = "bag")]
     pub cloud: Option<PathBuf>,
+    /// ROS 2 bag to read the scan from: a .mcap file or a rosbag2 folder (needs --topic).
+    #[arg(long, value_name = "BAG", requires = "topic")]
+    pub bag: Option<PathBuf>,
+    /// With --bag: the sensor_msgs/msg/PointCloud2 topic.
+    #[arg(long, value_name = "TOPIC")]
+    pub topic: Option<String>,
+    /// With --bag: the message's index on the topic, from 0 (default 0).
+    #[arg(long, value_name = "N", conflicts_with = "time", requires = "bag")]
+    pub index: Option<usize>,
+    /// With --bag: the first message logged at least T seconds after the bag's first message.
+    #[arg(long, value_name = "T", requires = "bag")]
+    pub time: Option<f64>,
+    /// With --bag: a sensor_msgs/msg/CameraInfo topic giving the intrinsics (k, d).
+    #[arg(long, value_name = "TOPIC", requires = "bag", conflicts_with_all = ["intrinsics", "camera"])]
+    pub camera_info: Option<String>,
+    /// With --bag: the bin's frame in the bag's /tf_static; the camera-to-bin transform is
+    /// the chain from the cloud's frame to it (instead of --extrinsics).
+    #[arg(
+        long,
+        value_name = "NAME",
+        requires = "bag",
+        conflicts_with = "extrinsics"
+    )]
+    pub bin_frame: Option<String>,
     /// Bin geometry (TOML or JSON; bin frame, metres).
     #[arg(long, value_name = "BIN.toml")]
     pub bin: Option<PathBuf>,
@@ -89,8 +128,8 @@ pub struct PlanArgs {
     #[arg(
         long,
         value_name = "SCENE.json",
-        conflicts_with = "cloud",
-        required_unless_present = "cloud"
+        conflicts_with_all = ["cloud", "bag"],
+        required_unless_present_any = ["cloud", "bag"]
     )]
     pub scene: Option<PathBuf>,
     /// The scan to segment and plan on.
@@ -133,6 +172,9 @@ pub enum CliError {
     /// A scan is unreadable or malformed.
     #[error(transparent)]
     Scan(#[from] FileError),
+    /// A ROS 2 bag is unreadable or lacks what was asked.
+    #[error(transparent)]
+    Bag(#[from] BagError),
     /// A bin, extrinsics or intrinsics file is refused.
     #[error(transparent)]
     ConfigFile(#[from] ConfigError),
@@ -173,7 +215,36 @@ pub fn run(cli: Cli, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Cli
             None => run_plan_cloud(&args, out, err),
         },
         Command::Segment(args) => run_segment(&args, out, err),
+        Command::BagInfo(args) => run_bag_info(&args, out),
     }
+}
+
+fn run_bag_info(args: &BagInfoArgs, out: &mut dyn Write) -> Result<(), CliError> {
+    let bag = Bag::open(&args.bag)?;
+    let topics = bag.info()?;
+    if args.json {
+        return write_json(out, &topics);
+    }
+    writeln!(
+        out,
+        "{}: {} files, {} topics",
+        args.bag.display(),
+        bag.files.len(),
+        topics.len()
+    )?;
+    for t in &topics {
+        #[allow(clippy::cast_precision_loss)]
+        let span = (t.last_time_ns - t.first_time_ns) as f64 * 1e-9;
+        writeln!(
+            out,
+            "  {} ({}, {}): {} messages over {span:.3} s",
+            t.topic, t.schema, t.message_encoding, t.count
+        )?;
+        if let Some(first) = &t.first {
+            writeln!(out, "    first: {first}")?;
+        }
+    }
+    Ok(())
 }
 
 fn planner() -> Result<budge::Planner, CliError> {
@@ -183,6 +254,7 @@ fn planner() -> Result<budge::Planner, CliError> {
 fn run_plan_scene(path: &Path, args: &PlanArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let s = &args.scan;
     if s.bin.is_some()
+        || s.bag.is_some()
         || s.extrinsics.is_some()
         || s.intrinsics.is_some()
         || s.camera.is_some()
@@ -227,29 +299,58 @@ struct ScanScene {
 
 /// The part `plan --cloud` and `segment` share: read the files, segment, print the warnings.
 fn read_and_segment(scan: &ScanArgs, err: &mut dyn Write) -> Result<ScanScene, CliError> {
-    let path = scan
-        .cloud
-        .clone()
-        .ok_or_else(|| CliError::Usage("give --cloud SCAN (or --scene for `plan`)".into()))?;
-    let bin_path = scan
-        .bin
-        .as_ref()
-        .ok_or_else(|| CliError::Usage("--cloud needs --bin BIN.toml (the bin geometry)".into()))?;
+    let bin_path = scan.bin.as_ref().ok_or_else(|| {
+        CliError::Usage("--cloud and --bag need --bin BIN.toml (the bin geometry)".into())
+    })?;
     let bin = read_bin_file(bin_path)?;
-    let camera_to_bin = match &scan.extrinsics {
-        Some(p) => read_extrinsics_file(p)?,
-        None => CameraToBin::IDENTITY,
-    };
-    let options = ScanOptions {
-        units: scan.units,
-        depth_scale: scan.depth_scale,
-        pinhole: pinhole(scan)?,
-        confidence: scan.confidence.clone().zip(scan.min_confidence),
-    };
     let mut timings = Timings::default();
-    let t = Instant::now();
-    let cloud = read_scan(&path, &options)?;
-    timings.lap("read", t);
+    let (path, cloud, camera_to_bin) = if let Some(bag_path) = &scan.bag {
+        let topic = scan
+            .topic
+            .as_deref()
+            .ok_or_else(|| CliError::Usage("--bag needs --topic TOPIC".into()))?;
+        let selection = match (scan.index, scan.time) {
+            (_, Some(t)) => Selection::Time(t),
+            (i, None) => Selection::Index(i.unwrap_or(0)),
+        };
+        let t = Instant::now();
+        let bag = Bag::open(bag_path)?;
+        let (mut cloud, frame) = bag.point_cloud(topic, selection, scan.units)?;
+        let pinhole = match &scan.camera_info {
+            Some(info) => Some(bag.camera_info(info)?.0),
+            None => pinhole(scan)?,
+        };
+        if let Some(k) = &pinhole {
+            attach_intrinsics(&mut cloud, k);
+        }
+        let camera_to_bin = match (&scan.bin_frame, &scan.extrinsics) {
+            (Some(name), _) => bag.static_transform(&frame, name)?,
+            (None, Some(p)) => read_extrinsics_file(p)?,
+            (None, None) => CameraToBin::IDENTITY,
+        };
+        timings.lap("read", t);
+        (bag_path.clone(), cloud, camera_to_bin)
+    } else {
+        let path = scan.cloud.clone().ok_or_else(|| {
+            CliError::Usage(
+                "give --cloud SCAN or --bag BAG --topic TOPIC (or --scene for `plan`)".into(),
+            )
+        })?;
+        let camera_to_bin = match &scan.extrinsics {
+            Some(p) => read_extrinsics_file(p)?,
+            None => CameraToBin::IDENTITY,
+        };
+        let options = ScanOptions {
+            units: scan.units,
+            depth_scale: scan.depth_scale,
+            pinhole: pinhole(scan)?,
+            confidence: scan.confidence.clone().zip(scan.min_confidence),
+        };
+        let t = Instant::now();
+        let cloud = read_scan(&path, &options)?;
+        timings.lap("read", t);
+        (path, cloud, camera_to_bin)
+    };
     let segmented = segment_scan(
         &cloud,
         &camera_to_bin,

@@ -8,6 +8,8 @@
 //! form of a segmented scene; [`overlay`] draws a top-down picture of a plan on the
 //! [`draw`] canvas the simulator's pictures share; [`hull`] is the one 2D convex hull.
 
+extern crate alloc;
+
 pub mod capacity;
 pub mod cli;
 pub mod cloud;

@@ -3,11 +3,13 @@
 //!
 //! Every reader converts to metres once, here at the edge; nothing past `io` sees millimetres.
 
+pub mod bag;
 pub mod config;
 pub mod lens;
 pub mod pcd;
 pub mod ply;
 pub mod png;
+pub mod ros;
 pub mod tiff;
 
 use std::path::{Path, PathBuf};

@@ -1,0 +1,584 @@
+//! ROS 2 bags: rosbag2's MCAP storage (the default since ROS 2 Iron), a `.mcap` file or a
+//! rosbag2 folder (`metadata.yaml` beside one or more `.mcap` files, as `ros2 bag record`
+//! writes it), read through the `mcap` crate (zstd and lz4 chunks); messages decoded by
+//! [`super::ros`]. No ROS installation is needed.
+
+use core::cell::Cell;
+use alloc::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use super::ros::{
+    decode_camera_info, decode_point_cloud2, decode_tf_message, MessageError, Transform,
+};
+use super::tiff::{Distortion, Pinhole};
+use super::{ReadError, Units};
+use crate::cloud::{CameraToBin, Cloud, Intrinsics};
+
+/// The rosbag2 schema names and encodings the reader expects.
+pub const POINT_CLOUD2: &str = "sensor_msgs/msg/PointCloud2";
+/// CameraInfo's schema name.
+pub const CAMERA_INFO: &str = "sensor_msgs/msg/CameraInfo";
+/// TFMessage's schema name (`/tf_static`, `/tf`).
+pub const TF_MESSAGE: &str = "tf2_msgs/msg/TFMessage";
+
+/// Why a bag could not give what was asked; one sentence after "BAG: ".
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum BagError {
+    /// A file of the bag could not be read.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The OS error.
+        source: std::io::Error,
+    },
+    /// Not a bag: no MCAP magic, or a folder without `metadata.yaml` and `.mcap` files.
+    #[error("{}: {message}", path.display())]
+    NotABag {
+        /// The file or folder.
+        path: PathBuf,
+        /// What is missing.
+        message: String,
+    },
+    /// The MCAP structure is broken (truncated chunk, bad record, bad compression).
+    #[error("{}: {after}: malformed MCAP: {message}", path.display())]
+    Mcap {
+        /// The file.
+        path: PathBuf,
+        /// Where: after which message of the topic.
+        after: String,
+        /// The mcap crate's words.
+        message: String,
+    },
+    /// The topic is not in the bag.
+    #[error("{}: no topic `{topic}` in the bag (point cloud topics: {available})", path.display())]
+    NoTopic {
+        /// The bag.
+        path: PathBuf,
+        /// The topic asked for.
+        topic: String,
+        /// Topics that hold point clouds.
+        available: String,
+    },
+    /// The topic's schema is not the expected message type or encoding.
+    #[error("{}: topic `{topic}` carries `{found}`, expected {expected}", path.display())]
+    WrongSchema {
+        /// The bag.
+        path: PathBuf,
+        /// The topic.
+        topic: String,
+        /// Schema name and encodings found.
+        found: String,
+        /// What was expected.
+        expected: String,
+    },
+    /// Fewer messages than the index asked for, or none after the time.
+    #[error("{}: topic `{topic}` has {count} messages; {asked}", path.display())]
+    NoSuchMessage {
+        /// The bag.
+        path: PathBuf,
+        /// The topic.
+        topic: String,
+        /// Messages it has.
+        count: usize,
+        /// What was asked.
+        asked: String,
+    },
+    /// A message that does not decode or lies about its sizes.
+    #[error("{}: topic `{topic}` message {index}: {source}", path.display())]
+    Message {
+        /// The bag.
+        path: PathBuf,
+        /// The topic.
+        topic: String,
+        /// The message's index in the topic, from 0.
+        index: usize,
+        /// What is wrong.
+        source: MessageError,
+    },
+    /// A frame chain that `/tf_static` does not hold.
+    #[error("{}: {message}", path.display())]
+    Transform {
+        /// The bag.
+        path: PathBuf,
+        /// What is missing.
+        message: String,
+    },
+}
+
+/// Which message of a topic.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Selection {
+    /// The N-th message of the topic, from 0.
+    Index(usize),
+    /// The first message logged at or after this many seconds from the bag's first message.
+    Time(f64),
+}
+
+/// A bag's files in order, read into memory.
+#[derive(Debug)]
+pub struct Bag {
+    /// The path given (file or folder), for messages.
+    pub path: PathBuf,
+    /// Each `.mcap` file and its bytes.
+    pub files: Vec<(PathBuf, Vec<u8>)>,
+}
+
+fn io(path: &Path) -> impl FnOnce(std::io::Error) -> BagError + '_ {
+    move |source| BagError::Io {
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
+/// Orders `NAME_2.mcap` before `NAME_10.mcap` (rosbag2's split files), then by name.
+fn split_index(p: &Path) -> (u64, String) {
+    let stem = p.file_stem().and_then(|s| s.to_str()).unwrap_or("");
+    let n = stem
+        .rsplit('_')
+        .next()
+        .and_then(|d| d.parse().ok())
+        .unwrap_or(0);
+    (n, stem.to_owned())
+}
+
+impl Bag {
+    /// Opens a `.mcap` file or a rosbag2 folder (its `.mcap` files in split order).
+    pub fn open(path: &Path) -> Result<Self, BagError> {
+        let meta = std::fs::metadata(path).map_err(io(path))?;
+        let paths = if meta.is_dir() {
+            if !path.join("metadata.yaml").is_file() {
+                return Err(BagError::NotABag {
+                    path: path.to_path_buf(),
+                    message: "a folder without metadata.yaml is not a rosbag2 bag".into(),
+                });
+            }
+            let mut v: Vec<PathBuf> = std::fs::read_dir(path)
+                .map_err(io(path))?
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|p| {
+                    p.extension()
+                        .and_then(|e| e.to_str())
+                        .is_some_and(|e| e.eq_ignore_ascii_case("mcap"))
+                })
+                .collect();
+            v.sort_by_key(|p| split_index(p));
+            if v.is_empty() {
+                return Err(BagError::NotABag {
+                    path: path.to_path_buf(),
+                    message: "the rosbag2 folder holds no .mcap file (only MCAP storage is read; a .db3 bag can be converted with `ros2 bag convert`)".into(),
+                });
+            }
+            v
+        } else {
+            vec![path.to_path_buf()]
+        };
+        let mut files = Vec::with_capacity(paths.len());
+        for p in paths {
+            let bytes = std::fs::read(&p).map_err(io(&p))?;
+            files.push((p, bytes));
+        }
+        Self::from_files(path.to_path_buf(), files)
+    }
+
+    /// A bag of files already in memory (tests, fuzzing).
+    pub fn from_files(path: PathBuf, files: Vec<(PathBuf, Vec<u8>)>) -> Result<Self, BagError> {
+        for (p, b) in &files {
+            if !b.starts_with(super::MCAP_MAGIC) {
+                return Err(BagError::NotABag {
+                    path: p.clone(),
+                    message: "not an MCAP file (no MCAP magic bytes at the start)".into(),
+                });
+            }
+        }
+        Ok(Self { path, files })
+    }
+
+    /// Visits every message of the bag in file order with its topic, schema name, schema
+    /// encoding, message encoding and log time; `visit` returns false to stop.
+    fn for_each_message(
+        &self,
+        mut visit: impl FnMut(&mcap::Message<'_>) -> Result<bool, BagError>,
+        mut counted: impl FnMut() -> String,
+    ) -> Result<(), BagError> {
+        for (p, bytes) in &self.files {
+            let stream = mcap::MessageStream::new(bytes).map_err(|e| BagError::Mcap {
+                path: p.clone(),
+                after: counted(),
+                message: e.to_string(),
+            })?;
+            for m in stream {
+                let m = m.map_err(|e| BagError::Mcap {
+                    path: p.clone(),
+                    after: counted(),
+                    message: e.to_string(),
+                })?;
+                if !visit(&m)? {
+                    return Ok(());
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Every topic with its schema name and message count, and for point clouds the size,
+    /// frame and fields of the first message.
+    pub fn info(&self) -> Result<Vec<TopicInfo>, BagError> {
+        let mut topics: BTreeMap<String, TopicInfo> = BTreeMap::new();
+        let n = Cell::new(0usize);
+        self.for_each_message(
+            |m| {
+                n.set(n.get() + 1);
+                let schema = m.channel.schema.as_ref().map_or("", |s| s.name.as_str());
+                let t = topics
+                    .entry(m.channel.topic.clone())
+                    .or_insert_with(|| TopicInfo {
+                        topic: m.channel.topic.clone(),
+                        schema: schema.to_owned(),
+                        message_encoding: m.channel.message_encoding.clone(),
+                        count: 0,
+                        first: None,
+                        first_time_ns: m.log_time,
+                        last_time_ns: m.log_time,
+                    });
+                if t.count == 0 && schema == POINT_CLOUD2 {
+                    t.first = Some(match decode_point_cloud2(&m.data) {
+                        Ok(c) => format!(
+                            "{} x {}, point_step {}, frame `{}`, fields {}{}",
+                            c.width,
+                            c.height,
+                            c.point_step,
+                            c.header.frame_id,
+                            c.field_names(),
+                            if c.is_dense { "" } else { ", not dense" }
+                        ),
+                        Err(e) => format!("first message does not decode: {e}"),
+                    });
+                }
+                t.count += 1;
+                t.first_time_ns = t.first_time_ns.min(m.log_time);
+                t.last_time_ns = t.last_time_ns.max(m.log_time);
+                Ok(true)
+            },
+            || format!("after message {} of the bag", n.get()),
+        )?;
+        Ok(topics.into_values().collect())
+    }
+
+    fn schema_of(&self, topic: &str) -> Result<Option<(String, String, String)>, BagError> {
+        for (p, bytes) in &self.files {
+            // The summary names the channels without reading the data; without one, the
+            // first message on the topic does.
+            if let Ok(Some(summary)) = mcap::Summary::read(bytes) {
+                if let Some(c) = summary.channels.values().find(|c| c.topic == topic) {
+                    let (name, enc) = c
+                        .schema
+                        .as_ref()
+                        .map_or((String::new(), String::new()), |s| {
+                            (s.name.clone(), s.encoding.clone())
+                        });
+                    return Ok(Some((name, enc, c.message_encoding.clone())));
+                }
+                continue;
+            }
+            let _ = p;
+        }
+        let mut found = None;
+        self.for_each_message(
+            |m| {
+                if m.channel.topic == topic {
+                    let (name, enc) = m
+                        .channel
+                        .schema
+                        .as_ref()
+                        .map_or((String::new(), String::new()), |s| {
+                            (s.name.clone(), s.encoding.clone())
+                        });
+                    found = Some((name, enc, m.channel.message_encoding.clone()));
+                    return Ok(false);
+                }
+                Ok(true)
+            },
+            || "while looking for the topic".into(),
+        )?;
+        Ok(found)
+    }
+
+    fn check_topic(&self, topic: &str, expected: &str) -> Result<(), BagError> {
+        match self.schema_of(topic)? {
+            None => {
+                let clouds: Vec<String> = self
+                    .info()?
+                    .into_iter()
+                    .filter(|t| t.schema == POINT_CLOUD2)
+                    .map(|t| t.topic)
+                    .collect();
+                Err(BagError::NoTopic {
+                    path: self.path.clone(),
+                    topic: topic.to_owned(),
+                    available: if clouds.is_empty() {
+                        "none".into()
+                    } else {
+                        clouds.join(", ")
+                    },
+                })
+            }
+            Some((name, enc, msg_enc))
+                if name != expected || enc != "ros2msg" || msg_enc != "cdr" =>
+            {
+                Err(BagError::WrongSchema {
+                    path: self.path.clone(),
+                    topic: topic.to_owned(),
+                    found: format!(
+                        "{name}` (schema encoding `{enc}`, message encoding `{msg_enc}`)"
+                    ),
+                    expected: format!("`{expected}` in `ros2msg` / `cdr`"),
+                })
+            }
+            Some(_) => Ok(()),
+        }
+    }
+
+    /// The selected message's bytes on a topic of the expected schema, with its index and
+    /// log time (ns).
+    fn message(
+        &self,
+        topic: &str,
+        expected: &str,
+        selection: Selection,
+    ) -> Result<(usize, u64, Vec<u8>), BagError> {
+        self.check_topic(topic, expected)?;
+        let mut start: Option<u64> = None;
+        let index = Cell::new(0usize);
+        let mut found = None;
+        self.for_each_message(
+            |m| {
+                let t0 = *start.get_or_insert(m.log_time);
+                if m.channel.topic != topic {
+                    return Ok(true);
+                }
+                let hit = match selection {
+                    Selection::Index(n) => index.get() == n,
+                    #[allow(clippy::cast_precision_loss)]
+                    Selection::Time(s) => (m.log_time.saturating_sub(t0)) as f64 * 1e-9 >= s,
+                };
+                if hit {
+                    found = Some((index.get(), m.log_time, m.data.to_vec()));
+                    return Ok(false);
+                }
+                index.set(index.get() + 1);
+                Ok(true)
+            },
+            || format!("topic `{topic}` after message {}", index.get()),
+        )?;
+        found.ok_or_else(|| BagError::NoSuchMessage {
+            path: self.path.clone(),
+            topic: topic.to_owned(),
+            count: index.get(),
+            asked: match selection {
+                Selection::Index(n) => {
+                    format!("--index {n} asks for message {n} (counting from 0)")
+                }
+                Selection::Time(s) => {
+                    format!("none is logged {s} s or later after the bag's first message")
+                }
+            },
+        })
+    }
+
+    /// Reads one point cloud of `topic` into a camera-frame cloud in metres, with its frame.
+    pub fn point_cloud(
+        &self,
+        topic: &str,
+        selection: Selection,
+        units: Units,
+    ) -> Result<(Cloud, String), BagError> {
+        let (index, _, data) = self.message(topic, POINT_CLOUD2, selection)?;
+        let err = |source| BagError::Message {
+            path: self.path.clone(),
+            topic: topic.to_owned(),
+            index,
+            source,
+        };
+        let msg = decode_point_cloud2(&data).map_err(err)?;
+        let cloud = msg.to_cloud(units).map_err(err)?;
+        Ok((cloud, msg.header.frame_id))
+    }
+
+    /// The pinhole of the first message of a CameraInfo topic (`k`, and `d` for the
+    /// `plumb_bob` and `rational_polynomial` models).
+    pub fn camera_info(&self, topic: &str) -> Result<(Pinhole, u32, u32), BagError> {
+        let (index, _, data) = self.message(topic, CAMERA_INFO, Selection::Index(0))?;
+        let err = |source| BagError::Message {
+            path: self.path.clone(),
+            topic: topic.to_owned(),
+            index,
+            source,
+        };
+        let info = decode_camera_info(&data).map_err(err)?;
+        let k = info.k;
+        let distortion = if info.d.iter().all(|&d| d == 0.0) {
+            Distortion::NONE
+        } else {
+            match info.distortion_model.as_str() {
+                "plumb_bob" | "rational_polynomial" => Distortion::from_opencv(&info.d)
+                    .map_err(|e| err(MessageError::Invalid(format!("distortion `d`: {e}"))))?,
+                other => {
+                    return Err(err(MessageError::Invalid(format!(
+                        "distortion model `{other}` (plumb_bob and rational_polynomial are read)"
+                    ))))
+                }
+            }
+        };
+        let pinhole = Pinhole {
+            distortion,
+            ..Pinhole::ideal(k[0], k[4], k[2], k[5])
+        };
+        if !(k[0].is_finite() && k[0] > 0.0 && k[4].is_finite() && k[4] > 0.0) {
+            return Err(err(MessageError::Invalid(format!(
+                "camera matrix k = {k:?} has no positive focal lengths"
+            ))));
+        }
+        Ok((pinhole, info.width, info.height))
+    }
+
+    /// The transform from `frame` to `bin_frame` from the bag's `/tf_static`, chaining
+    /// child-to-parent transforms (each `TransformStamped` is the child's pose in its parent).
+    pub fn static_transform(&self, frame: &str, bin_frame: &str) -> Result<CameraToBin, BagError> {
+        let topic = "/tf_static";
+        let mut parents: BTreeMap<String, Transform> = BTreeMap::new();
+        if self.schema_of(topic)?.is_some() {
+            self.check_topic(topic, TF_MESSAGE)?;
+            let index = Cell::new(0usize);
+            self.for_each_message(
+                |m| {
+                    if m.channel.topic == topic {
+                        let tfs =
+                            decode_tf_message(&m.data).map_err(|source| BagError::Message {
+                                path: self.path.clone(),
+                                topic: topic.to_owned(),
+                                index: index.get(),
+                                source,
+                            })?;
+                        for t in tfs {
+                            parents.insert(t.child.clone(), t);
+                        }
+                        index.set(index.get() + 1);
+                    }
+                    Ok(true)
+                },
+                || format!("topic `{topic}` after message {}", index.get()),
+            )?;
+        }
+        let mut m = CameraToBin::IDENTITY.matrix;
+        let mut at = frame.to_owned();
+        let mut chain = vec![at.clone()];
+        // A frame tree is shallow; the bound stops a cycle.
+        for _ in 0..64 {
+            if at == bin_frame {
+                return Ok(CameraToBin { matrix: m });
+            }
+            let Some(t) = parents.get(&at) else { break };
+            m = compose(&transform_matrix(t), &m);
+            at.clone_from(&t.parent);
+            chain.push(at.clone());
+        }
+        Err(BagError::Transform {
+            path: self.path.clone(),
+            message: format!(
+                "/tf_static holds no chain from the cloud's frame `{frame}` to --bin-frame `{bin_frame}` (followed {}; {} static transforms in the bag)",
+                chain.join(" -> "),
+                parents.len()
+            ),
+        })
+    }
+}
+
+fn transform_matrix(t: &Transform) -> [[f64; 4]; 4] {
+    let [x, y, z, w] = t.rotation_xyzw;
+    let n = (x * x + y * y + z * z + w * w).sqrt();
+    let (x, y, z, w) = if n > 0.0 {
+        (x / n, y / n, z / n, w / n)
+    } else {
+        (0.0, 0.0, 0.0, 1.0)
+    };
+    let tr = t.translation;
+    [
+        [
+            1.0 - 2.0 * (y * y + z * z),
+            2.0 * (x * y - w * z),
+            2.0 * (x * z + w * y),
+            tr[0],
+        ],
+        [
+            2.0 * (x * y + w * z),
+            1.0 - 2.0 * (x * x + z * z),
+            2.0 * (y * z - w * x),
+            tr[1],
+        ],
+        [
+            2.0 * (x * z - w * y),
+            2.0 * (y * z + w * x),
+            1.0 - 2.0 * (x * x + y * y),
+            tr[2],
+        ],
+        [0.0, 0.0, 0.0, 1.0],
+    ]
+}
+
+fn compose(a: &[[f64; 4]; 4], b: &[[f64; 4]; 4]) -> [[f64; 4]; 4] {
+    let mut out = [[0.0; 4]; 4];
+    for r in 0..4 {
+        for c in 0..4 {
+            out[r][c] = (0..4).map(|k| a[r][k] * b[k][c]).sum();
+        }
+    }
+    out
+}
+
+/// One topic of a bag, as `budge bag-info` lists it.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct TopicInfo {
+    /// Topic name.
+    pub topic: String,
+    /// Schema name (`sensor_msgs/msg/PointCloud2`, ...).
+    pub schema: String,
+    /// Message encoding (`cdr`).
+    pub message_encoding: String,
+    /// Messages on the topic.
+    pub count: usize,
+    /// For point clouds: size, point step, frame and fields of the first message.
+    pub first: Option<String>,
+    /// First log time, ns.
+    pub first_time_ns: u64,
+    /// Last log time, ns.
+    pub last_time_ns: u64,
+}
+
+/// Attaches a pinhole's intrinsics to an organised cloud of the same size.
+pub fn attach_intrinsics(cloud: &mut Cloud, k: &Pinhole) {
+    if cloud.is_organised() {
+        cloud.intrinsics = Some(Intrinsics {
+            width: u32::try_from(cloud.width).unwrap_or(u32::MAX),
+            height: u32::try_from(cloud.height).unwrap_or(u32::MAX),
+            fx: k.fx,
+            fy: k.fy,
+            cx: k.cx,
+            cy: k.cy,
+        });
+    }
+}
+
+/// Reads one point cloud from bag bytes (one MCAP file), for the fuzz target: every input
+/// gives a cloud or a typed error.
+pub fn read_point_cloud_bytes(bytes: &[u8], topic: &str, index: usize) -> Result<Cloud, ReadError> {
+    let bag = Bag::from_files(
+        PathBuf::from("bag.mcap"),
+        vec![(PathBuf::from("bag.mcap"), bytes.to_vec())],
+    )
+    .map_err(|e| ReadError::Invalid(e.to_string()))?;
+    bag.point_cloud(topic, Selection::Index(index), Units::Auto)
+        .map(|(c, _)| c)
+        .map_err(|e| ReadError::Invalid(e.to_string()))
+}

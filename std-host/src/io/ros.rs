@@ -1,0 +1,425 @@
+//! ROS 2 messages in CDR (the `cdr` message encoding of rosbag2): `sensor_msgs/msg/PointCloud2`,
+//! `sensor_msgs/msg/CameraInfo` and `tf2_msgs/msg/TFMessage`, decoded from bytes.
+//!
+//! A small hand-written reader, not the `cdr` crate: that crate allocates a sequence's
+//! declared length before reading it (a message that lies about its sizes would ask for up
+//! to 4 GiB) and copies the point data; here every length is checked against the bytes
+//! left first, and a cloud's `data` is borrowed from the message. CDR (XCDR1, as ROS 2's
+//! Fast DDS and Cyclone write it): a 4-byte encapsulation header (`00 01` little-endian,
+//! `00 00` big-endian, then two option bytes), then each primitive aligned to its size
+//! counted from the end of that header; strings are a u32 length including the NUL, the
+//! bytes and the NUL; sequences a u32 count then the elements; fixed arrays no count.
+
+use crate::cloud::Cloud;
+
+use super::{compact_unorganised, to_metres, Units};
+
+/// Why message bytes could not be decoded; each message reads after "BAG: topic T message N: ".
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum MessageError {
+    /// The bytes end before the message does.
+    #[error("the message ends after {at} bytes while reading {what} (truncated or not this message type)")]
+    Truncated {
+        /// What was being read.
+        what: &'static str,
+        /// Bytes of the message read so far.
+        at: usize,
+    },
+    /// The encapsulation header is not CDR.
+    #[error("unsupported CDR encapsulation {0:02x?} (expected 00 00 or 00 01: plain CDR, big- or little-endian)")]
+    Encapsulation([u8; 2]),
+    /// A string that is not UTF-8 or lacks its NUL.
+    #[error("{0} is not a NUL-terminated UTF-8 string")]
+    BadString(&'static str),
+    /// Decoded, but the values contradict each other.
+    #[error("{0}")]
+    Invalid(String),
+}
+
+/// A cursor over CDR bytes after the encapsulation header.
+struct Cdr<'a> {
+    body: &'a [u8],
+    pos: usize,
+    big_endian: bool,
+}
+
+impl<'a> Cdr<'a> {
+    fn new(bytes: &'a [u8]) -> Result<Self, MessageError> {
+        if bytes.len() < 4 {
+            return Err(MessageError::Truncated {
+                what: "the CDR header",
+                at: bytes.len(),
+            });
+        }
+        let big_endian = match [bytes[0], bytes[1]] {
+            [0, 0] => true,
+            [0, 1] => false,
+            other => return Err(MessageError::Encapsulation(other)),
+        };
+        Ok(Self {
+            body: &bytes[4..],
+            pos: 0,
+            big_endian,
+        })
+    }
+
+    fn take(
+        &mut self,
+        n: usize,
+        align: usize,
+        what: &'static str,
+    ) -> Result<&'a [u8], MessageError> {
+        let start = self.pos.next_multiple_of(align);
+        let end = start
+            .checked_add(n)
+            .filter(|&e| e <= self.body.len())
+            .ok_or(MessageError::Truncated {
+                what,
+                at: 4 + self.pos,
+            })?;
+        self.pos = end;
+        Ok(&self.body[start..end])
+    }
+
+    fn u8(&mut self, what: &'static str) -> Result<u8, MessageError> {
+        Ok(self.take(1, 1, what)?[0])
+    }
+
+    fn u32(&mut self, what: &'static str) -> Result<u32, MessageError> {
+        let b: [u8; 4] = self.take(4, 4, what)?.try_into().unwrap_or_default();
+        Ok(if self.big_endian {
+            u32::from_be_bytes(b)
+        } else {
+            u32::from_le_bytes(b)
+        })
+    }
+
+    fn f64(&mut self, what: &'static str) -> Result<f64, MessageError> {
+        let b: [u8; 8] = self.take(8, 8, what)?.try_into().unwrap_or_default();
+        Ok(if self.big_endian {
+            f64::from_be_bytes(b)
+        } else {
+            f64::from_le_bytes(b)
+        })
+    }
+
+    fn string(&mut self, what: &'static str) -> Result<String, MessageError> {
+        let n = self.u32(what)? as usize;
+        let b = self.take(n, 1, what)?;
+        match b.split_last() {
+            Some((0, s)) => core::str::from_utf8(s)
+                .map(str::to_owned)
+                .map_err(|_| MessageError::BadString(what)),
+            // An empty string may be written with length 0 by some writers.
+            None => Ok(String::new()),
+            _ => Err(MessageError::BadString(what)),
+        }
+    }
+
+    /// A sequence count, checked against the bytes left at `min_element` bytes each.
+    fn count(&mut self, min_element: usize, what: &'static str) -> Result<usize, MessageError> {
+        let n = self.u32(what)? as usize;
+        if n.saturating_mul(min_element) > self.body.len().saturating_sub(self.pos) {
+            return Err(MessageError::Truncated {
+                what,
+                at: 4 + self.pos,
+            });
+        }
+        Ok(n)
+    }
+
+    fn f64s<const N: usize>(&mut self, what: &'static str) -> Result<[f64; N], MessageError> {
+        let mut out = [0.0; N];
+        for v in &mut out {
+            *v = self.f64(what)?;
+        }
+        Ok(out)
+    }
+}
+
+/// `std_msgs/msg/Header`.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Header {
+    /// Stamp, seconds.
+    pub sec: i32,
+    /// Stamp, nanoseconds.
+    pub nanosec: u32,
+    /// The frame the data are in.
+    pub frame_id: String,
+}
+
+fn header(c: &mut Cdr<'_>) -> Result<Header, MessageError> {
+    let sec = c.u32("header.stamp.sec")?.cast_signed();
+    let nanosec = c.u32("header.stamp.nanosec")?;
+    let frame_id = c.string("header.frame_id")?;
+    Ok(Header {
+        sec,
+        nanosec,
+        frame_id,
+    })
+}
+
+/// `sensor_msgs/msg/PointField`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PointField {
+    /// Field name (`x`, `y`, `z`, `rgb`, ...).
+    pub name: String,
+    /// Byte offset in the point.
+    pub offset: u32,
+    /// Type code: 1 i8, 2 u8, 3 i16, 4 u16, 5 i32, 6 u32, 7 f32, 8 f64.
+    pub datatype: u8,
+    /// Elements in the field.
+    pub count: u32,
+}
+
+/// `sensor_msgs/msg/PointCloud2`, its `data` borrowed from the message bytes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PointCloud2<'a> {
+    /// Stamp and frame.
+    pub header: Header,
+    /// Rows (1 for an unorganised cloud).
+    pub height: u32,
+    /// Points per row.
+    pub width: u32,
+    /// Fields of each point.
+    pub fields: Vec<PointField>,
+    /// Multi-byte values big-endian.
+    pub is_bigendian: bool,
+    /// Bytes per point.
+    pub point_step: u32,
+    /// Bytes per row.
+    pub row_step: u32,
+    /// The points.
+    pub data: &'a [u8],
+    /// No invalid (NaN) points.
+    pub is_dense: bool,
+}
+
+/// Decodes a `sensor_msgs/msg/PointCloud2` message.
+pub fn decode_point_cloud2(bytes: &[u8]) -> Result<PointCloud2<'_>, MessageError> {
+    let mut c = Cdr::new(bytes)?;
+    let header = header(&mut c)?;
+    let height = c.u32("height")?;
+    let width = c.u32("width")?;
+    // A PointField takes at least 4 (name) + 4 + 1 + 4 bytes.
+    let n = c.count(13, "fields")?;
+    let mut fields = Vec::with_capacity(n);
+    for _ in 0..n {
+        fields.push(PointField {
+            name: c.string("fields.name")?,
+            offset: c.u32("fields.offset")?,
+            datatype: c.u8("fields.datatype")?,
+            count: c.u32("fields.count")?,
+        });
+    }
+    let is_bigendian = c.u8("is_bigendian")? != 0;
+    let point_step = c.u32("point_step")?;
+    let row_step = c.u32("row_step")?;
+    let len = c.count(1, "data")?;
+    let data = c.take(len, 1, "data")?;
+    let is_dense = c.u8("is_dense")? != 0;
+    Ok(PointCloud2 {
+        header,
+        height,
+        width,
+        fields,
+        is_bigendian,
+        point_step,
+        row_step,
+        data,
+        is_dense,
+    })
+}
+
+/// Bytes of one element of a PointField type code.
+fn datatype_size(t: u8) -> Option<usize> {
+    Some(match t {
+        1 | 2 => 1,
+        3 | 4 => 2,
+        5..=7 => 4,
+        8 => 8,
+        _ => return None,
+    })
+}
+
+impl PointCloud2<'_> {
+    /// The cloud in the camera frame, metres: organised (`height > 1`) clouds keep their
+    /// raster with NaN (or all-zero) points missing; fields in any order, extra fields and
+    /// padding ignored; x, y, z float32 or float64, either byte order; `units` as for PLY
+    /// (the Photoneo driver publishes metres).
+    pub fn to_cloud(&self, units: Units) -> Result<Cloud, MessageError> {
+        let invalid = |m: String| MessageError::Invalid(m);
+        let (w, h) = (self.width as usize, self.height as usize);
+        let step = self.point_step as usize;
+        let row = self.row_step as usize;
+        let mut axes = [(0usize, 0u8); 3];
+        for (a, name) in ["x", "y", "z"].iter().enumerate() {
+            let f = self
+                .fields
+                .iter()
+                .find(|f| f.name == *name)
+                .ok_or_else(|| {
+                    invalid(format!(
+                        "no `{name}` field (fields: {})",
+                        self.field_names()
+                    ))
+                })?;
+            if !matches!(f.datatype, 7 | 8) {
+                return Err(invalid(format!(
+                    "field `{name}` has datatype {} (x, y, z must be float32 = 7 or float64 = 8)",
+                    f.datatype
+                )));
+            }
+            let size = datatype_size(f.datatype).unwrap_or(4);
+            if f.offset as usize + size > step {
+                return Err(invalid(format!(
+                    "field `{name}` at offset {} does not fit the point_step {step}",
+                    f.offset
+                )));
+            }
+            axes[a] = (f.offset as usize, f.datatype);
+        }
+        if w.checked_mul(step).is_none_or(|b| b > row) {
+            return Err(invalid(format!(
+                "row_step {row} is less than width {w} x point_step {step}"
+            )));
+        }
+        let needed = if h == 0 {
+            0
+        } else {
+            row.saturating_mul(h - 1).saturating_add(w * step)
+        };
+        if needed > self.data.len() {
+            return Err(invalid(format!(
+                "{h} rows of row_step {row} need {needed} bytes of data but the message holds {}",
+                self.data.len()
+            )));
+        }
+        if w == 0 || h == 0 {
+            return Err(invalid(format!("an empty cloud ({w} x {h})")));
+        }
+        let big = self.is_bigendian;
+        let read = |p: &[u8], (off, t): (usize, u8)| -> f32 {
+            #[allow(clippy::cast_possible_truncation)]
+            if t == 8 {
+                let b: [u8; 8] = p[off..off + 8].try_into().unwrap_or_default();
+                (if big {
+                    f64::from_be_bytes(b)
+                } else {
+                    f64::from_le_bytes(b)
+                }) as f32
+            } else {
+                let b: [u8; 4] = p[off..off + 4].try_into().unwrap_or_default();
+                if big {
+                    f32::from_be_bytes(b)
+                } else {
+                    f32::from_le_bytes(b)
+                }
+            }
+        };
+        let mut raw = Vec::with_capacity(w * h);
+        for r in 0..h {
+            let line = &self.data[r * row..r * row + w * step];
+            for p in line.chunks_exact(step) {
+                raw.push([read(p, axes[0]), read(p, axes[1]), read(p, axes[2])]);
+            }
+        }
+        let scale = units.scale_for(
+            raw.iter()
+                .copied()
+                .filter(|p| p.iter().all(|v| v.is_finite()) && *p != [0.0; 3]),
+        );
+        let mut cloud = Cloud {
+            width: w,
+            height: h,
+            points_cam: raw.iter().map(|p| to_metres(*p, scale)).collect(),
+            ..Cloud::default()
+        };
+        compact_unorganised(&mut cloud);
+        if cloud.valid_count() == 0 {
+            return Err(invalid("the cloud holds no valid point".into()));
+        }
+        Ok(cloud)
+    }
+
+    /// The field names, comma-separated, for messages.
+    pub fn field_names(&self) -> String {
+        let names: Vec<&str> = self.fields.iter().map(|f| f.name.as_str()).collect();
+        names.join(", ")
+    }
+}
+
+/// `sensor_msgs/msg/CameraInfo`, the parts the host uses.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CameraInfo {
+    /// Stamp and frame.
+    pub header: Header,
+    /// Image rows.
+    pub height: u32,
+    /// Image columns.
+    pub width: u32,
+    /// `plumb_bob`, `rational_polynomial`, ...
+    pub distortion_model: String,
+    /// Distortion coefficients, OpenCV order.
+    pub d: Vec<f64>,
+    /// Row-major 3 x 3 camera matrix.
+    pub k: [f64; 9],
+}
+
+/// Decodes a `sensor_msgs/msg/CameraInfo` message (the fields after `k` are not needed).
+pub fn decode_camera_info(bytes: &[u8]) -> Result<CameraInfo, MessageError> {
+    let mut c = Cdr::new(bytes)?;
+    let header = header(&mut c)?;
+    let height = c.u32("height")?;
+    let width = c.u32("width")?;
+    let distortion_model = c.string("distortion_model")?;
+    let n = c.count(8, "d")?;
+    let mut d = Vec::with_capacity(n);
+    for _ in 0..n {
+        d.push(c.f64("d")?);
+    }
+    let k = c.f64s::<9>("k")?;
+    Ok(CameraInfo {
+        header,
+        height,
+        width,
+        distortion_model,
+        d,
+        k,
+    })
+}
+
+/// One `geometry_msgs/msg/TransformStamped`: the child frame's pose in the parent frame.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Transform {
+    /// Parent frame (`header.frame_id`).
+    pub parent: String,
+    /// Child frame.
+    pub child: String,
+    /// Translation, metres.
+    pub translation: [f64; 3],
+    /// Rotation quaternion, x y z w as ROS orders it.
+    pub rotation_xyzw: [f64; 4],
+}
+
+/// Decodes a `tf2_msgs/msg/TFMessage` (what `/tf_static` carries).
+pub fn decode_tf_message(bytes: &[u8]) -> Result<Vec<Transform>, MessageError> {
+    let mut c = Cdr::new(bytes)?;
+    // A TransformStamped takes at least 4 + 4 + 4 + 4 + 56 bytes.
+    let n = c.count(72, "transforms")?;
+    let mut out = Vec::with_capacity(n);
+    for _ in 0..n {
+        let h = header(&mut c)?;
+        let child = c.string("transforms.child_frame_id")?;
+        let translation = c.f64s::<3>("transforms.transform.translation")?;
+        let rotation_xyzw = c.f64s::<4>("transforms.transform.rotation")?;
+        out.push(Transform {
+            parent: h.frame_id,
+            child,
+            translation,
+            rotation_xyzw,
+        });
+    }
+    Ok(out)
+}
