@@ -278,3 +278,59 @@ fn an_object_sized_component_below_the_minimum_is_named_in_a_warning() {
     let seg = segment_with(&SegmentParams::default()).unwrap();
     assert!(seg.warnings.is_empty(), "{:?}", seg.warnings);
 }
+
+#[test]
+fn outliers_off_their_pixel_keep_the_organised_search_and_its_clusters_exact() {
+    // 0.3 mm isotropic noise on every point and, on every 50th pixel, a point moved 6 mm
+    // sideways (a filtered or mis-registered pixel: it reprojects several pixels off).
+    let mut s = scan();
+    let mut state = 0x2545_f491_u64;
+    let mut noise = || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state % 2001) as f32 / 1000.0 - 1.0
+    };
+    for (i, p) in s.cloud.points_cam.iter_mut().enumerate() {
+        if let Some(p) = p {
+            for v in p.iter_mut() {
+                *v += 3e-4 * noise();
+            }
+            if i % 50 == 7 {
+                p[0] += 0.006;
+            }
+        }
+    }
+    let params = SegmentParams::default();
+    let mut pts = to_bin_frame(&s.cloud, &s.camera_to_bin);
+    crop(&mut pts, &BIN, &params);
+    remove_floor(&mut pts, &params);
+    for t in [0.004, 0.01] {
+        let a = organised_clusters(&pts, &s.cloud, t, 2, usize::MAX)
+            .expect("outliers are searched exactly, not a reason to fall back");
+        let b = kdtree_clusters(&pts.points_bin, t, 2, usize::MAX);
+        assert_eq!(a, b, "tolerance {t}");
+    }
+    // Most points off their pixel: the intrinsics do not describe the raster.
+    let mut bad = s.cloud.clone();
+    for p in bad.points_cam.iter_mut().flatten() {
+        p[0] += 0.01;
+    }
+    let mut pts = to_bin_frame(&bad, &s.camera_to_bin);
+    crop(&mut pts, &BIN, &params);
+    remove_floor(&mut pts, &params);
+    assert!(organised_clusters(&pts, &bad, 0.004, 2, usize::MAX).is_none());
+    // The pipeline then says it fell back to the kd-tree.
+    let mut t = Timings::default();
+    let seg = segment_cloud(
+        &bad,
+        &s.camera_to_bin,
+        &BIN,
+        &params,
+        ClusterMethod::Auto,
+        &mut t,
+    );
+    if let Ok(seg) = seg {
+        assert_eq!(seg.method, "kdtree");
+    }
+}

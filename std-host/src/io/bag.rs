@@ -3,8 +3,8 @@
 //! writes it), read through the `mcap` crate (zstd and lz4 chunks); messages decoded by
 //! [`super::ros`]. No ROS installation is needed.
 
-use core::cell::Cell;
 use alloc::collections::BTreeMap;
+use core::cell::Cell;
 use std::path::{Path, PathBuf};
 
 use super::ros::{
