@@ -9,14 +9,43 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::SimError;
 use crate::objects::ObjectShape;
-use crate::push::{execute_push, PushOutcome, PushParams, Segment};
+use crate::push::{execute_push, MotionAlongPush, PushContact, PushOutcome, PushParams, Segment};
 use crate::state::HeapState;
 use crate::truth::{core_scene, vertex_clusters, TruthCluster};
 
 /// Name written in push files.
 pub const PUSH_FORMAT: &str = "budge-sim-push";
-/// Version of the push file layout.
-pub const PUSH_FORMAT_VERSION: u32 = 1;
+/// Version of the push file layout: 2 added the `executed` record (contacts, the target's
+/// motion, the pusher's wall clearance).
+pub const PUSH_FORMAT_VERSION: u32 = 2;
+
+/// Versions this program reads: a version 1 file has no `executed` record.
+pub const PUSH_FORMAT_READS: [u32; 2] = [1, PUSH_FORMAT_VERSION];
+
+/// What the executed push did, as a push file records it (bin frame, metres).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ExecutedPush {
+    /// The first contact with each body the pusher touched, in order.
+    pub contacts: Vec<PushContact>,
+    /// How the target moved along and across the push (`None`: it left the bin).
+    pub target_motion: Option<MotionAlongPush>,
+    /// Where the force-limited pusher stalled, `None` when it ran to the end.
+    pub stalled_at: Option<[f32; 3]>,
+    /// Smallest distance from the pusher's footprint to the walls over its path.
+    pub wall_clearance: f32,
+}
+
+impl ExecutedPush {
+    /// The record of `outcome` for a push of `target_id`.
+    pub fn of(outcome: &PushOutcome, target_id: u32) -> Self {
+        Self {
+            contacts: outcome.contacts.clone(),
+            target_motion: outcome.motion_of(target_id),
+            stalled_at: outcome.stalled_at,
+            wall_clearance: outcome.wall_clearance,
+        }
+    }
+}
 
 /// A planned push as `budge-sim push` writes it (bin frame, metres).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -35,10 +64,14 @@ pub struct PushFile {
     pub end: [f32; 3],
     /// The policy's score.
     pub score: f32,
+    /// What the push did when it was executed (absent in version 1 files).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub executed: Option<ExecutedPush>,
 }
 
 impl PushFile {
-    /// Reads a push file; refuses another format or version.
+    /// Reads a push file (a version of [`PUSH_FORMAT_READS`]); refuses another format or
+    /// version, naming both.
     pub fn load(path: &Path) -> Result<Self, SimError> {
         let text = std::fs::read_to_string(path).map_err(|source| SimError::Io {
             path: path.to_path_buf(),
@@ -49,9 +82,11 @@ impl PushFile {
             message,
         };
         let f: Self = serde_json::from_str(&text).map_err(|e| bad(e.to_string()))?;
-        if f.format != PUSH_FORMAT || f.version != PUSH_FORMAT_VERSION {
+        if f.format != PUSH_FORMAT || !PUSH_FORMAT_READS.contains(&f.version) {
             return Err(bad(format!(
-                "not a `{PUSH_FORMAT}` file of version {PUSH_FORMAT_VERSION}"
+                "format `{}` version {}: not a `{PUSH_FORMAT}` file of a version this program \
+                 reads ({PUSH_FORMAT_READS:?})",
+                f.format, f.version
             )));
         }
         if !f.start.iter().chain(&f.end).all(|v| v.is_finite()) {
@@ -133,6 +168,7 @@ pub fn plan_and_push_on(
         .get(action.target)
         .ok_or_else(|| SimError::Internal("planner target out of range".into()))?;
     let outcome = execute_push(state, shapes, Segment::from(&action), &pusher, params)?;
+    let executed = Some(ExecutedPush::of(&outcome, target_id));
     Ok(PolicyRun {
         policy,
         push: PushFile {
@@ -143,6 +179,7 @@ pub fn plan_and_push_on(
             start: action.start,
             end: action.end,
             score: action.score,
+            executed,
         },
         outcome,
     })

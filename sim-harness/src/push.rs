@@ -10,14 +10,50 @@
 //! position control and stops where the contact force on it first exceeds
 //! [`PushParams::max_force`] (the push is then reported as stalled and the pusher is raised
 //! from there), so it cannot squeeze an object into a wall or the floor.
+//!
+//! Contacts are tracked at every step of the motion: the first contact with each object, wall
+//! or the floor, in which phase, at what travel along the push and where the fingertips were
+//! ([`PushContact`]), so [`crate::validate`] can check the planner's promises in physics.
 
 use rapier3d::prelude::*;
+use serde::{Deserialize, Serialize};
 
 use crate::error::SimError;
 use crate::heap::{settle_and_remove_lost, HeapReport};
 use crate::objects::ObjectShape;
 use crate::state::HeapState;
-use crate::world::{SimParams, World};
+use crate::world::{SimParams, Touched, World};
+
+/// A contact point at most this far apart (m) counts as a touch: rapier's solver leaves up to
+/// `allowed_linear_error` (0.2 mm) of penetration, and its manifolds also hold speculative
+/// points a little apart, which are not touches.
+pub const TOUCH_DISTANCE: f32 = 0.0;
+
+/// Which part of the pusher's motion a contact happened in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Phase {
+    /// Going down at the start point to the push height.
+    Lowering,
+    /// Moving along the segment at the push height.
+    Pushing,
+    /// Going up from where the push stopped.
+    Raising,
+}
+
+/// The pusher's first contact with one body.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PushContact {
+    /// What it touched.
+    pub body: Touched,
+    /// In which phase.
+    pub phase: Phase,
+    /// Pusher travel along the push from the start point when it touched, metres (0 while
+    /// lowering; the travel where the push stopped while raising).
+    pub travel: f32,
+    /// Fingertips (the pusher's bottom centre) when it touched, bin frame, metres.
+    pub fingertips: [f32; 3],
+}
 
 /// How a push is executed.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -92,6 +128,126 @@ pub struct PushOutcome {
     /// Where the fingertips stopped when the contact force exceeded the limit (the push
     /// stalled), bin frame, metres; `None` when the push ran to its end.
     pub stalled_at: Option<[f32; 3]>,
+    /// The first contact with each body the pusher touched, in the order they happened
+    /// (bodies first touched at the same step in [`Touched`] order). Contacts are found by
+    /// each step's collision detection, on the poses before that step's motion: to within
+    /// one step of travel (`speed * dt`, 0.83 mm by default).
+    pub contacts: Vec<PushContact>,
+    /// Unit direction of the push in the floor plane (x, y); `[1, 0]` for a zero-length one.
+    pub direction: [f32; 2],
+    /// Horizontal displacement (x, y) of each object that stayed, after settling, metres.
+    pub moved: Vec<(u32, [f32; 2])>,
+    /// Smallest distance (m) from the pusher's floor footprint to the walls, over its path
+    /// from the start to where it stopped (the bin is convex and the pusher translates, so
+    /// both end poses bound it); negative when it reaches past a wall.
+    pub wall_clearance: f32,
+}
+
+/// How an object moved relative to the push.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MotionAlongPush {
+    /// Displacement along the push direction, metres (negative: backwards).
+    pub along: f32,
+    /// Displacement across it (to the left of the push positive), metres.
+    pub across: f32,
+}
+
+impl PushOutcome {
+    /// How object `id` moved along and across the push (`None` if it left the bin).
+    pub fn motion_of(&self, id: u32) -> Option<MotionAlongPush> {
+        let (_, [dx, dy]) = self.moved.iter().find(|(o, _)| *o == id)?;
+        let [ux, uy] = self.direction;
+        Some(MotionAlongPush {
+            along: dx * ux + dy * uy,
+            across: -dx * uy + dy * ux,
+        })
+    }
+
+    /// The first contact with `body`, if the pusher touched it.
+    pub fn first_contact_with(&self, body: Touched) -> Option<&PushContact> {
+        self.contacts.iter().find(|c| c.body == body)
+    }
+}
+
+/// Smallest distance from the footprint of a pusher (`half_along` x `half_across`, centred at
+/// `centre`, facing `dir`) to the walls of `bin`, metres; negative outside.
+fn footprint_wall_clearance(
+    bin: &crate::state::BinSpec,
+    centre: [f32; 2],
+    dir: [f32; 2],
+    half_along: f32,
+    half_across: f32,
+) -> f32 {
+    // The footprint's reach along x and y from its centre.
+    let rx = (dir[0] * half_along).abs() + (dir[1] * half_across).abs();
+    let ry = (dir[1] * half_along).abs() + (dir[0] * half_across).abs();
+    [
+        centre[0] - rx - bin.min[0],
+        bin.max[0] - centre[0] - rx,
+        centre[1] - ry - bin.min[1],
+        bin.max[1] - centre[1] - ry,
+    ]
+    .into_iter()
+    .fold(f32::INFINITY, f32::min)
+}
+
+/// The pusher in a world: its body, heading and the first contacts recorded so far.
+struct Pusher {
+    body: RigidBodyHandle,
+    yaw: f32,
+    /// The push's start (x, y) and unit direction, for travel along it.
+    start: [f32; 2],
+    dir: [f32; 2],
+    /// Half the pusher's height: centre height minus fingertip height.
+    half_height: f32,
+    /// Where the pusher's centre is now.
+    centre: [f32; 3],
+    contacts: Vec<PushContact>,
+}
+
+impl Pusher {
+    /// One step toward centre `p`; the step's collision detection saw the pose before it,
+    /// whose contacts are recorded as happening in `phase`.
+    fn step_to(&mut self, world: &mut World, p: [f32; 3], phase: Phase) {
+        world.set_kinematic_target(self.body, pose(p, self.yaw));
+        world.step();
+        let c = self.centre;
+        let travel = (c[0] - self.start[0]) * self.dir[0] + (c[1] - self.start[1]) * self.dir[1];
+        for body in world.touching(self.body, TOUCH_DISTANCE) {
+            if self.contacts.iter().all(|k| k.body != body) {
+                self.contacts.push(PushContact {
+                    body,
+                    phase,
+                    travel,
+                    fingertips: [c[0], c[1], c[2] - self.half_height],
+                });
+            }
+        }
+        self.centre = p;
+    }
+
+    /// Moves vertically to centre height `zc` at `speed` (m/s), the first step's contacts in
+    /// `first` (the phase the pose before it belongs to), the rest in `phase`; returns the
+    /// steps taken.
+    fn vertical(
+        &mut self,
+        world: &mut World,
+        zc: f32,
+        speed: f32,
+        first: Phase,
+        phase: Phase,
+    ) -> usize {
+        let from = self.centre;
+        let dt = world.params().dt;
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        let n = (((zc - from[2]).abs() / (speed * dt)).ceil() as usize).max(1);
+        for k in 1..=n {
+            let t = k as f32 / n as f32;
+            let p = [from[0], from[1], from[2] + t * (zc - from[2])];
+            self.step_to(world, p, if k == 1 { first } else { phase });
+        }
+        n
+    }
 }
 
 fn pose(centre: [f32; 3], yaw: f32) -> Isometry<Real> {
@@ -143,7 +299,11 @@ pub fn execute_push(
     let [ex, ey, _] = segment.end;
     let (dx, dy) = (ex - sx, ey - sy);
     let length = (dx * dx + dy * dy).sqrt();
-    let yaw = if length > 0.0 { dy.atan2(dx) } else { 0.0 };
+    let (yaw, dir) = if length > 0.0 {
+        (dy.atan2(dx), [dx / length, dy / length])
+    } else {
+        (0.0, [1.0, 0.0])
+    };
     let half = [
         0.5 * pusher.thickness,
         0.5 * pusher.width,
@@ -157,69 +317,68 @@ pub fn execute_push(
     // Centre heights: fingertips at z while pushing, fully above everything when travelling.
     let zc_push = z + half[2];
     let zc_high = (top + params.clearance + half[2]).max(zc_push);
-    let pusher_h = world.add_kinematic_box(pose([sx, sy, zc_high], yaw), half, params.friction);
-
-    let mut motion_steps = 0usize;
-    let waypoint = |world: &mut World, from: [f32; 3], to: [f32; 3], speed: f32| -> usize {
-        let d = ((to[0] - from[0]).powi(2) + (to[1] - from[1]).powi(2) + (to[2] - from[2]).powi(2))
-            .sqrt();
-        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-        let n = ((d / (speed * dt)).ceil() as usize).max(1);
-        for k in 1..=n {
-            let t = k as f32 / n as f32;
-            let p = [
-                from[0] + t * (to[0] - from[0]),
-                from[1] + t * (to[1] - from[1]),
-                from[2] + t * (to[2] - from[2]),
-            ];
-            world.set_kinematic_target(pusher_h, pose(p, yaw));
-            world.step();
-        }
-        n
+    let high = [sx, sy, zc_high];
+    let mut p = Pusher {
+        body: world.add_kinematic_box(pose(high, yaw), half, params.friction),
+        yaw,
+        start: [sx, sy],
+        dir,
+        half_height: half[2],
+        centre: high,
+        contacts: Vec::new(),
     };
-    motion_steps += waypoint(
+
+    let mut motion_steps = p.vertical(
         &mut world,
-        [sx, sy, zc_high],
-        [sx, sy, zc_push],
+        zc_push,
         params.vertical_speed,
+        Phase::Lowering,
+        Phase::Lowering,
     );
     // Along the segment under position control, stopping where the contact force on the
-    // pusher first exceeds the limit.
+    // pusher first exceeds the limit. The first step's detection still sees the lowered pose.
     #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
     let n = ((length / (params.speed * dt)).ceil() as usize).max(1);
-    let mut at = [sx, sy, zc_push];
     let mut stalled_at = None;
     for k in 1..=n {
         let t = k as f32 / n as f32;
-        let p = [sx + t * dx, sy + t * dy, zc_push];
-        world.set_kinematic_target(pusher_h, pose(p, yaw));
-        world.step();
+        let to = [sx + t * dx, sy + t * dy, zc_push];
+        let phase = if k == 1 {
+            Phase::Lowering
+        } else {
+            Phase::Pushing
+        };
+        p.step_to(&mut world, to, phase);
         motion_steps += 1;
-        at = p;
-        if world.contact_force_on(pusher_h) > params.max_force {
-            stalled_at = Some([p[0], p[1], z]);
+        if world.contact_force_on(p.body) > params.max_force {
+            stalled_at = Some([to[0], to[1], z]);
             break;
         }
     }
-    motion_steps += waypoint(
+    let stop = p.centre;
+    // The first raising step's detection sees the pose where the push stopped.
+    motion_steps += p.vertical(
         &mut world,
-        at,
-        [at[0], at[1], zc_high],
+        zc_high,
         params.vertical_speed,
+        Phase::Pushing,
+        Phase::Raising,
     );
-    world.remove_body(pusher_h);
+    world.remove_body(p.body);
 
     let settled = settle_and_remove_lost(&mut world);
     let after = world.state();
-    let displacement = after
+    let moved: Vec<(u32, [f32; 2])> = after
         .objects
         .iter()
         .filter_map(|o| {
             let (_, p0) = before.iter().find(|(id, _)| *id == o.id)?;
-            let d =
-                ((o.translation[0] - p0[0]).powi(2) + (o.translation[1] - p0[1]).powi(2)).sqrt();
-            Some((o.id, d))
+            Some((o.id, [o.translation[0] - p0[0], o.translation[1] - p0[1]]))
         })
+        .collect();
+    let displacement = moved
+        .iter()
+        .map(|(id, [mx, my])| (*id, (mx * mx + my * my).sqrt()))
         .collect();
     let bin = state.bin;
     // The box's footprint reaches `r` from the segment: half thickness along, half width across.
@@ -229,6 +388,10 @@ pub fn execute_push(
         x - r < bin.min[0] || x + r > bin.max[0] || y - r < bin.min[1] || y + r > bin.max[1]
     };
     let pusher_crossed_wall = below_top && (outside(sx, sy) || outside(ex, ey));
+    let wall_clearance = [[sx, sy], [stop[0], stop[1]]]
+        .into_iter()
+        .map(|c| footprint_wall_clearance(&bin, c, dir, half[0], half[1]))
+        .fold(f32::INFINITY, f32::min);
     Ok(PushOutcome {
         state: after,
         motion_steps,
@@ -239,5 +402,9 @@ pub fn execute_push(
         displacement,
         pusher_crossed_wall,
         stalled_at,
+        contacts: p.contacts,
+        direction: dir,
+        moved,
+        wall_clearance,
     })
 }

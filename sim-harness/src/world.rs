@@ -130,7 +130,61 @@ pub struct World {
     objects: Vec<(ObjectState, RigidBodyHandle)>,
     /// Where the objects' meshes came from, carried into every state taken.
     mesh_source: Option<crate::state::MeshSource>,
+    /// The floor's and the walls' colliders, in [`bin_boxes`] order.
+    bin_colliders: Vec<(ColliderHandle, BinPart)>,
     steps: usize,
+}
+
+/// A part of the bin a body can touch.
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize,
+)]
+#[serde(rename_all = "snake_case")]
+pub enum BinPart {
+    /// The floor (z = 0).
+    Floor,
+    /// The wall at x = `bin.min[0]`.
+    WallMinX,
+    /// The wall at x = `bin.max[0]`.
+    WallMaxX,
+    /// The wall at y = `bin.min[1]`.
+    WallMinY,
+    /// The wall at y = `bin.max[1]`.
+    WallMaxY,
+}
+
+impl BinPart {
+    /// The parts in [`bin_boxes`] order.
+    pub const ALL: [Self; 5] = [
+        Self::Floor,
+        Self::WallMinX,
+        Self::WallMaxX,
+        Self::WallMinY,
+        Self::WallMaxY,
+    ];
+
+    /// A short name (`floor`, `wall x min`, ...).
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Floor => "floor",
+            Self::WallMinX => "wall x min",
+            Self::WallMaxX => "wall x max",
+            Self::WallMinY => "wall y min",
+            Self::WallMaxY => "wall y max",
+        }
+    }
+}
+
+/// What a body touches: an object (by id) or a part of the bin.
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize,
+)]
+#[serde(rename_all = "snake_case")]
+pub enum Touched {
+    /// The object with this id.
+    Object(u32),
+    /// The floor or a wall.
+    Bin(BinPart),
 }
 
 impl core::fmt::Debug for World {
@@ -267,14 +321,16 @@ impl World {
             friction: None,
             objects: Vec::new(),
             mesh_source: None,
+            bin_colliders: Vec::with_capacity(BinPart::ALL.len()),
             steps: 0,
         };
-        for (iso, half) in bin_boxes(&bin) {
+        for ((iso, half), part) in bin_boxes(&bin).into_iter().zip(BinPart::ALL) {
             let c = ColliderBuilder::cuboid(half[0], half[1], half[2])
                 .position(iso)
                 .friction(params.bin_friction)
                 .build();
-            w.colliders.insert(c);
+            let h = w.colliders.insert(c);
+            w.bin_colliders.push((h, part));
         }
         Ok(w)
     }
@@ -333,6 +389,8 @@ impl World {
     }
 
     /// Inserts a kinematic (position-based) body with one cuboid collider of these half extents.
+    /// Its contacts with the floor and walls are detected too (never solved: neither body
+    /// moves under them), so [`World::touching`] can report them.
     pub(crate) fn add_kinematic_box(
         &mut self,
         pose: Isometry<Real>,
@@ -345,6 +403,9 @@ impl World {
         let h = self.bodies.insert(body);
         let c = ColliderBuilder::cuboid(half[0], half[1], half[2])
             .friction(friction)
+            .active_collision_types(
+                ActiveCollisionTypes::default() | ActiveCollisionTypes::KINEMATIC_FIXED,
+            )
             .build();
         self.colliders.insert_with_parent(c, h, &mut self.bodies);
         h
@@ -365,6 +426,50 @@ impl World {
             }
         }
         impulse.norm() / self.params.dt
+    }
+
+    /// What the colliders of body `h` touched at the last step's collision detection (which
+    /// runs on the poses before that step's motion): every object or bin part with a contact
+    /// point at a distance of at most `within` metres (0: touching or overlapping), sorted.
+    pub(crate) fn touching(&self, h: RigidBodyHandle, within: f32) -> Vec<Touched> {
+        let Some(b) = self.bodies.get(h) else {
+            return Vec::new();
+        };
+        let mut out = Vec::new();
+        for c in b.colliders() {
+            for pair in self.narrow_phase.contact_pairs_with(*c) {
+                let close = pair
+                    .manifolds
+                    .iter()
+                    .any(|m| m.points.iter().any(|p| p.dist <= within));
+                if !close {
+                    continue;
+                }
+                let other = if pair.collider1 == *c {
+                    pair.collider2
+                } else {
+                    pair.collider1
+                };
+                if let Some(t) = self.touched_by_collider(other) {
+                    out.push(t);
+                }
+            }
+        }
+        out.sort_unstable();
+        out.dedup();
+        out
+    }
+
+    /// The object or bin part a collider belongs to.
+    fn touched_by_collider(&self, c: ColliderHandle) -> Option<Touched> {
+        if let Some((_, part)) = self.bin_colliders.iter().find(|(h, _)| *h == c) {
+            return Some(Touched::Bin(*part));
+        }
+        let parent = self.colliders.get(c)?.parent()?;
+        self.objects
+            .iter()
+            .find(|(_, h)| *h == parent)
+            .map(|(o, _)| Touched::Object(o.id))
     }
 
     /// Removes a body and its colliders.

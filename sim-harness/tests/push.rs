@@ -219,3 +219,67 @@ fn a_push_into_a_wall_stalls_without_sinking_the_object() {
         assert!(o.translation[2] > HALF - 0.002, "box sank: {o:?}");
     }
 }
+
+/// Contact tracking: the first contact with the box is found while pushing, where the pusher's
+/// front face meets the box's back face (to within one step of travel), and the box's motion
+/// is measured along and across the push.
+#[test]
+fn the_first_contact_is_recorded_where_the_faces_meet() {
+    use budge_sim::push::Phase;
+    use budge_sim::world::Touched;
+    let lib = Library::bundled().unwrap();
+    let (state, shapes) = cube_at(&lib, 0.15);
+    let pusher = budge::Pusher::default();
+    let params = PushParams::default();
+    let x0 = state.objects[0].translation[0];
+    let seg = Segment {
+        start: [0.05, 0.2, 0.01],
+        end: [0.2, 0.2, 0.01],
+    };
+    let out = execute_push(&state, &shapes, seg, &pusher, &params).unwrap();
+    assert_eq!(out.contacts.len(), 1, "{:?}", out.contacts);
+    let c = out.first_contact_with(Touched::Object(0)).unwrap();
+    assert_eq!(c.phase, Phase::Pushing);
+    let expected = (x0 - HALF - 0.5 * pusher.thickness) - 0.05;
+    let step = params.speed * params.sim.dt;
+    assert!(
+        c.travel >= expected - 1e-4 && c.travel <= expected + step + 1e-4,
+        "contact at {} m of travel, faces meet at {expected} m",
+        c.travel
+    );
+    assert!((c.fingertips[2] - 0.01).abs() < 1e-6);
+    let m = out.motion_of(0).unwrap();
+    assert!((m.along - (0.15 - expected)).abs() < 0.01, "{m:?}");
+    assert!(m.across.abs() < 0.005, "{m:?}");
+    // 5 cm from the x min wall at the start (half thickness 8 mm): 4.2 cm clearance.
+    assert!((out.wall_clearance - (0.05 - 0.5 * pusher.thickness)).abs() < 1e-5);
+}
+
+/// A pusher lowered onto the box touches it while lowering; one lowered into a wall touches
+/// the wall (kinematic-fixed contacts are detected, never solved).
+#[test]
+fn lowering_onto_a_box_or_into_a_wall_is_recorded() {
+    use budge_sim::push::Phase;
+    use budge_sim::world::{BinPart, Touched};
+    let lib = Library::bundled().unwrap();
+    let (state, shapes) = cube_at(&lib, 0.15);
+    let pusher = budge::Pusher::default();
+    let onto = Segment {
+        start: [0.15, 0.2, 0.01],
+        end: [0.2, 0.2, 0.01],
+    };
+    let out = execute_push(&state, &shapes, onto, &pusher, &PushParams::default()).unwrap();
+    let c = out.first_contact_with(Touched::Object(0)).unwrap();
+    assert_eq!(c.phase, Phase::Lowering, "{:?}", out.contacts);
+    assert!(c.fingertips[2] > 0.01 && c.travel == 0.0, "{c:?}");
+    let wall = Segment {
+        start: [0.004, 0.3, 0.01],
+        end: [0.004, 0.35, 0.01],
+    };
+    let out = execute_push(&state, &shapes, wall, &pusher, &PushParams::default()).unwrap();
+    let w = out
+        .first_contact_with(Touched::Bin(BinPart::WallMinX))
+        .unwrap_or_else(|| panic!("{:?}", out.contacts));
+    assert_eq!(w.phase, Phase::Lowering);
+    assert!(out.wall_clearance < 0.0);
+}
