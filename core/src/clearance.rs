@@ -3,7 +3,10 @@
 //! The paper checks pushes for collisions with FCL (full state) or an image clearance checker
 //! (point clouds). Here every object is its floor footprint and the pusher is the closed
 //! gripper's rectangle, `thickness` along the push and `width` across it. An object is an
-//! obstacle at push height `z` when its top is above `z`; lower objects pass under the fingers.
+//! obstacle at push height `z` when its top is above `z - collision_margin`; lower objects pass
+//! under the fingers with at least the margin to spare (an object whose top is a fraction of a
+//! millimetre under the fingertips is touched by them in simulation: resting objects rock by
+//! that much).
 //!
 //! A push from `start` to `end` at height `z` is admissible when
 //! 1. the pusher, lowered vertically at `start`, keeps `collision_margin` from every obstacle
@@ -164,7 +167,7 @@ pub fn check<const K: usize, const P: usize>(
     let pusher_radius = 0.5 * norm(V2::new(pusher.width, pusher.thickness));
     for (j, f) in footprints.iter().enumerate() {
         let apart = norm(f.centre() - s) - f.radius - pusher_radius - PRUNE_SLACK;
-        if is_obstacle(f, z) && apart < margin && gap(&to_local, &shape, &f.hull) < margin {
+        if is_obstacle(f, z, margin) && apart < margin && gap(&to_local, &shape, &f.hull) < margin {
             return Err(Inadmissible::StartOverlaps { cluster: j });
         }
     }
@@ -183,7 +186,7 @@ pub fn check<const K: usize, const P: usize>(
     }
     if strictness == Strictness::Full {
         for (j, f) in footprints.iter().enumerate() {
-            if j == target || !is_obstacle(f, z) {
+            if j == target || !is_obstacle(f, z, margin) {
                 continue;
             }
             let rel = f.centre() - s;
@@ -206,9 +209,10 @@ pub fn check<const K: usize, const P: usize>(
     })
 }
 
-/// Whether a footprint blocks fingers whose tips are at height `z`.
-pub(crate) fn is_obstacle(f: &Footprint, z: f32) -> bool {
-    f.top_height > z
+/// Whether a footprint blocks fingers whose tips are at height `z`: its top is not at least
+/// `margin` below them.
+pub(crate) fn is_obstacle(f: &Footprint, z: f32, margin: f32) -> bool {
+    f.top_height > z - margin
 }
 
 /// The pusher as a parry cuboid, local +x along the push.
@@ -438,6 +442,26 @@ mod tests {
         for (reason, text) in reasons {
             assert_eq!(reason.to_string(), text);
         }
+    }
+
+    #[test]
+    fn an_object_just_under_the_fingertips_is_an_obstacle() {
+        let c = Config::default();
+        // The flat box's top is 1 mm under the fingertips, inside the 3 mm margin.
+        let s = scene(&[
+            square(0.25, 0.2, 0.02, 0.06),
+            square(0.15, 0.2, 0.02, 0.029),
+        ]);
+        let (start, end) = ([0.15, 0.2, 0.03], [0.26, 0.2, 0.03]);
+        assert_eq!(
+            check(&s, &c, 0, start, end, Strictness::Full),
+            Err(Inadmissible::StartOverlaps { cluster: 1 })
+        );
+        let no_margin = Config {
+            collision_margin: 0.0,
+            ..c
+        };
+        assert!(check(&s, &no_margin, 0, start, end, Strictness::Full).is_ok());
     }
 
     #[test]
