@@ -7,9 +7,12 @@
 //! `pusher.width` across it. Walls are static colliders: an object pushed into a wall stops.
 //!
 //! The pusher is force-limited as a robot's controller is: it moves along the segment under
-//! position control and stops where the contact force on it first exceeds
-//! [`PushParams::max_force`] (the push is then reported as stalled and the pusher is raised
-//! from there), so it cannot squeeze an object into a wall or the floor.
+//! position control and stops where the contact force on it, averaged over
+//! [`PushParams::force_window_steps`] steps as a force sensor's low-pass filter does, first
+//! exceeds [`PushParams::max_force`] (the push is then reported as stalled and the pusher is
+//! raised from there), so it cannot squeeze an object into a wall or the floor. The average
+//! keeps the one-step impulse of meeting a resting object at 20 cm/s (m v / dt, 4.8 N for
+//! 0.1 kg) from stalling a push that would move its target freely.
 //!
 //! Contacts are tracked at every step of the motion: the first contact with each object, wall
 //! or the floor, in which phase, at what travel along the push and where the fingertips were
@@ -67,8 +70,11 @@ pub struct PushParams {
     /// Friction of the pusher's surface.
     pub friction: f32,
     /// The pusher stops (the push stalls) when the net contact force on it exceeds this,
-    /// newtons.
+    /// newtons (averaged over `force_window_steps`).
     pub max_force: f32,
+    /// Steps the contact force is averaged over before it is compared with `max_force`, at
+    /// least 1.
+    pub force_window_steps: usize,
     /// Physics settings.
     pub sim: SimParams,
 }
@@ -76,7 +82,8 @@ pub struct PushParams {
 impl Default for PushParams {
     /// 20 cm/s along the push (near quasi-static: a pushed object slides on about
     /// v^2 / (2 mu g) = 4 mm at mu = 0.5 after the pusher stops), 50 cm/s up and down, 1 cm
-    /// above everything, friction 0.5, stopping above 5 N of contact force.
+    /// above everything, friction 0.5, stopping above 5 N of contact force averaged over
+    /// 33 ms.
     fn default() -> Self {
         Self {
             speed: 0.20,
@@ -88,6 +95,9 @@ impl Default for PushParams {
             // objects (under 0.1 kg each, mu <= 0.9) takes under 5 N, and at 5 N a squeezed object
             // is pressed under 3 mm into a wall by rapier's compliant contacts.
             max_force: 5.0,
+            // 8 steps = 33 ms at 240 Hz: a 30 Hz low-pass, as a wrist force sensor's
+            // controller filters its signal before it acts on a threshold.
+            force_window_steps: 8,
             sim: SimParams::default(),
         }
     }
@@ -137,6 +147,11 @@ pub struct PushOutcome {
     pub direction: [f32; 2],
     /// Horizontal displacement (x, y) of each object that stayed, after settling, metres.
     pub moved: Vec<(u32, [f32; 2])>,
+    /// For each object the pusher touched (in [`Self::contacts`] order), the horizontal
+    /// displacement (x, y) after settling of the object's material point the pusher's front
+    /// face first touched (at the fingertips' height), metres: how far the pushed point moved,
+    /// which a turning object's centre understates.
+    pub touched_point_moved: Vec<(u32, [f32; 2])>,
     /// Smallest distance (m) from the pusher's floor footprint to the walls, over its path
     /// from the start to where it stopped (the bin is convex and the pusher translates, so
     /// both end poses bound it); negative when it reaches past a wall.
@@ -150,6 +165,9 @@ pub struct MotionAlongPush {
     pub along: f32,
     /// Displacement across it (to the left of the push positive), metres.
     pub across: f32,
+    /// Displacement along the push of the point the pusher first touched, metres (`None`
+    /// when the pusher never touched the object).
+    pub touched_point_along: Option<f32>,
 }
 
 impl PushOutcome {
@@ -157,9 +175,15 @@ impl PushOutcome {
     pub fn motion_of(&self, id: u32) -> Option<MotionAlongPush> {
         let (_, [dx, dy]) = self.moved.iter().find(|(o, _)| *o == id)?;
         let [ux, uy] = self.direction;
+        let touched_point_along = self
+            .touched_point_moved
+            .iter()
+            .find(|(o, _)| *o == id)
+            .map(|(_, [px, py])| px * ux + py * uy);
         Some(MotionAlongPush {
             along: dx * ux + dy * uy,
             across: -dx * uy + dy * ux,
+            touched_point_along,
         })
     }
 
@@ -250,6 +274,14 @@ impl Pusher {
     }
 }
 
+/// An object's pose as an isometry (bin frame).
+fn object_pose(o: &crate::state::ObjectState) -> Isometry<Real> {
+    let [x, y, z, w] = o.rotation;
+    let rot =
+        rapier3d::na::UnitQuaternion::new_normalize(rapier3d::na::Quaternion::new(w, x, y, z));
+    Isometry::from_parts(o.translation.into(), rot)
+}
+
 fn pose(centre: [f32; 3], yaw: f32) -> Isometry<Real> {
     Isometry::new(
         vector![centre[0], centre[1], centre[2]],
@@ -274,11 +306,12 @@ pub fn execute_push(
         && positive(params.vertical_speed)
         && params.clearance.is_finite()
         && params.clearance >= 0.0
-        && positive(params.max_force);
+        && positive(params.max_force)
+        && params.force_window_steps >= 1;
     if !ok {
         return Err(SimError::InvalidParameter(format!(
             "push {segment:?} with pusher {pusher:?} and {params:?}: values must be finite, \
-             pusher sizes, speeds and the force limit positive"
+             pusher sizes, speeds, the force limit and its window positive"
         )));
     }
     if segment.start[2] < 0.0 {
@@ -340,6 +373,7 @@ pub fn execute_push(
     #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
     let n = ((length / (params.speed * dt)).ceil() as usize).max(1);
     let mut stalled_at = None;
+    let mut forces = alloc::collections::VecDeque::with_capacity(params.force_window_steps);
     for k in 1..=n {
         let t = k as f32 / n as f32;
         let to = [sx + t * dx, sy + t * dy, zc_push];
@@ -350,7 +384,13 @@ pub fn execute_push(
         };
         p.step_to(&mut world, to, phase);
         motion_steps += 1;
-        if world.contact_force_on(p.body) > params.max_force {
+        if forces.len() == params.force_window_steps {
+            forces.pop_front();
+        }
+        forces.push_back(world.contact_force_on(p.body));
+        #[allow(clippy::cast_precision_loss)] // a window of a few steps
+        let mean = forces.iter().sum::<f32>() / forces.len() as f32;
+        if mean > params.max_force {
             stalled_at = Some([to[0], to[1], z]);
             break;
         }
@@ -388,6 +428,21 @@ pub fn execute_push(
         x - r < bin.min[0] || x + r > bin.max[0] || y - r < bin.min[1] || y + r > bin.max[1]
     };
     let pusher_crossed_wall = below_top && (outside(sx, sy) || outside(ex, ey));
+    let touched_point_moved = p
+        .contacts
+        .iter()
+        .filter_map(|c| {
+            let Touched::Object(id) = c.body else {
+                return None;
+            };
+            let o0 = state.objects.iter().find(|o| o.id == id)?;
+            let o1 = after.objects.iter().find(|o| o.id == id)?;
+            let f = c.fingertips;
+            let point = [f[0] + dir[0] * half[0], f[1] + dir[1] * half[0], f[2]];
+            let moved = object_pose(o1) * (object_pose(o0).inverse() * Point::from(point));
+            Some((id, [moved.x - point[0], moved.y - point[1]]))
+        })
+        .collect();
     let wall_clearance = [[sx, sy], [stop[0], stop[1]]]
         .into_iter()
         .map(|c| footprint_wall_clearance(&bin, c, dir, half[0], half[1]))
@@ -405,6 +460,7 @@ pub fn execute_push(
         contacts: p.contacts,
         direction: dir,
         moved,
+        touched_point_moved,
         wall_clearance,
     })
 }
