@@ -19,6 +19,11 @@
 //!    push from first contact to the end, stays `collision_margin` inside the walls.
 //!
 //! Distances and times of impact come from parry2d's GJK on the footprint [`Hull`]s.
+//!
+//! What these conditions cannot promise (a footprint spans all of an object's heights; the
+//! target's own motion; objects a scan does not show) is listed in the crate's README,
+//! "What the clearance checker promises, and what it cannot", and measured in physics by
+//! `budge-sim validate`.
 
 use core::fmt;
 
