@@ -32,6 +32,7 @@ pub mod scan;
 pub mod state;
 pub mod study;
 pub mod truth;
+pub mod validate;
 pub mod world;
 
 pub use error::SimError;

@@ -35,6 +35,10 @@ enum Command {
     /// against grasp-or-push under the threshold or Ψ rule, paired by heap; episodes.csv,
     /// report.json/.md and two charts.
     Episodes(budge_sim::cli::episodes::EpisodesArgs),
+    /// Check the planner's promises in physics: sample heaps, plan every policy, execute each
+    /// push and classify it against each promise of the clearance checker; rates per policy
+    /// and promise, the worst cases drawn.
+    Validate(budge_sim::cli::validate::ValidateArgs),
 }
 
 fn main() -> ExitCode {
@@ -49,6 +53,7 @@ fn main() -> ExitCode {
         Command::Quality(a) => budge_sim::cli::quality::run_quality(a, &mut out),
         Command::Study(a) => budge_sim::cli::study::run_study(a, &mut out),
         Command::Episodes(a) => budge_sim::cli::episodes::run_episodes(a, &mut out),
+        Command::Validate(a) => budge_sim::cli::validate::run_validate(a, &mut out),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

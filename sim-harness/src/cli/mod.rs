@@ -8,6 +8,7 @@ pub mod quality;
 mod render;
 mod scan;
 pub mod study;
+pub mod validate;
 
 use std::path::Path;
 

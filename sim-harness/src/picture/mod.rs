@@ -86,6 +86,27 @@ fn panel_size(state: &HeapState) -> (f32, f32) {
     (w, LABEL_H + h_top + h_side + 3.0 * MARGIN)
 }
 
+/// The two views of a panel.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum View {
+    /// From above: bin x to the right, bin y up.
+    Top,
+    /// From -y: bin x to the right, z up.
+    Side,
+}
+
+/// Pixel of bin-frame point `p` in `view` of the panel at `panel`.
+fn project(b: &BinSpec, panel: Panel, p: [f32; 3], view: View) -> [f32; 2] {
+    let t = b.wall_thickness;
+    let x = panel.x0 + MARGIN + (p[0] - b.min[0] + t) * SCALE;
+    let top_y0 = panel.y0 + LABEL_H + MARGIN;
+    let top_h = (b.max[1] - b.min[1] + 2.0 * t) * SCALE;
+    match view {
+        View::Top => [x, top_y0 + top_h - (p[1] - b.min[1] + t) * SCALE],
+        View::Side => [x, top_y0 + top_h + MARGIN + SIDE_TOP * SCALE - p[2] * SCALE],
+    }
+}
+
 /// Draws one state (label, top view, side view) with its panel's corner at `panel`.
 fn draw_state(
     canvas: &mut Canvas,
@@ -98,25 +119,8 @@ fn draw_state(
 ) {
     let b = state.bin;
     let t = b.wall_thickness;
-    let x_left = panel.x0 + MARGIN;
-    let top_y0 = panel.y0 + LABEL_H + MARGIN;
-    let top_h = (b.max[1] - b.min[1] + 2.0 * t) * SCALE;
-    // Top view: bin x to the right, bin y up.
-    let top = |p: [f32; 3]| {
-        [
-            x_left + (p[0] - b.min[0] + t) * SCALE,
-            top_y0 + top_h - (p[1] - b.min[1] + t) * SCALE,
-        ]
-    };
-    let side_y0 = top_y0 + top_h + MARGIN;
-    let side_h = SIDE_TOP * SCALE;
-    // Side view from -y: bin x to the right, z up.
-    let side = |p: [f32; 3]| {
-        [
-            x_left + (p[0] - b.min[0] + t) * SCALE,
-            side_y0 + side_h - p[2] * SCALE,
-        ]
-    };
+    let top = |p: [f32; 3]| project(&b, panel, p, View::Top);
+    let side = |p: [f32; 3]| project(&b, panel, p, View::Side);
     canvas.text(panel.x0 + MARGIN, panel.y0 + 2.0, label, 2.0, Color::BLACK);
 
     let wall = Color::from_rgba8(90, 90, 90, 255);
@@ -311,6 +315,51 @@ pub fn render_pair(
         grasps[1],
         "after",
     );
+    save_png(&c, out)
+}
+
+/// A contact to mark on a before/after picture: where the fingertips were, and a caption.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ContactMark {
+    /// Fingertips at the contact, bin frame, metres (`None`: no contact to mark).
+    pub at: Option<[f32; 3]>,
+    /// Written under the views.
+    pub caption: String,
+}
+
+/// [`render_pair`] with a contact marked on the before views (a red ring in both views) and a
+/// caption under the picture.
+pub fn render_pair_marked(
+    lib: &Library,
+    before: &HeapState,
+    arrow: Option<Arrow>,
+    after: &HeapState,
+    mark: &ContactMark,
+    out: &Path,
+) -> Result<(), SimError> {
+    let (w, h) = panel_size(before);
+    let caption_h = 2.0 * LABEL_H;
+    let mut c = new_canvas(2.0 * w, h + caption_h)?;
+    let s0 = build_shapes(lib, before)?;
+    let s1 = build_shapes(lib, after)?;
+    let left = Panel { x0: 0.0, y0: 0.0 };
+    draw_state(&mut c, left, before, &s0, arrow, None, "before");
+    draw_state(
+        &mut c,
+        Panel { x0: w, y0: 0.0 },
+        after,
+        &s1,
+        None,
+        None,
+        "after",
+    );
+    let red = Color::from_rgba8(220, 20, 20, 255);
+    if let Some(p) = mark.at {
+        for view in [View::Top, View::Side] {
+            c.circle(project(&before.bin, left, p, view), 9.0, red, Some(3.0));
+        }
+    }
+    c.text(MARGIN, h + 4.0, &mark.caption, 1.0, red);
     save_png(&c, out)
 }
 

@@ -1,0 +1,80 @@
+#!/usr/bin/env python3
+"""Adds every broken promise of `budge-sim validate` run folders to the regression corpus.
+
+usage: promise-corpus.py --status documented|fixed [--limit N] RUN_DIR... [--out DIR]
+
+For each push of each run's journal.jsonl that broke a promise, copies the heap file from
+RUN_DIR/broken/ into DIR (default sim-harness/tests/promises) and writes one
+PERCEPTION.SEED.POLICY.PROMISE.case.json per broken promise with the measurement and the cause of its
+kind (see core/README.md, "What the clearance checker promises, and what it cannot").
+`cargo test -p budge-sim --test promises` replays them.
+"""
+import argparse
+import json
+import pathlib
+import shutil
+
+CAUSES = {
+    ("truth", "first_contact_target"):
+        "the target's footprint spans all its heights: the pusher passes over a low part of "
+        "the target and meets a neighbour's taller part first (core/README.md, first contact)",
+    ("truth", "target_travel"):
+        "the checker promises the pusher's travel past contact; the target, held by "
+        "neighbours or a wall beyond it, stalls the 5 N pusher or turns in place "
+        "(core/README.md, target travel)",
+    ("truth", "lowered_clear"):
+        "a resting object rocks into the fingers' margin (core/README.md, lowered pusher)",
+    ("truth", "wall_margin"): "the pusher reaches within collision_margin of a wall",
+    ("scan", "first_contact_target"):
+        "the scan's cluster misses a hidden or merged neighbour, or the target's footprint "
+        "spans its heights (core/README.md, scan perception)",
+    ("scan", "target_travel"):
+        "a merged or partial cluster misplaces the target's contact; or a held target "
+        "stalls the pusher (core/README.md, scan perception)",
+    ("scan", "lowered_clear"):
+        "an object hidden from the camera (under an overhang or another object) has no "
+        "footprint where the pusher is lowered (core/README.md, scan perception)",
+    ("scan", "wall_margin"): "the pusher reaches within collision_margin of a wall",
+}
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("dirs", nargs="+", type=pathlib.Path)
+    ap.add_argument("--status", required=True, choices=["documented", "fixed"])
+    ap.add_argument("--limit", type=int, default=0, help="at most N cases per run (0: all)")
+    ap.add_argument("--out", type=pathlib.Path,
+                    default=pathlib.Path(__file__).resolve().parent.parent / "tests/promises")
+    a = ap.parse_args()
+    a.out.mkdir(parents=True, exist_ok=True)
+    for d in a.dirs:
+        lines = (d / "journal.jsonl").read_text().splitlines()
+        perception = json.loads(lines[0])["settings"]["perception"]
+        n = 0
+        for text in lines[1:]:
+            heap = json.loads(text)
+            for push in heap["pushes"]:
+                verdicts = push.get("verdicts") or {}
+                for promise, v in verdicts.items():
+                    if v["verdict"] != "broken" or (a.limit and n >= a.limit):
+                        continue
+                    seed = heap["seed"]
+                    name = f"heap-{seed}.heap.json"
+                    shutil.copyfile(d / "broken" / name, a.out / name)
+                    case = {
+                        "heap": name,
+                        "policy": push["policy"],
+                        "perception": perception,
+                        "promise": promise,
+                        "status": a.status,
+                        "found": v["detail"],
+                        "cause": CAUSES[(perception, promise)],
+                    }
+                    path = a.out / f"{perception}.{seed}.{push['policy']}.{promise}.case.json"
+                    path.write_text(json.dumps(case, indent=2) + "\n")
+                    n += 1
+        print(f"{d}: {n} cases")
+
+
+if __name__ == "__main__":
+    main()
