@@ -377,6 +377,26 @@ where
 /// journals of different runs, a shard given twice or missing, and an unfinished journal, each
 /// by folder name. Returns the first header and every line, sorted by index.
 pub fn merge<S: Settings, L: Line>(dirs: &[PathBuf]) -> Result<(Header<S>, Vec<L>), SimError> {
+    merge_shards(dirs, false).map(|m| (m.header, m.lines))
+}
+
+/// What [`merge_shards`] gathered.
+#[derive(Clone, Debug)]
+pub struct Merged<S, L> {
+    /// The first folder's header.
+    pub header: Header<S>,
+    /// Every line, sorted by index.
+    pub lines: Vec<L>,
+    /// The shard indices given, ascending.
+    pub shards: Vec<usize>,
+}
+
+/// [`merge`], with `allow_missing` also of some shards of a split only (each given shard must
+/// still be finished).
+pub fn merge_shards<S: Settings, L: Line>(
+    dirs: &[PathBuf],
+    allow_missing: bool,
+) -> Result<Merged<S, L>, SimError> {
     let refuse = |m: String| Err(SimError::InvalidParameter(m));
     let Some(first_dir) = dirs.first() else {
         return refuse(format!("analyse needs at least one {} folder", S::KIND));
@@ -443,7 +463,7 @@ pub fn merge<S: Settings, L: Line>(dirs: &[PathBuf]) -> Result<(Header<S>, Vec<L
         .filter(|i| !by_shard.contains_key(i))
         .map(|i| format!("{i}/{}", header.shard.count))
         .collect();
-    if !missing.is_empty() {
+    if !missing.is_empty() && !allow_missing {
         return refuse(format!(
             "shard(s) {} missing (given: {})",
             missing.join(", "),
@@ -454,7 +474,11 @@ pub fn merge<S: Settings, L: Line>(dirs: &[PathBuf]) -> Result<(Header<S>, Vec<L
         ));
     }
     lines.sort_by_key(Line::index);
-    Ok((header, lines))
+    Ok(Merged {
+        header,
+        lines,
+        shards: by_shard.into_keys().collect(),
+    })
 }
 
 #[cfg(test)]

@@ -229,4 +229,41 @@ fn journal_resume_torn_lines_mismatches_and_shards() {
     assert!(e.contains("reference"), "{e}");
     ok(&analyse(&[&shards[2], &shards[0], &shards[1]]));
     same_outputs(&reference, &merged);
+
+    // --partial analyses the finished shards given and says which; an unfinished one is still
+    // refused.
+    let part = dir.join("partial");
+    ok(&budge_sim()
+        .args(["study", "analyse", "--partial"])
+        .args([&shards[0], &shards[2]])
+        .arg("--out")
+        .arg(&part)
+        .output()
+        .unwrap());
+    let md = std::fs::read_to_string(part.join("report.md")).unwrap();
+    assert!(md.contains("**Partial:** shards 0/3, 2/3 of 3"), "{md}");
+    let report: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(part.join("report.json")).unwrap()).unwrap();
+    assert_eq!(report["partial"]["shards"], serde_json::json!([0, 2]));
+    let whole: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(merged.join("report.json")).unwrap()).unwrap();
+    assert!(whole.get("partial").is_none());
+    assert!(!md.contains("-0.000"), "{md}");
+    let unfinished = dir.join("unfinished");
+    std::fs::create_dir_all(&unfinished).unwrap();
+    std::fs::write(
+        unfinished.join("journal.jsonl"),
+        format!("{}{}", lines[0], lines[1]),
+    )
+    .unwrap();
+    let e = refused(
+        &budge_sim()
+            .args(["study", "analyse", "--partial"])
+            .arg(&unfinished)
+            .arg("--out")
+            .arg(&part)
+            .output()
+            .unwrap(),
+    );
+    assert!(e.contains("finish it with --resume"), "{e}");
 }

@@ -3,8 +3,8 @@
 
 use budge_sim::study::figures::{write_bar_chart, BarChart};
 use budge_sim::study::stats::{
-    repeated_measures_anova, repeated_measures_table, robust_fixed_effects, summaries, Observation,
-    Regression, StatsError, Summary,
+    ci95_half_width, paired_against_baseline, repeated_measures_anova, repeated_measures_table,
+    robust_fixed_effects, summaries, Observation, Regression, StatsError, Summary,
 };
 use budge_sim::SimError;
 use nalgebra::{DMatrix, DVector};
@@ -26,6 +26,73 @@ fn close(a: f64, b: f64, tol: f64) -> bool {
 }
 
 // ---------------------------------------------------------------- summaries
+
+/// Student's t with 2 degrees of freedom has closed forms: F⁻¹(p) = (2p − 1) / √(2p(1 − p))
+/// and sf(t) = 1/2 − t / (2√(2 + t²)).
+#[test]
+fn paired_comparison_of_three_heaps_matches_the_closed_form() {
+    // Differences 1, 2, 3 (the baseline's values vary; only differences matter): mean 2,
+    // sd 1, SEM 1/√3, t = 2√3.
+    let data = [
+        obs(5, 0, 0.5),
+        obs(5, 1, 1.5),
+        obs(6, 0, -1.0),
+        obs(6, 1, 1.0),
+        obs(7, 0, 0.0),
+        obs(7, 1, 3.0),
+        // A heap without the policy's value is left out of the pair.
+        obs(8, 0, 9.0),
+    ];
+    let c = paired_against_baseline(&data, 2).unwrap();
+    assert_eq!(c.len(), 1);
+    let c = &c[0];
+    assert_eq!((c.policy, c.heaps), (1, 3));
+    assert!(close(c.mean_difference, 2.0, 1e-12));
+    let t_inv = |p: f64| (2.0 * p - 1.0) / (2.0 * p * (1.0 - p)).sqrt();
+    let sem = 1.0 / 3.0_f64.sqrt();
+    let half = t_inv(0.975) * sem;
+    assert!(close(c.ci95[0], 2.0 - half, 1e-9), "{c:?}");
+    assert!(close(c.ci95[1], 2.0 + half, 1e-9), "{c:?}");
+    let t = 2.0 * 3.0_f64.sqrt();
+    let p = 2.0 * (0.5 - t / (2.0 * (2.0 + t * t).sqrt()));
+    assert!(close(c.p, p, 1e-9), "{} vs {p}", c.p);
+    assert!(close(
+        c.minimum_detectable,
+        (t_inv(0.975) + t_inv(0.8)) * sem,
+        1e-9
+    ));
+    // The CI of a mean uses the same quantile.
+    assert!(close(ci95_half_width(sem, 3).unwrap(), half, 1e-9));
+    assert!(ci95_half_width(1.0, 1).is_err());
+}
+
+#[test]
+fn paired_comparison_refuses_too_few_heaps_and_reads_zero_spread() {
+    assert!(matches!(
+        paired_against_baseline(&[obs(1, 0, 0.0), obs(1, 1, 1.0)], 2),
+        Err(StatsError::TooFewSubjects { .. })
+    ));
+    assert!(paired_against_baseline(&[obs(1, 0, 0.0)], 1).is_err());
+    let same = [
+        obs(1, 0, 0.2),
+        obs(1, 1, 0.2),
+        obs(2, 0, 0.4),
+        obs(2, 1, 0.4),
+    ];
+    let c = &paired_against_baseline(&same, 2).unwrap()[0];
+    assert_eq!(
+        (c.mean_difference, c.p, c.minimum_detectable),
+        (0.0, 1.0, 0.0)
+    );
+    let shifted = [
+        obs(1, 0, 0.2),
+        obs(1, 1, 0.3),
+        obs(2, 0, 0.4),
+        obs(2, 1, 0.5),
+    ];
+    let c = &paired_against_baseline(&shifted, 2).unwrap()[0];
+    assert_eq!(c.p, 0.0);
+}
 
 #[test]
 fn summaries_by_hand() {

@@ -16,6 +16,7 @@ use crate::study::rollout::{Perception, ProximityModel, RolloutParams, MAX_ORACL
 use crate::study::run::{
     gather_dataset, heap_line, merge, run, usable_meshes, write_outputs, StudyConfig, StudyResult,
 };
+use crate::study::tables::signed;
 
 /// Which objects heaps are drawn from.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
@@ -118,6 +119,10 @@ pub struct AnalyseArgs {
     /// Output folder (default: the study folder, when there is one).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Analyse the finished shards given even if others of the split are missing (each given
+    /// folder must still be finished); report.md says which shards it covers.
+    #[arg(long)]
+    pub partial: bool,
 }
 
 /// The configuration of `budge-sim study` with these arguments (default oracle and physics).
@@ -186,7 +191,7 @@ fn print_summary(
         out,
         "{} heaps sampled: {} cleared, {} recorded ({} low quality, {} consecutive failures), \
          {} improvable, {} rejected; no push per policy: {}; escaped objects: {}; \
-         selection bias of the recording seed: {:+.3}",
+         selection bias of the recording seed: {}",
         c.heaps_sampled,
         c.cleared,
         c.recorded,
@@ -200,7 +205,7 @@ fn print_summary(
             .collect::<Vec<_>>()
             .join(", "),
         c.policies.iter().map(|p| p.escaped).sum::<usize>(),
-        result.report.selection_bias
+        signed(result.report.selection_bias, 3)
     )
     .map_err(&err)?;
     Ok(())
@@ -351,7 +356,7 @@ pub fn run_analyse(args: &AnalyseArgs, out: &mut dyn Write) -> Result<(), SimErr
             ))
         }
     };
-    let (_, result) = merge(&args.dirs)?;
+    let (_, result) = merge(&args.dirs, args.partial)?;
     gather_dataset(&result, &args.dirs, &target)?;
     finish(&result, &target, out)?;
     writeln!(out, "wrote {}", target.display()).map_err(io_err(&target))

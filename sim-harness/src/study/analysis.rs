@@ -15,14 +15,14 @@ use super::dataset::RecordReason;
 use super::journal::HeapSummary;
 use super::rollout::{Perception, PolicyRecord, ProximityModel};
 use super::stats::{
-    repeated_measures_anova, robust_fixed_effects, summaries, Anova, Observation, Regression,
-    Summary,
+    paired_against_baseline, repeated_measures_anova, robust_fixed_effects, summaries, Anova,
+    Observation, PairedComparison, Regression, Summary,
 };
 
 /// Name written in `report.json`.
 pub const REPORT_FORMAT: &str = "budge-sim-study-report";
 /// Version of the report layout.
-pub const REPORT_FORMAT_VERSION: u32 = 2;
+pub const REPORT_FORMAT_VERSION: u32 = 3;
 
 /// The four §IV metrics, in the order of the report.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -203,6 +203,51 @@ pub struct MetricReport {
     pub regression: Option<Regression>,
     /// Why the regression is missing.
     pub regression_error: Option<String>,
+    /// Each policy minus the baseline, paired by heap: 95 % CI, p, minimum detectable
+    /// difference.
+    pub comparisons: Option<Vec<PairedComparison>>,
+    /// Why the comparisons are missing.
+    pub comparisons_error: Option<String>,
+}
+
+/// Heap sizes the report splits the improvable heaps by (objects in the bin before the push,
+/// inclusive bounds): boundary shear cannot act on one object.
+pub const SIZE_GROUPS: [[usize; 2]; 3] = [[1, 1], [2, 3], [4, usize::MAX]];
+
+/// The improvable heaps of one size group and their ΔQ*_o and ΔD statistics.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SizeGroup {
+    /// Fewest objects in the group.
+    pub min_objects: usize,
+    /// Most objects (`usize::MAX`: no upper bound).
+    pub max_objects: usize,
+    /// Improvable heaps in the group.
+    pub heaps: usize,
+    /// ΔQ*_o and ΔD on these heaps.
+    pub metrics: Vec<MetricReport>,
+}
+
+impl SizeGroup {
+    /// "1 object", "2–3 objects", "≥ 4 objects".
+    pub fn label(&self) -> String {
+        match (self.min_objects, self.max_objects) {
+            (1, 1) => "1 object".into(),
+            (a, usize::MAX) => format!("≥ {a} objects"),
+            (a, b) if a == b => format!("{a} objects"),
+            (a, b) => format!("{a}–{b} objects"),
+        }
+    }
+}
+
+/// Which shards of a study a partial analysis covers.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Coverage {
+    /// Shard indices analysed (each complete).
+    pub shards: Vec<usize>,
+    /// Shards of the split.
+    pub shard_count: usize,
+    /// Heaps those shards hold.
+    pub heaps: usize,
 }
 
 /// Everything `report.json` holds.
@@ -233,6 +278,11 @@ pub struct StudyReport {
     pub improvable_heaps: Vec<u64>,
     /// Per metric, on the improvable heaps.
     pub metrics: Vec<MetricReport>,
+    /// ΔQ*_o and ΔD on the improvable heaps of each of [`SIZE_GROUPS`].
+    pub by_size: Vec<SizeGroup>,
+    /// Set when only some shards were analysed (`study analyse --partial`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub partial: Option<Coverage>,
 }
 
 /// Seeds of the heaps on which at least one policy (the baseline included) had ΔQ*_o > 0, in
@@ -276,6 +326,7 @@ pub fn metric_report(records: &[PolicyRecord], heaps: &[u64], metric: Metric) ->
     let (summaries, summaries_error) = split(summaries(&obs, k));
     let (anova, anova_error) = split(repeated_measures_anova(&obs, k));
     let (regression, regression_error) = split(robust_fixed_effects(&obs, k));
+    let (comparisons, comparisons_error) = split(paired_against_baseline(&obs, k));
     MetricReport {
         metric,
         label: metric.label().into(),
@@ -285,7 +336,37 @@ pub fn metric_report(records: &[PolicyRecord], heaps: &[u64], metric: Metric) ->
         anova_error,
         regression,
         regression_error,
+        comparisons,
+        comparisons_error,
     }
+}
+
+/// The improvable heaps split by [`SIZE_GROUPS`] (objects before the push), with ΔQ*_o and ΔD.
+pub fn size_groups(records: &[PolicyRecord], improvable: &[u64]) -> Vec<SizeGroup> {
+    let objects: alloc::collections::BTreeMap<u64, usize> = records
+        .iter()
+        .filter(|r| r.policy_index == 0)
+        .map(|r| (r.heap_seed, r.objects_before))
+        .collect();
+    SIZE_GROUPS
+        .iter()
+        .map(|&[lo, hi]| {
+            let heaps: Vec<u64> = improvable
+                .iter()
+                .copied()
+                .filter(|h| objects.get(h).is_some_and(|n| (lo..=hi).contains(n)))
+                .collect();
+            SizeGroup {
+                min_objects: lo,
+                max_objects: hi,
+                heaps: heaps.len(),
+                metrics: [Metric::OverallGain, Metric::SeparationGain]
+                    .iter()
+                    .map(|m| metric_report(records, &heaps, *m))
+                    .collect(),
+            }
+        })
+        .collect()
 }
 
 /// Counts, distributions and statistics of a study from its Algorithm 1 runs and rollout
@@ -370,6 +451,8 @@ pub fn analyse(
             .iter()
             .map(|m| metric_report(records, &improvable, *m))
             .collect(),
+        by_size: size_groups(records, &improvable),
         improvable_heaps: improvable,
+        partial: None,
     }
 }

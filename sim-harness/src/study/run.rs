@@ -9,13 +9,13 @@
 
 use std::path::{Path, PathBuf};
 
-use super::analysis::{analyse, StudyReport, StudySettings};
+use super::analysis::{analyse, Coverage, StudyReport, StudySettings};
 use super::dataset::{generate, DatasetParams, Outcome};
 use super::figures::write_figures;
 use super::heap_seed;
 use super::journal::{publish, publish_entry, HeapLine, HeapSummary, JournalHeader, Shard};
 use super::rollout::{rollout, PolicyRecord, RolloutParams};
-use super::tables::{records_csv, report_markdown};
+use super::tables::{records_csv, report_markdown, signed};
 use crate::error::{io_err, SimError};
 use crate::objects::Library;
 
@@ -153,9 +153,24 @@ pub fn run(
 /// Merges the journals of `dirs` (one whole study, or every shard of one exactly once):
 /// refuses journals of different studies, a shard given twice or missing, and an unfinished
 /// journal, each by folder name. Returns the settings, the merged result, and the folders.
-pub fn merge(dirs: &[PathBuf]) -> Result<(JournalHeader, StudyResult), SimError> {
-    let (header, lines) = crate::journal::merge::<StudySettings, HeapLine>(dirs)?;
-    let result = StudyResult::of_lines(header.settings.clone(), lines);
+///
+/// With `partial`, missing shards are allowed (each given shard must still be finished): the
+/// result is the study on those shards' heaps, and its report says which ([`Coverage`]).
+pub fn merge(dirs: &[PathBuf], partial: bool) -> Result<(JournalHeader, StudyResult), SimError> {
+    let crate::journal::Merged {
+        header,
+        lines,
+        shards,
+    } = crate::journal::merge_shards::<StudySettings, HeapLine>(dirs, partial)?;
+    let heaps = lines.len();
+    let mut result = StudyResult::of_lines(header.settings.clone(), lines);
+    if partial {
+        result.report.partial = Some(Coverage {
+            shards,
+            shard_count: header.shard.count,
+            heaps,
+        });
+    }
     Ok((header, result))
 }
 
@@ -206,7 +221,7 @@ pub fn heap_line(heap: &HeapSummary, records: &[PolicyRecord]) -> String {
             ));
             for r in records {
                 if r.pushed {
-                    line.push_str(&format!(" {} {:+.2}", r.policy, r.gain.overall));
+                    line.push_str(&format!(" {} {}", r.policy, signed(r.gain.overall, 2)));
                 } else {
                     line.push_str(&format!(" {} no-push", r.policy));
                 }

@@ -247,6 +247,108 @@ pub fn summaries(obs: &[Observation], policies: usize) -> Result<Vec<Summary>, S
     Ok(out)
 }
 
+/// Half width of the two-sided 95 % confidence interval of a mean with this standard error
+/// over `n` observations: t(0.975, n - 1) × SEM. Refuses n < 2 (no spread to scale).
+pub fn ci95_half_width(sem: f64, n: usize) -> Result<f64, StatsError> {
+    if n < 2 {
+        return Err(StatsError::TooFewSubjects {
+            complete: n,
+            needed: 2,
+        });
+    }
+    Ok(t_quantile(0.975, (n - 1) as f64)? * sem)
+}
+
+fn t_quantile(p: f64, df: f64) -> Result<f64, StatsError> {
+    let t = StudentsT::new(0.0, 1.0, df).map_err(|e| StatsError::Distribution(e.to_string()))?;
+    Ok(t.inverse_cdf(p))
+}
+
+/// Power of [`PairedComparison::minimum_detectable`].
+pub const DETECTION_POWER: f64 = 0.8;
+
+/// One policy against the baseline (policy 0) on the heaps where both were measured: the paired
+/// difference of their values.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct PairedComparison {
+    /// The policy index (1..).
+    pub policy: usize,
+    /// Heaps with a value of both the policy and the baseline.
+    pub heaps: usize,
+    /// Mean of (policy − baseline).
+    pub mean_difference: f64,
+    /// Two-sided 95 % confidence interval of that mean (t with heaps − 1 degrees of freedom).
+    pub ci95: [f64; 2],
+    /// Two-sided p of the paired t-test.
+    pub p: f64,
+    /// The smallest true mean difference this many heaps detect with probability
+    /// [`DETECTION_POWER`] in a two-sided test at α = 0.05: (t(0.975) + t(0.8)) × sd / √heaps,
+    /// with the sample sd of the differences.
+    pub minimum_detectable: f64,
+}
+
+/// Every policy of 1..policies against policy 0, paired by heap (a heap lacking either value
+/// is left out of that pair). Refuses fewer than 2 shared heaps for a policy, a non-finite
+/// value or an out-of-range policy.
+pub fn paired_against_baseline(
+    obs: &[Observation],
+    policies: usize,
+) -> Result<Vec<PairedComparison>, StatsError> {
+    if policies < 2 {
+        return Err(StatsError::TooFewPolicies {
+            needed: 2,
+            got: policies,
+        });
+    }
+    validate(obs, policies)?;
+    let mut by_heap: BTreeMap<u64, Vec<Option<f64>>> = BTreeMap::new();
+    for o in obs {
+        by_heap
+            .entry(o.heap)
+            .or_insert_with(|| vec![None; policies])[o.policy] = Some(o.value);
+    }
+    (1..policies)
+        .map(|policy| {
+            let d: Vec<f64> = by_heap
+                .values()
+                .filter_map(|v| Some(v[policy]? - v[0]?))
+                .collect();
+            let n = d.len();
+            if n < 2 {
+                return Err(StatsError::TooFewSubjects {
+                    complete: n,
+                    needed: 2,
+                });
+            }
+            let nf = n as f64;
+            let mean = d.iter().sum::<f64>() / nf;
+            let sd = (d.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / (nf - 1.0)).sqrt();
+            let sem = sd / nf.sqrt();
+            let df = nf - 1.0;
+            let t975 = t_quantile(0.975, df)?;
+            let t_dist = StudentsT::new(0.0, 1.0, df)
+                .map_err(|e| StatsError::Distribution(e.to_string()))?;
+            // A zero spread makes t infinite for a non-zero mean (p = 0) and undefined for a
+            // zero one (no evidence of a difference: p = 1).
+            let p = if sem > 0.0 {
+                2.0 * t_dist.sf((mean / sem).abs())
+            } else if mean == 0.0 {
+                1.0
+            } else {
+                0.0
+            };
+            Ok(PairedComparison {
+                policy,
+                heaps: n,
+                mean_difference: mean,
+                ci95: [mean - t975 * sem, mean + t975 * sem],
+                p,
+                minimum_detectable: (t975 + t_quantile(DETECTION_POWER, df)?) * sem,
+            })
+        })
+        .collect()
+}
+
 /// The sums of squares of a one-way repeated-measures ANOVA over the complete heaps (exactly
 /// one observation of every policy); see [`repeated_measures_anova`].
 pub fn repeated_measures_table(

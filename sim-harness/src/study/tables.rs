@@ -3,8 +3,9 @@
 
 use core::fmt::Write as _;
 
-use super::analysis::{Distribution, StudyReport};
+use super::analysis::{Distribution, MetricReport, StudyReport};
 use super::rollout::PolicyRecord;
+use super::stats::{ci95_half_width, DETECTION_POWER};
 
 /// Header of `records.csv`.
 pub const CSV_HEADER: &str = "heap_index,heap_seed,policy_index,policy,pushed,no_push_reason,\
@@ -83,6 +84,17 @@ pub fn records_csv(records: &[PolicyRecord]) -> String {
     out
 }
 
+/// `v` with a sign and `decimals` decimals; a value that rounds to zero reads `+0.000`, never
+/// `-0.000`.
+pub fn signed(v: f64, decimals: usize) -> String {
+    let text = format!("{v:+.decimals$}");
+    if text.starts_with('-') && text[1..].chars().all(|c| c == '0' || c == '.') {
+        format!("+{}", &text[1..])
+    } else {
+        text
+    }
+}
+
 fn p_text(p: f64) -> String {
     if p < 0.001 {
         "< 0.001".into()
@@ -103,6 +115,21 @@ pub fn report_markdown(report: &StudyReport) -> String {
         "Seed {}, {} heaps of {} objects, perception {:?}, proximity {:?}, threshold Q*_o ≤ {}, {} consecutive failures, {} oracle seed(s) per measurement.\n",
         s.seed, s.heaps, s.objects, s.perception, s.proximity, s.threshold, s.max_failures, s.oracle_repeats
     );
+    if let Some(p) = &report.partial {
+        let shards: Vec<String> = p
+            .shards
+            .iter()
+            .map(|i| format!("{i}/{}", p.shard_count))
+            .collect();
+        let _ = writeln!(
+            md,
+            "**Partial:** shards {} of {} ({} of the {} heaps); every number below is of these heaps.\n",
+            shards.join(", "),
+            p.shard_count,
+            p.heaps,
+            s.heaps
+        );
+    }
     let _ = writeln!(md, "## Counts\n");
     let _ = writeln!(md, "| | heaps |\n| --- | --- |");
     let rows = [
@@ -164,9 +191,9 @@ pub fn report_markdown(report: &StudyReport) -> String {
     );
     let _ = writeln!(
         md,
-        "Selection bias (measured minus recording-seed mean Q*_o): {:+.3}; re-using the \
+        "Selection bias (measured minus recording-seed mean Q*_o): {}; re-using the \
          recording seed would have added it to every policy's ΔQ*_o.\n",
-        report.selection_bias
+        signed(report.selection_bias, 3)
     );
     let _ = writeln!(
         md,
@@ -188,29 +215,32 @@ pub fn report_markdown(report: &StudyReport) -> String {
     }
     let _ = writeln!(
         md,
-        "\n## Means ± SEM on the {} improvable heaps\n",
+        "\n## Means ± SEM [95 % CI] on the {} improvable heaps\n",
         c.improvable
     );
-    let mut header = String::from("| policy |");
-    let mut rule = String::from("| --- |");
-    for m in &report.metrics {
-        let _ = write!(header, " {} |", m.label);
-        rule.push_str(" --- |");
-    }
-    let _ = writeln!(md, "{header}\n{rule}");
-    for (i, name) in report.policies.iter().enumerate() {
-        let mut row = format!("| {name} |");
-        for m in &report.metrics {
-            let cell = m
-                .summaries
-                .as_ref()
-                .and_then(|s| s.iter().find(|s| s.policy == i))
-                .map_or("—".to_string(), |s| {
-                    format!("{:+.3} ± {:.3}", s.mean, s.sem)
-                });
-            let _ = write!(row, " {cell} |");
-        }
-        let _ = writeln!(md, "{row}");
+    means_table(&mut md, &report.policies, &report.metrics);
+    let _ = writeln!(
+        md,
+        "\n## Each policy minus {}, paired by heap\n\nMean difference [95 % CI], paired t-test p; \
+         MDD: the smallest true difference these heaps detect with {:.0} % power at α = 0.05 \
+         (two-sided).\n",
+        report
+            .policies
+            .first()
+            .map_or("the baseline", String::as_str),
+        100.0 * DETECTION_POWER
+    );
+    comparisons_table(&mut md, &report.policies, &report.metrics);
+    let _ = writeln!(
+        md,
+        "\n## By heap size (objects before the push, improvable heaps)\n"
+    );
+    for g in &report.by_size {
+        let _ = writeln!(md, "### {}: {} heaps\n", g.label(), g.heaps);
+        means_table(&mut md, &report.policies, &g.metrics);
+        let _ = writeln!(md);
+        comparisons_table(&mut md, &report.policies, &g.metrics);
+        let _ = writeln!(md);
     }
     let _ = writeln!(md, "\n## Repeated-measures ANOVA\n");
     let _ = writeln!(
@@ -264,7 +294,7 @@ pub fn report_markdown(report: &StudyReport) -> String {
                 .as_ref()
                 .and_then(|r| r.coefficients.iter().find(|c| c.policy == i))
                 .map_or("—".to_string(), |c| {
-                    format!("{:+.3} ({:.3}), {}", c.estimate, c.se, p_text(c.p))
+                    format!("{} ({:.3}), {}", signed(c.estimate, 3), c.se, p_text(c.p))
                 });
             let _ = write!(row, " {cell} |");
         }
@@ -288,4 +318,77 @@ pub fn report_markdown(report: &StudyReport) -> String {
         }
     }
     md
+}
+
+fn table_head(md: &mut String, metrics: &[MetricReport]) {
+    let mut header = String::from("| policy |");
+    let mut rule = String::from("| --- |");
+    for m in metrics {
+        let _ = write!(header, " {} |", m.label);
+        rule.push_str(" --- |");
+    }
+    let _ = writeln!(md, "{header}\n{rule}");
+}
+
+/// Per policy and metric: mean ± SEM [95 % CI].
+fn means_table(md: &mut String, policies: &[String], metrics: &[MetricReport]) {
+    table_head(md, metrics);
+    for (i, name) in policies.iter().enumerate() {
+        let mut row = format!("| {name} |");
+        for m in metrics {
+            let cell = m
+                .summaries
+                .as_ref()
+                .and_then(|s| s.iter().find(|s| s.policy == i))
+                .map_or("—".to_string(), |s| {
+                    let ci = ci95_half_width(s.sem, s.n).map_or(String::new(), |h| {
+                        format!(" [{}, {}]", signed(s.mean - h, 3), signed(s.mean + h, 3))
+                    });
+                    format!("{} ± {:.3}{ci}", signed(s.mean, 3), s.sem)
+                });
+            let _ = write!(row, " {cell} |");
+        }
+        let _ = writeln!(md, "{row}");
+    }
+}
+
+/// Per policy (not the baseline) and metric: paired difference [95 % CI], p, MDD.
+fn comparisons_table(md: &mut String, policies: &[String], metrics: &[MetricReport]) {
+    table_head(md, metrics);
+    for (i, name) in policies.iter().enumerate().skip(1) {
+        let mut row = format!("| {name} − baseline |");
+        for m in metrics {
+            let cell = m
+                .comparisons
+                .as_ref()
+                .and_then(|c| c.iter().find(|c| c.policy == i))
+                .map_or("—".to_string(), |c| {
+                    format!(
+                        "{} [{}, {}], p {}, MDD {:.3}",
+                        signed(c.mean_difference, 3),
+                        signed(c.ci95[0], 3),
+                        signed(c.ci95[1], 3),
+                        p_text(c.p),
+                        c.minimum_detectable
+                    )
+                });
+            let _ = write!(row, " {cell} |");
+        }
+        let _ = writeln!(md, "{row}");
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::signed;
+
+    #[test]
+    fn signed_values_never_read_minus_zero() {
+        assert_eq!(signed(-0.0001, 3), "+0.000");
+        assert_eq!(signed(-0.0, 3), "+0.000");
+        assert_eq!(signed(-0.0006, 3), "-0.001");
+        assert_eq!(signed(0.0123, 3), "+0.012");
+        assert_eq!(signed(-0.004, 2), "+0.00");
+        assert_eq!(signed(-1.5, 1), "-1.5");
+    }
 }
