@@ -17,7 +17,9 @@ set -euo pipefail
 heaps="${1:-1000}"
 out="${2:-paper-scale}"
 shards="${SHARDS:-10}"
-arms=(truth centroid scan)
+# ARMS: which arms this process runs, e.g. ARMS=scan (several processes, one arm each, run
+# side by side on a machine with idle cores).
+read -r -a arms <<< "${ARMS:-truth centroid scan}"
 cd "$(dirname "$0")/../.."
 # BIN: a budge-sim binary to use instead of building one (e.g. a copy that a rebuild during
 # a long run cannot replace).

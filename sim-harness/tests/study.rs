@@ -15,6 +15,7 @@ use budge_sim::study::dataset::{
     grasp_until_stuck, DatasetEntry, DatasetParams, Outcome, RecordReason, ENTRY_FORMAT,
     ENTRY_FORMAT_VERSION,
 };
+use budge_sim::study::grids::{choose_heap, render_heap_grid, GridChoice};
 use budge_sim::study::rollout::{rollout, Perception, PolicyRecord, ProximityModel, RolloutParams};
 use budge_sim::study::run::{run, StudyConfig};
 use budge_sim::study::tables::records_csv;
@@ -263,6 +264,36 @@ fn record(heap: u64, policy: usize, overall: f64) -> PolicyRecord {
 }
 
 #[test]
+fn fig4_and_fig5_show_the_heaps_with_the_widest_margin() {
+    // Heaps 10-12: every policy above the baseline, the worst policy gaining 0.05, 0.2 and
+    // 0.02 (heap 12 by the widest margin, which is not the criterion); heap 13: the baseline
+    // above every policy; heap 14: one policy ties the baseline.
+    let gains = [
+        (10, [0.0, 0.05, 0.1, 0.2, 0.3]),
+        (11, [0.1, 0.2, 0.3, 0.2, 0.25]),
+        (12, [-0.3, 0.02, 0.1, 0.1, 0.1]),
+        (13, [0.3, 0.0, 0.1, -0.1, 0.2]),
+        (14, [0.2, 0.2, 0.3, 0.4, 0.5]),
+    ];
+    let records: Vec<PolicyRecord> = gains
+        .iter()
+        .flat_map(|(h, g)| g.iter().enumerate().map(|(p, v)| record(*h, p, *v)))
+        .collect();
+    assert_eq!(
+        choose_heap(&records, GridChoice::PoliciesBeatBaseline),
+        Some(11)
+    );
+    assert_eq!(
+        choose_heap(&records, GridChoice::BaselineBeatsPolicies),
+        Some(13)
+    );
+    assert_eq!(
+        choose_heap(&records[..5], GridChoice::BaselineBeatsPolicies),
+        None
+    );
+}
+
+#[test]
 fn improvable_heaps_are_those_some_policy_improved() {
     let gains: [(u64, [f64; 5]); 4] = [
         (10, [0.0, 0.0, 0.0, 0.0, 0.0]),      // nothing moved: rejected
@@ -327,6 +358,31 @@ fn the_same_study_twice_gives_identical_records_and_report() {
     assert_eq!(
         serde_json::to_string(&a.report).unwrap(),
         serde_json::to_string(&b.report).unwrap()
+    );
+    // Fig. 4/5 grid of a recorded heap: its pushes replayed from the dataset file start where
+    // the records say (else refused), 5 columns of before over after.
+    let seed = a.records[0].heap_seed;
+    let grid = dir.path().join("grid.png");
+    render_heap_grid(&a.report, &a.records, seed, &dir.path().join("a"), &grid).unwrap();
+    let png = tiny_skia::Pixmap::load_png(&grid).unwrap();
+    // Five panels side by side, two rows.
+    assert!(
+        png.width() > png.height() * 3 / 2,
+        "{}x{}",
+        png.width(),
+        png.height()
+    );
+    let mut tampered = a.records.clone();
+    let pushed = tampered
+        .iter_mut()
+        .find(|r| r.heap_seed == seed && r.pushed)
+        .unwrap();
+    pushed.start = pushed.start.map(|p| [p[0] + 0.01, p[1], p[2]]);
+    let e = render_heap_grid(&a.report, &tampered, seed, &dir.path().join("a"), &grid);
+    assert!(
+        e.as_ref()
+            .is_err_and(|e| e.to_string().contains("replayed")),
+        "{e:?}"
     );
     // A different seed is a different study.
     let c = run(&lib, &small_study(5), &dir.path().join("c"), false, &|_| {}).unwrap();

@@ -93,7 +93,7 @@ pub struct StudyArgs {
     #[arg(long)]
     pub resume: bool,
     /// Output folder: journal.jsonl, records.csv, report.json, report.md, fig2.png, fig3.png,
-    /// dataset/.
+    /// fig4.png, fig5.png, dataset/.
     #[arg(long, default_value = "study")]
     pub out: PathBuf,
     /// Folder of OBJ meshes (default: the bundled assets): every `*.obj` in it or below it; a
@@ -220,11 +220,7 @@ fn finish(
     let skipped = write_outputs(result, dir)?;
     print_summary(result, out, dir)?;
     for s in skipped {
-        writeln!(
-            out,
-            "{s} not drawn: too few improvable heaps for its statistics"
-        )
-        .map_err(io_err(dir))?;
+        writeln!(out, "{s}").map_err(io_err(dir))?;
     }
     Ok(())
 }

@@ -2,7 +2,7 @@
 //! grasp is left, every push policy is rolled out on each from the identical state, the §IV
 //! metrics are measured, non-improvable heaps are rejected, and the policies are compared
 //! (means and standard errors, repeated-measures ANOVA, robust regression with heap fixed
-//! effects, Fig. 2 and Fig. 3 style charts).
+//! effects, Fig. 2 and Fig. 3 style charts, Fig. 4 and Fig. 5 style before/after grids).
 //!
 //! Seeds: the study seed and a heap's index give the heap's seed ([`heap_seed`]); every later
 //! draw (oracle sampling at step t, grasp success at step t, the quasi-random baseline, the
@@ -12,6 +12,7 @@
 pub mod analysis;
 pub mod dataset;
 pub mod figures;
+pub mod grids;
 pub mod journal;
 pub mod rollout;
 pub mod run;

@@ -12,6 +12,7 @@ use std::path::{Path, PathBuf};
 use super::analysis::{analyse, Coverage, StudyReport, StudySettings};
 use super::dataset::{generate, DatasetParams, Outcome};
 use super::figures::write_figures;
+use super::grids::write_grids;
 use super::heap_seed;
 use super::journal::{publish, publish_entry, HeapLine, HeapSummary, JournalHeader, Shard};
 use super::rollout::{rollout, PolicyRecord, RolloutParams};
@@ -231,8 +232,9 @@ pub fn heap_line(heap: &HeapSummary, records: &[PolicyRecord]) -> String {
     line
 }
 
-/// Writes `records.csv`, `report.json`, `report.md`, `fig2.png` and `fig3.png` into `dir`;
-/// returns the charts skipped because their statistics are missing.
+/// Writes `records.csv`, `report.json`, `report.md`, `fig2.png`, `fig3.png` and the Fig. 4/5
+/// grids (`fig4.png`, `fig5.png`, drawn from `dir/dataset`) into `dir`; returns a message per
+/// figure skipped (statistics missing, or no heap to show).
 pub fn write_outputs(result: &StudyResult, dir: &Path) -> Result<Vec<String>, SimError> {
     std::fs::create_dir_all(dir).map_err(io_err(dir))?;
     publish(
@@ -246,7 +248,12 @@ pub fn write_outputs(result: &StudyResult, dir: &Path) -> Result<Vec<String>, Si
         &dir.join("report.md"),
         report_markdown(&result.report).as_bytes(),
     )?;
-    write_figures(&result.report, dir)
+    let mut skipped: Vec<String> = write_figures(&result.report, dir)?
+        .into_iter()
+        .map(|f| format!("{f} not drawn: too few improvable heaps for its statistics"))
+        .collect();
+    skipped.extend(write_grids(&result.report, &result.records, dir)?);
+    Ok(skipped)
 }
 
 /// Copies the dataset files of every recorded heap of `result` from the folders `dirs` into
