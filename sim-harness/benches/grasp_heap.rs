@@ -1,5 +1,7 @@
-//! Grasp quality of a 10-object heap: 100 grasps per object per gripper, 25 samples each
-//! (issue 5 floor: under 2 s on the 2-core machine).
+//! Grasp quality of a 10-object heap with the default oracle: 100 grasps per object per
+//! gripper, 25 perturbed trials each under Dex-Net's noise, collisions checked in every trial
+//! (target: at most 0.5 s on a 2-core machine), for boxes and cylinders and for a settled heap
+//! of the bundled meshes.
 //!
 //! `cargo bench -p budge-sim --bench grasp_heap`
 

@@ -102,3 +102,24 @@ fn quality_of_one_mesh_on_the_floor_without_a_heap_file() {
     let e = run_quality(&mesh_args(missing, None), &mut Vec::new()).unwrap_err();
     assert!(e.to_string().contains("no/such/mesh.obj"), "{e}");
 }
+
+#[test]
+fn mesh_only_options_are_refused_with_a_heap_file() {
+    for extra in [
+        ["--size", "0.1"],
+        ["--density", "500"],
+        ["--pose", "0,0,0,1"],
+    ] {
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_budge-sim"))
+            .args(["quality", "--heap", "heap.json"])
+            .args(extra)
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{extra:?}: {stderr}");
+        assert!(
+            stderr.contains(extra[0]) && stderr.contains("--mesh"),
+            "{extra:?}: {stderr}"
+        );
+    }
+}

@@ -9,6 +9,11 @@ use crate::grasp::{BestGrasp, GraspConfig};
 use crate::objects::Library;
 use crate::state::{BinSpec, HeapState};
 
+/// `--size` without a value: a 6 cm object, metres.
+const DEFAULT_MESH_SIZE: f32 = 0.06;
+/// `--density` without a value: water, kg/m³.
+const DEFAULT_MESH_DENSITY: f32 = 1000.0;
+
 /// Arguments of `budge-sim quality`.
 #[derive(Clone, Debug, clap::Args)]
 pub struct QualityArgs {
@@ -19,15 +24,15 @@ pub struct QualityArgs {
     /// hull), resting on the floor of the default bin at its centre.
     #[arg(long)]
     pub mesh: Option<PathBuf>,
-    /// With --mesh: longest bounding-box side of the mesh, metres.
-    #[arg(long, default_value_t = 0.06, requires = "mesh")]
-    pub size: f32,
+    /// With --mesh: longest bounding-box side of the mesh, metres [default: 0.06].
+    #[arg(long, requires = "mesh")]
+    pub size: Option<f32>,
     /// With --mesh: the mesh's rotation before it is set down, a quaternion "x,y,z,w".
     #[arg(long, value_delimiter = ',', requires = "mesh")]
     pub pose: Option<Vec<f32>>,
-    /// With --mesh: density, kg/m³.
-    #[arg(long, default_value_t = 1000.0, requires = "mesh")]
-    pub density: f32,
+    /// With --mesh: density, kg/m³ [default: 1000].
+    #[arg(long, requires = "mesh")]
+    pub density: Option<f32>,
     /// Seed of grasp sampling and perturbations (default: the heap's seed; 0 with --mesh).
     #[arg(long)]
     pub seed: Option<u64>,
@@ -46,9 +51,9 @@ impl QualityArgs {
         Self {
             heap: Some(heap),
             mesh: None,
-            size: 0.06,
+            size: None,
             pose: None,
-            density: 1000.0,
+            density: None,
             seed: None,
             json: false,
             assets: None,
@@ -59,6 +64,20 @@ impl QualityArgs {
 /// The scene to score: a saved heap (with its μ), or one mesh on the floor; the path names it
 /// in errors and in the table.
 fn scene_of(args: &QualityArgs) -> Result<(PathBuf, HeapState, Library, GraspConfig), SimError> {
+    // Checked here: clap's `requires = "mesh"` lets `--heap H --size S` through.
+    if args.mesh.is_none() {
+        for (given, name) in [
+            (args.size.is_some(), "--size"),
+            (args.density.is_some(), "--density"),
+            (args.pose.is_some(), "--pose"),
+        ] {
+            if given {
+                return Err(SimError::InvalidParameter(format!(
+                    "{name} describes the object of --mesh; a heap file records its own"
+                )));
+            }
+        }
+    }
     if let Some(mesh) = &args.mesh {
         let bad = |message: String| SimError::Mesh {
             path: mesh.clone(),
@@ -91,10 +110,10 @@ fn scene_of(args: &QualityArgs) -> Result<(PathBuf, HeapState, Library, GraspCon
         let state = single_mesh_state(
             &lib,
             name,
-            args.size,
+            args.size.unwrap_or(DEFAULT_MESH_SIZE),
             rotation,
             BinSpec::default(),
-            args.density,
+            args.density.unwrap_or(DEFAULT_MESH_DENSITY),
         )?;
         return Ok((mesh.clone(), state, lib, GraspConfig::default()));
     }
