@@ -22,11 +22,7 @@ impl Bin {
     #[new]
     fn new(min: [f32; 2], max: [f32; 2], wall_height: f32) -> Self {
         Self {
-            spec: BinSpec {
-                min,
-                max,
-                wall_height,
-            },
+            spec: BinSpec::new(min, max, wall_height),
         }
     }
 

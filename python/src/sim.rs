@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
-use budge_host::scene_file::{BinSpec, ClusterSpec, SceneFile, SCENE_FORMAT_VERSION};
+use budge_host::scene_file::{ClusterSpec, SceneFile, SCENE_FORMAT_VERSION};
 use budge_sim::camera::Camera;
 use budge_sim::geometry::heap_quality;
 use budge_sim::grasp::{BestGrasp as CoreBestGrasp, GraspConfig, SceneQuality};
@@ -154,11 +154,7 @@ impl Heap {
         let bin = &self.state.bin;
         let file = SceneFile {
             version: SCENE_FORMAT_VERSION,
-            bin: BinSpec {
-                min: bin.min,
-                max: bin.max,
-                wall_height: bin.wall_height,
-            },
+            bin: *bin,
             pusher: pusher.map(|p| p.spec),
             clusters: clusters
                 .iter()
@@ -245,11 +241,7 @@ impl Heap {
             )),
             cloud: render.cloud,
             camera_to_bin: camera.camera_to_bin(),
-            bin: BinSpec {
-                min: bin.min,
-                max: bin.max,
-                wall_height: bin.wall_height,
-            },
+            bin: *bin,
             pusher: None,
             read_ms: 0.0,
         })

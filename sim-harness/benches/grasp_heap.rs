@@ -47,7 +47,7 @@ fn mesh_heap() -> GraspScene {
     let heap = sample_heap(&lib, &params, 3).expect("heap");
     let shapes = build_shapes(&lib, &heap.state).expect("shapes");
     let objects = grasp_objects(&heap.state, &shapes).expect("geometry");
-    GraspScene::new(&objects, heap.state.bin.to_grasp()).expect("valid heap")
+    GraspScene::new(&objects, budge_sim::geometry::grasp_bin(&heap.state.bin)).expect("valid heap")
 }
 
 fn report(name: &str, scene: &GraspScene, cfg: &GraspConfig) {

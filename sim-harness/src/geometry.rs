@@ -50,14 +50,13 @@ impl ObjectGeometry {
     }
 }
 
-impl BinSpec {
-    /// The grasp oracle's view of this bin.
-    pub fn to_grasp(&self) -> BinBox {
-        BinBox {
-            min: self.min,
-            max: self.max,
-            wall_height: self.wall_height,
-        }
+/// The grasp oracle's view of a bin (the oracle crate depends on no planner crate, so it has
+/// its own bin box).
+pub fn grasp_bin(bin: &BinSpec) -> BinBox {
+    BinBox {
+        min: bin.min,
+        max: bin.max,
+        wall_height: bin.wall_height,
     }
 }
 
@@ -150,7 +149,7 @@ pub fn grasp_objects(
 pub fn heap_scene(state: &HeapState, lib: &Library, path: &Path) -> Result<GraspScene, SimError> {
     let shapes = build_shapes(lib, state)?;
     let objects = grasp_objects(state, &shapes)?;
-    GraspScene::new(&objects, state.bin.to_grasp()).map_err(|e| SimError::BadFile {
+    GraspScene::new(&objects, grasp_bin(&state.bin)).map_err(|e| SimError::BadFile {
         path: path.to_path_buf(),
         message: format!("grasp oracle: {e}"),
     })

@@ -194,7 +194,7 @@ fn sample_shape<R: Rng>(
 
 /// Samples, drops and settles one heap from `seed`. Same seed and parameters, same bits.
 pub fn sample_heap(lib: &Library, params: &HeapParams, seed: u64) -> Result<Heap, SimError> {
-    params.bin.check()?;
+    params.bin.check().map_err(SimError::InvalidParameter)?;
     let [c0, c1] = params.count_range;
     let [s0, s1] = params.size_range;
     let [fm, fs] = params.friction_mean_std;

@@ -20,7 +20,7 @@ pub mod cli;
 pub mod episode;
 pub mod episodes;
 pub mod error;
-pub mod exact;
+pub use budge_host::exact;
 pub mod geometry;
 pub use budge_grasp as grasp;
 pub mod heap;

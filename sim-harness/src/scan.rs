@@ -35,7 +35,7 @@ pub fn scan_and_segment(
     let segmented = segment_scan(
         &render.cloud,
         &camera.camera_to_bin(),
-        state.bin.to_core().into(),
+        state.bin,
         None,
         params,
         ClusterMethod::Auto,

@@ -34,79 +34,8 @@ pub const HEAP_FORMAT_VERSION: u32 = 3;
 /// a sampled heap shares). A file without `mesh_source` has its meshes looked up by name only.
 pub const HEAP_FORMAT_READS: [u32; 3] = [1, 2, HEAP_FORMAT_VERSION];
 
-/// The bin: inner rectangle, wall height and thickness, metres, bin frame.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct BinSpec {
-    /// Inner rectangle, lower corner (x, y), metres.
-    #[serde(with = "crate::exact::array")]
-    pub min: [f32; 2],
-    /// Inner rectangle, upper corner (x, y), metres.
-    #[serde(with = "crate::exact::array")]
-    pub max: [f32; 2],
-    /// Wall height above the floor, metres.
-    #[serde(with = "crate::exact::scalar")]
-    pub wall_height: f32,
-    /// Wall thickness, metres (outside the inner rectangle).
-    #[serde(with = "crate::exact::scalar")]
-    pub wall_thickness: f32,
-}
-
-impl Default for BinSpec {
-    /// A picking tote: 0.50 x 0.40 m inside, 0.12 m walls.
-    fn default() -> Self {
-        Self {
-            min: [0.0, 0.0],
-            max: [0.50, 0.40],
-            wall_height: 0.12,
-            wall_thickness: 0.02,
-        }
-    }
-}
-
-impl BinSpec {
-    /// Checks that every length is finite and the rectangle is not empty.
-    pub fn check(&self) -> Result<(), SimError> {
-        let all = [
-            self.min[0],
-            self.min[1],
-            self.max[0],
-            self.max[1],
-            self.wall_height,
-            self.wall_thickness,
-        ];
-        if all.iter().all(|v| v.is_finite())
-            && self.max[0] - self.min[0] > 0.02
-            && self.max[1] - self.min[1] > 0.02
-            && self.wall_height > 0.0
-            && self.wall_thickness > 0.0
-        {
-            Ok(())
-        } else {
-            Err(SimError::InvalidParameter(format!(
-                "bin {self:?}: lengths must be finite, the inner rectangle wider than 2 cm, \
-                 walls positive"
-            )))
-        }
-    }
-
-    /// Centre of the floor, bin frame, metres.
-    pub fn centre(&self) -> [f32; 3] {
-        [
-            0.5 * (self.min[0] + self.max[0]),
-            0.5 * (self.min[1] + self.max[1]),
-            0.0,
-        ]
-    }
-
-    /// The core's view of this bin.
-    pub fn to_core(&self) -> budge::Bin {
-        budge::Bin {
-            min: self.min,
-            max: self.max,
-            wall_height: self.wall_height,
-        }
-    }
-}
+/// The bin, as the host's files describe it (inner rectangle, wall height and thickness).
+pub use budge_host::scene_file::BinSpec;
 
 /// One object of a heap: what it is, what it is made of, where it is and how it moves.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -242,7 +171,7 @@ impl HeapState {
 
     /// Checks the bin and every object (finite values, unit quaternions, unique ids).
     pub fn check(&self) -> Result<(), String> {
-        self.bin.check().map_err(|e| e.to_string())?;
+        self.bin.check()?;
         if let Some(mu) = self.friction {
             if !(0.0..=2.0).contains(&mu) {
                 return Err(format!("heap friction {mu} must be within 0..2"));

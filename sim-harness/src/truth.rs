@@ -92,7 +92,7 @@ pub fn core_scene(
         )));
     }
     let mut scene = Box::new(
-        CoreScene::new(state.bin.to_core(), pusher).map_err(|e| SimError::Plan(e.to_string()))?,
+        CoreScene::new(state.bin.into(), pusher).map_err(|e| SimError::Plan(e.to_string()))?,
     );
     let mut ids = Vec::with_capacity(clusters.len());
     for c in clusters {

@@ -302,7 +302,7 @@ impl StillWindow {
 impl World {
     /// An empty bin.
     pub fn new(bin: BinSpec, seed: u64, params: SimParams) -> Result<Self, SimError> {
-        bin.check()?;
+        bin.check().map_err(SimError::InvalidParameter)?;
         params.check()?;
         let mut w = Self {
             params,

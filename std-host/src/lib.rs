@@ -15,6 +15,7 @@ pub mod cli;
 pub mod cloud;
 pub mod cluster;
 pub mod draw;
+pub mod exact;
 pub mod frame;
 pub mod hull;
 pub mod io;

@@ -1,10 +1,11 @@
 //! The scene JSON file: a bin, an optional pusher and segmented clusters, bin frame, metres.
 //!
 //! Schema (format version 1; `version` may be omitted and then means 1):
-//! `{"version": 1, "bin": {"min": [x, y], "max": [x, y], "wall_height": h},
+//! `{"version": 1, "bin": {"min": [x, y], "max": [x, y], "wall_height": h, "wall_thickness": t},
 //!   "pusher": {"width": w, "thickness": t, "height": h},
 //!   "clusters": [{"points": [[x, y, z], ...]}, ...]}`.
-//! Unknown fields are refused so a misspelt key is not silently ignored.
+//! (`wall_thickness` may be omitted.) Unknown fields are refused so a misspelt key is not
+//! silently ignored.
 
 use std::path::Path;
 
@@ -15,16 +16,93 @@ use crate::capacity::HostScene;
 /// The scene file format version this build reads and writes.
 pub const SCENE_FORMAT_VERSION: u32 = 1;
 
-/// Bin geometry as it appears in files: inner rectangle and wall height, bin frame, metres.
+/// Bin geometry as it appears in files (bin, scene and heap files): inner rectangle, wall height
+/// and wall thickness, bin frame, metres. Each value is written as the f64 holding the f32, so a
+/// file restores to the same bits, and a decimal a person writes (`0.4`) reads as the nearest
+/// f32 ([`crate::exact`]).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct BinSpec {
     /// Inner rectangle lower corner (x, y), metres.
+    #[serde(with = "crate::exact::array")]
     pub min: [f32; 2],
     /// Inner rectangle upper corner (x, y), metres.
+    #[serde(with = "crate::exact::array")]
     pub max: [f32; 2],
     /// Wall height above the floor (z = 0), metres.
+    #[serde(with = "crate::exact::scalar")]
     pub wall_height: f32,
+    /// Wall thickness outside the inner rectangle, metres: the simulator's walls and the
+    /// pictures use it; the planner does not (it plans inside the inner rectangle). Optional in
+    /// files, [`DEFAULT_WALL_THICKNESS`] when absent.
+    #[serde(with = "crate::exact::scalar", default = "default_wall_thickness")]
+    pub wall_thickness: f32,
+}
+
+/// Wall thickness of a bin file that gives none, metres.
+pub const DEFAULT_WALL_THICKNESS: f32 = 0.02;
+
+fn default_wall_thickness() -> f32 {
+    DEFAULT_WALL_THICKNESS
+}
+
+impl Default for BinSpec {
+    /// A picking tote: 0.50 x 0.40 m inside, 0.12 m walls 2 cm thick.
+    fn default() -> Self {
+        Self {
+            min: [0.0, 0.0],
+            max: [0.50, 0.40],
+            wall_height: 0.12,
+            wall_thickness: DEFAULT_WALL_THICKNESS,
+        }
+    }
+}
+
+impl BinSpec {
+    /// A bin with the default wall thickness.
+    pub const fn new(min: [f32; 2], max: [f32; 2], wall_height: f32) -> Self {
+        Self {
+            min,
+            max,
+            wall_height,
+            wall_thickness: DEFAULT_WALL_THICKNESS,
+        }
+    }
+
+    /// Checks that every length is finite, the inner rectangle wider than 2 cm in x and y and
+    /// the walls positive; the refusal names the bin.
+    pub fn check(&self) -> Result<(), String> {
+        let all = [
+            self.min[0],
+            self.min[1],
+            self.max[0],
+            self.max[1],
+            self.wall_height,
+            self.wall_thickness,
+        ];
+        if all.iter().all(|v| v.is_finite())
+            && self.max[0] - self.min[0] > 0.02
+            && self.max[1] - self.min[1] > 0.02
+            && self.wall_height > 0.0
+            && self.wall_thickness > 0.0
+        {
+            Ok(())
+        } else {
+            Err(format!(
+                "bin {self:?}: lengths must be finite, the inner rectangle wider than 2 cm, \
+                 walls positive"
+            ))
+        }
+    }
+
+    /// Centre of the floor, bin frame, metres.
+    pub fn centre(&self) -> [f32; 3] {
+        [
+            0.5 * (self.min[0] + self.max[0]),
+            0.5 * (self.min[1] + self.max[1]),
+            0.0,
+        ]
+    }
 }
 
 impl From<BinSpec> for budge::Bin {
@@ -38,12 +116,9 @@ impl From<BinSpec> for budge::Bin {
 }
 
 impl From<budge::Bin> for BinSpec {
+    /// The core's bin, with the default wall thickness (the core has none).
     fn from(b: budge::Bin) -> Self {
-        BinSpec {
-            min: b.min,
-            max: b.max,
-            wall_height: b.wall_height,
-        }
+        BinSpec::new(b.min, b.max, b.wall_height)
     }
 }
 

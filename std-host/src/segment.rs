@@ -210,11 +210,7 @@ mod tests {
 
     #[test]
     fn crop_keeps_the_interior_and_floor_removal_the_objects() {
-        let bin = BinSpec {
-            min: [0.0, 0.0],
-            max: [0.5, 0.4],
-            wall_height: 0.1,
-        };
+        let bin = BinSpec::new([0.0, 0.0], [0.5, 0.4], 0.1);
         let params = SegmentParams::default();
         let mut pts = BinPoints {
             width: 5,

@@ -59,15 +59,16 @@ pub fn ten_boxes() -> Vec<BoxObject> {
         .collect()
 }
 
-/// The bin of [`ten_boxes`]: 0.6 x 0.4 m, walls 0.15 m.
+/// The bin of [`ten_boxes`]: 0.6 x 0.4 m, walls 0.15 m high and 1 cm thick.
 pub const BIN: BinSpec = BinSpec {
     min: [0.0, 0.0],
     max: [0.6, 0.4],
     wall_height: 0.15,
+    wall_thickness: 0.01,
 };
 
 /// Wall thickness of the rendered bin, m.
-const WALL: f64 = 0.01;
+const WALL: f64 = BIN.wall_thickness as f64;
 
 /// Ray / axis-aligned box (in the box's own frame) slab intersection: entry distance.
 fn slab(o: [f64; 3], d: [f64; 3], lo: [f64; 3], hi: [f64; 3]) -> Option<f64> {

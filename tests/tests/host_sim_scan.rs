@@ -74,7 +74,7 @@ fn sim_render_segments_into_its_true_objects() {
         );
     }
     // Purity: every cluster's pixels carry one object's label.
-    let bin: budge_host::scene_file::BinSpec = state.bin.to_core().into();
+    let bin = state.bin;
     let mut pts = budge_host::frame::to_bin_frame(&r.cloud, &cam.camera_to_bin());
     budge_host::segment::crop(&mut pts, &bin, &params);
     budge_host::segment::remove_floor(&mut pts, &params);

@@ -173,7 +173,8 @@ pub fn assess(
     let refused = |e: crate::grasp::GraspError| {
         SimError::Internal(format!("grasp oracle on heap {}: {e}", state.seed))
     };
-    let scene = GraspScene::new(&objects, state.bin.to_grasp()).map_err(refused)?;
+    let scene =
+        GraspScene::new(&objects, crate::geometry::grasp_bin(&state.bin)).map_err(refused)?;
     let quality = evaluate(&scene, &state.grasp_config(base), seed).map_err(refused)?;
     Ok(Assessment {
         quality: Some(quality),

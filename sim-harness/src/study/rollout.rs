@@ -171,7 +171,7 @@ fn separation(centroids: &[[f32; 3]], state: &HeapState) -> Result<f32, SimError
     if centroids.is_empty() {
         return Ok(0.0);
     }
-    budge::metrics::mean_separation(centroids, &state.bin.to_core())
+    budge::metrics::mean_separation(centroids, &budge::Bin::from(state.bin))
         .map_err(|e| SimError::Internal(format!("mean separation: {e}")))
 }
 
