@@ -275,25 +275,20 @@ pub struct EpisodeConfig {
 }
 
 impl EpisodeConfig {
-    /// The configuration of `settings` with default heap, oracle, planner and push parameters.
+    /// The configuration of `settings` on heaps of `heap` (its object count replaced by the
+    /// settings'), with the default oracle, planner and push parameters.
     pub fn new(settings: EpisodeSettings, heap: HeapParams, shard: Shard) -> Self {
         Self {
-            settings,
             heap: HeapParams {
-                count: None,
+                count: settings.count,
                 ..heap
             },
+            settings,
             grasp: GraspConfig::default(),
             planner: budge::Config::default(),
             push: PushParams::default(),
             shard,
         }
-        .with_count()
-    }
-
-    fn with_count(mut self) -> Self {
-        self.heap.count = self.settings.count;
-        self
     }
 
     /// Checks the settings, the oracle, the planner and the shard.
@@ -726,7 +721,7 @@ pub fn run_episode(
                         }
                         psi = Some(v);
                     }
-                    // No grasp at all: Ψ_g = 0 <= Ψ_p, the push is taken.
+                    // No grasp at all: grasping earns nothing, so the planned push is taken.
                     _ => chosen_push = Some(push),
                 }
             }
