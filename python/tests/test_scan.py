@@ -65,8 +65,10 @@ def test_scan_errors(scan_file, tmp_path):
     bad.write_text("ply\nformat ascii 1.0\nend_header\n")
     with pytest.raises(budge.ScanError, match="bad.ply"):
         budge.read_scan(bad, BIN)
+    xyz = tmp_path / "scan.xyz"
+    xyz.write_text("0.1 0.2 0.3\n")
     with pytest.raises(ValueError, match="unknown scan format"):
-        budge.read_scan(tmp_path / "scan.xyz", BIN)
+        budge.read_scan(xyz, BIN)
     with pytest.raises(budge.ScanError, match="nobin.toml"):
         budge.read_scan(scan_file, tmp_path / "nobin.toml")
     tif = tmp_path / "depth.tif"
