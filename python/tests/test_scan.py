@@ -72,7 +72,7 @@ def test_scan_errors(scan_file, tmp_path):
     with pytest.raises(budge.ScanError, match="nobin.toml"):
         budge.read_scan(scan_file, tmp_path / "nobin.toml")
     tif = tmp_path / "depth.tif"
-    tif.write_bytes(b"")
+    tif.write_bytes(b"II*\x00")
     with pytest.raises(ValueError, match="intrinsics"):
         budge.read_scan(tif, BIN)
     scan = budge.read_scan(scan_file, BIN, units="metres")
