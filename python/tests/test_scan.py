@@ -76,8 +76,9 @@ def test_scan_errors(scan_file, tmp_path):
     with pytest.raises(ValueError, match="intrinsics"):
         budge.read_scan(tif, BIN)
     scan = budge.read_scan(scan_file, BIN, units="metres")
+    # The area minimum keeps this scan's small clusters; a point minimum above its size leaves none.
     with pytest.raises(budge.SegmentError, match="scan.ply: no cluster found"):
-        budge.segment(scan)
+        budge.segment(scan, min_cluster_size=10**6)
     with pytest.raises(budge.SegmentError, match="bad segmentation parameters"):
         budge.segment(scan, cluster_tolerance=-1.0)
     with pytest.raises(TypeError, match="unknown segmentation parameter `tolerance`"):
