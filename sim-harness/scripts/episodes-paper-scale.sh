@@ -8,14 +8,18 @@
 #
 #   sim-harness/scripts/episodes-paper-scale.sh [HEAPS_THRESHOLD] [HEAPS_PSI] [OUT]
 #
-# Extra arguments for every run go in EPISODE_ARGS (e.g. EPISODE_ARGS="--objects procedural").
+# NICE sets the runs' niceness (default 19). Extra arguments for every run go in EPISODE_ARGS (e.g. EPISODE_ARGS="--objects procedural").
 set -euo pipefail
 threshold_heaps="${1:-200}"
 psi_heaps="${2:-50}"
 out="${3:-episodes-scale}"
 cd "$(dirname "$0")/../.."
-cargo build --release -p budge-sim
-bin="${CARGO_TARGET_DIR:-target}/release/budge-sim"
+# BIN: a budge-sim binary to use instead of building one (e.g. a copy that a rebuild during
+# a long run cannot replace).
+if [ -z "${BIN:-}" ]; then
+  cargo build --release -p budge-sim
+fi
+bin="${BIN:-${CARGO_TARGET_DIR:-target}/release/budge-sim}"
 mkdir -p "$out"
 uptime | tee -a "$out/uptime.txt"
 for rule in threshold psi psi-core; do
@@ -25,7 +29,7 @@ for rule in threshold psi psi-core; do
   [ -e "$out/$rule/journal.jsonl" ] && resume=(--resume)
   TIMEFORMAT="$rule: %R s wall, %U s user, %S s system"
   # shellcheck disable=SC2086 # EPISODE_ARGS is a list of arguments
-  time nice -n 19 "$bin" episodes --heaps "$heaps" --seed 0 --policy all --rule "$rule" \
+  time nice -n "${NICE:-19}" "$bin" episodes --heaps "$heaps" --seed 0 --policy all --rule "$rule" \
     ${EPISODE_ARGS:-} "${resume[@]}" --out "$out/$rule" > "$out/$rule.log" 2> "$out/$rule.progress"
   tail -n 7 "$out/$rule.log"
   uptime | tee -a "$out/uptime.txt"

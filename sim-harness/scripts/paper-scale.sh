@@ -11,7 +11,7 @@
 #   sim-harness/scripts/paper-scale.sh [HEAPS] [OUT]
 #
 # PARTIAL=1 merges only the shards finished so far (`study analyse --partial`; report.md says
-# which). Extra study arguments go in STUDY_ARGS (e.g. STUDY_ARGS="--oracle-repeats 4"). About
+# which). NICE sets the runs' niceness (default 19). Extra study arguments go in STUDY_ARGS (e.g. STUDY_ARGS="--oracle-repeats 4"). About
 # 12 min per 1000 ground-truth heaps on an idle 2-core machine (the scan arm up to twice that).
 set -euo pipefail
 heaps="${1:-1000}"
@@ -49,7 +49,7 @@ if [ "${PARTIAL:-0}" != 1 ]; then
       mkdir -p "$out/$arm"
       # shellcheck disable=SC2046,SC2086 # the arm's and STUDY_ARGS' words are arguments
       /usr/bin/time -f "$arm\t$s\t%e\t%U\t%S\t%M" -a -o "$out/times.tsv" \
-        nice -n 19 "$bin" study --heaps "$heaps" --seed 0 $(arm_args "$arm") ${STUDY_ARGS:-} \
+        nice -n "${NICE:-19}" "$bin" study --heaps "$heaps" --seed 0 $(arm_args "$arm") ${STUDY_ARGS:-} \
         --shard "$s/$shards" "${resume[@]}" --out "$dir" > "$dir.log" 2> "$dir.progress"
       touch "$dir/done"
       tail -n 1 "$dir.log"
