@@ -87,6 +87,61 @@ impl Default for JawConfig {
     }
 }
 
+/// Ferrari–Canny ε of a parallel-jaw grasp (Dex-Net 2.0's `ferrari_canny_L1`), an opt-in
+/// metric beside wrench resistance.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct FerrariCannyConfig {
+    /// Soft-finger contacts: each finger also resists torsion about its normal (Dex-Net
+    /// `soft_fingers: 1`). Without it a two-finger grasp cannot resist torque about the line
+    /// through its contacts and ε = 0.
+    pub soft_fingers: bool,
+    /// Factor on torques (1/m) so that they compare with forces; `None` uses the object's
+    /// length scale (largest distance of a vertex from the centre of mass), as wrench
+    /// resistance does. Dex-Net's config sets 1000 for its metre-scaled meshes.
+    pub torque_scaling: Option<f64>,
+}
+
+impl FerrariCannyConfig {
+    /// Refuses a torque scaling that is not finite and positive.
+    pub fn validate(&self) -> Result<(), GraspError> {
+        match self.torque_scaling {
+            Some(s) if !(s.is_finite() && s > 0.0) => Err(GraspError::BadConfig(
+                "ferrari_canny.torque_scaling must be finite and positive",
+            )),
+            _ => Ok(()),
+        }
+    }
+}
+
+impl Default for FerrariCannyConfig {
+    fn default() -> Self {
+        Self {
+            soft_fingers: true,
+            torque_scaling: None,
+        }
+    }
+}
+
+/// What a grasp's perturbed trials are scored by.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(tag = "name", rename_all = "snake_case")]
+pub enum QualityMetric {
+    /// Fraction of trials in which bounded contact forces cancel the weight (Dex-Net 2.0's
+    /// robust wrench resistance, Dex-Net 3.0's for suction): the study's metric.
+    #[default]
+    WrenchResistance,
+    /// Mean Ferrari–Canny ε over the trials, 0 for a trial whose jaws miss or collide
+    /// (Dex-Net 2.0's robust ε). Parallel-jaw grasps only: suction is not scored.
+    FerrariCanny(FerrariCannyConfig),
+}
+
+impl QualityMetric {
+    /// Whether this is the default, [`QualityMetric::WrenchResistance`].
+    pub fn is_wrench_resistance(&self) -> bool {
+        matches!(self, Self::WrenchResistance)
+    }
+}
+
 /// The suction cup (Dex-Net 3.0 seal and ring-contact models).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct SuctionConfig {

@@ -41,4 +41,7 @@ pub enum GraspError {
         /// The largest accepted |axis · approach|.
         tolerance: f32,
     },
+    /// A wrench set given for Ferrari–Canny ε is unusable.
+    #[error("wrench set: {0}")]
+    BadWrench(&'static str),
 }

@@ -8,7 +8,7 @@ use crate::robust::{rng_for, Perturbation, Stream};
 use crate::suction;
 use crate::{
     BestGrasp, Grasp, GraspConfig, GraspError, GraspScene, GripperSummary, JawGrasp, ObjectQuality,
-    SceneQuality, ScoredGrasp, SuctionGrasp, QUALITY_FORMAT_VERSION,
+    QualityMetric, SceneQuality, ScoredGrasp, SuctionGrasp, QUALITY_FORMAT_VERSION,
 };
 
 /// Robust quality of one grasp: (quality, solver failures). Work: `samples` trials.
@@ -30,6 +30,25 @@ pub(crate) fn robust_quality(
     (ok as f64 / samples as f64, failed)
 }
 
+/// Mean Ferrari–Canny ε of one grasp over `samples` trials drawn as [`robust_quality`]
+/// draws them: (mean ε, trials whose wrench set was refused, counted as 0).
+pub(crate) fn robust_epsilon(
+    samples: usize,
+    rng: &mut rand_pcg::Pcg64,
+    cfg: &GraspConfig,
+    mut trial: impl FnMut(&Perturbation) -> Option<f64>,
+) -> (f64, usize) {
+    let (mut sum, mut failed) = (0.0_f64, 0_usize);
+    for _ in 0..samples {
+        let pert = Perturbation::sample(rng, &cfg.robust, &cfg.contact);
+        match trial(&pert) {
+            Some(eps) => sum += eps,
+            None => failed += 1,
+        }
+    }
+    (sum / samples as f64, failed)
+}
+
 /// Picks the best of scored grasps: highest quality, the earliest among equals.
 fn summarise(sampled: usize, scored: Vec<(f64, usize, Grasp)>) -> GripperSummary {
     let kept = scored.len();
@@ -48,12 +67,22 @@ fn summarise(sampled: usize, scored: Vec<(f64, usize, Grasp)>) -> GripperSummary
     }
 }
 
-fn object_quality(scene: &GraspScene, index: usize, cfg: &GraspConfig, seed: u64) -> ObjectQuality {
+fn object_quality(
+    scene: &GraspScene,
+    index: usize,
+    cfg: &GraspConfig,
+    seed: u64,
+    metric: &QualityMetric,
+) -> ObjectQuality {
     let obj = &scene.objects[index];
     let mut rng = rng_for(seed, Stream::JawSampling, index, 0);
     let jaws = jaw::sample_jaw_grasps(scene, index, cfg, &mut rng);
-    let mut rng = rng_for(seed, Stream::SuctionSampling, index, 0);
-    let cups = suction::sample_suction_grasps(scene, index, cfg, &mut rng);
+    let cups = if metric.is_wrench_resistance() {
+        let mut rng = rng_for(seed, Stream::SuctionSampling, index, 0);
+        suction::sample_suction_grasps(scene, index, cfg, &mut rng)
+    } else {
+        Vec::new()
+    };
     // Algorithm 1: prune by collision, then by proximity to a grasp kept earlier. Each grasp
     // keeps the robust stream of its sampling index, so pruning never changes a kept score.
     let jaw_free: Vec<(usize, JawGrasp)> = jaws
@@ -67,9 +96,18 @@ fn object_quality(scene: &GraspScene, index: usize, cfg: &GraspConfig, seed: u64
         .par_iter()
         .map(|(k, g)| {
             let mut rng = rng_for(seed, Stream::JawRobust, index, *k);
-            let (q, f) = robust_quality(cfg.robust.samples, &mut rng, cfg, |p| {
-                jaw::jaw_trial(scene, index, g, p, cfg)
-            });
+            let (q, f) = match metric {
+                QualityMetric::WrenchResistance => {
+                    robust_quality(cfg.robust.samples, &mut rng, cfg, |p| {
+                        jaw::jaw_trial(scene, index, g, p, cfg)
+                    })
+                }
+                QualityMetric::FerrariCanny(fc) => {
+                    robust_epsilon(cfg.robust.samples, &mut rng, cfg, |p| {
+                        jaw::jaw_epsilon_trial(scene, index, g, p, cfg, fc)
+                    })
+                }
+            };
             (q, f, Grasp::ParallelJaw(*g))
         })
         .collect();
@@ -126,10 +164,26 @@ pub fn evaluate(
     cfg: &GraspConfig,
     seed: u64,
 ) -> Result<SceneQuality, GraspError> {
+    evaluate_with_metric(scene, cfg, seed, &QualityMetric::WrenchResistance)
+}
+
+/// [`evaluate`] with the grasps scored by `metric`. Under
+/// [`QualityMetric::FerrariCanny`] only parallel-jaw grasps are sampled and scored (each
+/// trial enumerates the facets of a 6-D wrench hull, see [`crate::wrench_hull_epsilon`]),
+/// with the same grasps, pruning and perturbations as wrench resistance.
+pub fn evaluate_with_metric(
+    scene: &GraspScene,
+    cfg: &GraspConfig,
+    seed: u64,
+    metric: &QualityMetric,
+) -> Result<SceneQuality, GraspError> {
     cfg.validate()?;
+    if let QualityMetric::FerrariCanny(fc) = metric {
+        fc.validate()?;
+    }
     let objects: Vec<ObjectQuality> = (0..scene.objects.len())
         .into_par_iter()
-        .map(|i| object_quality(scene, i, cfg, seed))
+        .map(|i| object_quality(scene, i, cfg, seed, metric))
         .collect();
     let best_jaw = best_of(&objects, |o| o.parallel_jaw.best);
     let best_suction = best_of(&objects, |o| o.suction.best);
@@ -145,5 +199,6 @@ pub fn evaluate(
         best_jaw,
         best_suction,
         best_overall,
+        metric: *metric,
     })
 }

@@ -1,11 +1,14 @@
 //! Scoring grasps the caller gives: collision check, nominal trial and robust quality.
 
-use crate::evaluate::robust_quality;
+use crate::evaluate::{robust_epsilon, robust_quality};
 use crate::geometry::PreparedObject;
 use crate::jaw::{self, Trial};
 use crate::robust::{rng_for, Perturbation, Stream};
 use crate::suction;
-use crate::{GraspConfig, GraspError, GraspReport, GraspScene, JawGrasp, SuctionGrasp};
+use crate::{
+    EpsilonReport, FerrariCannyConfig, GraspConfig, GraspError, GraspReport, GraspScene, JawGrasp,
+    SuctionGrasp,
+};
 
 /// Stream index used for a grasp the caller passes in (sampled grasps use 0..N).
 const GIVEN_GRASP: usize = 0xFFFF;
@@ -69,6 +72,39 @@ pub fn evaluate_jaw_grasp(
     Ok(given_grasp_report(collision_free, rng, cfg, |p| {
         jaw::jaw_trial(scene, index, grasp, p, cfg)
     }))
+}
+
+/// Ferrari–Canny ε of a given parallel-jaw grasp on object `index`: in the unperturbed world
+/// and its mean over the perturbed trials (the same trials [`evaluate_jaw_grasp`] draws for
+/// the same seed).
+pub fn evaluate_jaw_grasp_epsilon(
+    scene: &GraspScene,
+    index: usize,
+    grasp: &JawGrasp,
+    cfg: &GraspConfig,
+    fc: &FerrariCannyConfig,
+    seed: u64,
+) -> Result<EpsilonReport, GraspError> {
+    cfg.validate()?;
+    fc.validate()?;
+    object_index(scene, index)?;
+    check_jaw_frame(grasp)?;
+    let collision_free = !jaw::jaw_grasp_collides(scene, grasp, &cfg.jaw);
+    let trial = |p: &Perturbation| jaw::jaw_epsilon_trial(scene, index, grasp, p, cfg, fc);
+    let nominal_epsilon = trial(&Perturbation::none(&cfg.contact))
+        .ok_or(GraspError::BadWrench("the nominal wrench set was refused"))?;
+    let (robust_epsilon, failures) = if collision_free {
+        let mut rng = rng_for(seed, Stream::JawRobust, index, GIVEN_GRASP);
+        robust_epsilon(cfg.robust.samples, &mut rng, cfg, trial)
+    } else {
+        (0.0, 0)
+    };
+    Ok(EpsilonReport {
+        collision_free,
+        nominal_epsilon,
+        robust_epsilon,
+        failures,
+    })
 }
 
 /// A given grasp's report: its trial in the unperturbed world and, when it is collision-free,

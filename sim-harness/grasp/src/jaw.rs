@@ -6,7 +6,8 @@ use rand_pcg::Pcg64;
 use serde::{Deserialize, Serialize};
 
 use crate::collision::{jaw_closing_collides, jaw_collides, Obstacles};
-use crate::config::{ContactConfig, GraspConfig, JawConfig};
+use crate::config::{ContactConfig, FerrariCannyConfig, GraspConfig, JawConfig};
+use crate::epsilon::{jaw_wrenches, wrench_hull_epsilon};
 use crate::geometry::{complete_frame, PreparedObject, SurfaceHit};
 use crate::robust::Perturbation;
 use crate::wrench::{Limit, WrenchProblem};
@@ -258,30 +259,28 @@ pub(crate) enum Trial {
     SolverFailed,
 }
 
-/// Whether the grasp holds object `index` of `scene` in one perturbed world: the jaws
-/// close on the moved object, the open gripper (at the grasp pose and along the approach)
-/// misses the bin, every other object and the moved object itself, the closing fingers
-/// pass no other object, and bounded contact forces cancel the weight.
-pub(crate) fn jaw_trial(
+/// The contacts of the grasp on object `index` of `scene` in one perturbed world, with world
+/// gravity and the jaw axis in the object's frame: `None` when the jaws miss the moved
+/// object, the open gripper (at the grasp pose and along the approach) hits the bin, another
+/// object or the moved object itself, or the closing fingers pass another object.
+pub(crate) fn perturbed_contacts(
     scene: &GraspScene,
     index: usize,
     grasp: &JawGrasp,
     pert: &Perturbation,
     cfg: &GraspConfig,
-) -> Trial {
+) -> Option<([SurfaceHit; 2], Vector<f32>, Vector<f32>)> {
     let obj = &scene.objects[index];
     let centre = Point::from(grasp.centre);
     let axis = Vector::from(grasp.axis);
     let approach = Vector::from(grasp.approach);
     let (c, [axis_o, _], gravity) = pert.apply(&centre, [axis, axis], &obj.com);
-    let Some(hits) = close_jaws(obj, &c, &axis_o, cfg.jaw.max_opening) else {
-        return Trial::Fails;
-    };
+    let hits = close_jaws(obj, &c, &axis_o, cfg.jaw.max_opening)?;
     let (c_w, [axis_w, approach_w]) = pert.gripper_in_world(&centre, [axis, approach]);
     let around = Obstacles::all(&scene.bin_shapes, &scene.objects);
     let open = around.moving(index, pert.object_pose(&obj.com));
     if jaw_collides(&c_w, &axis_w, &approach_w, &cfg.jaw, &open) {
-        return Trial::Fails;
+        return None;
     }
     let travel = hits.map(|h| h.toi);
     if jaw_closing_collides(
@@ -292,8 +291,24 @@ pub(crate) fn jaw_trial(
         &cfg.jaw,
         &around.without(index),
     ) {
-        return Trial::Fails;
+        return None;
     }
+    Some((hits, gravity, axis_o))
+}
+
+/// Whether the grasp holds object `index` of `scene` in one perturbed world: the contacts
+/// of [`perturbed_contacts`] exist and bounded contact forces cancel the weight.
+pub(crate) fn jaw_trial(
+    scene: &GraspScene,
+    index: usize,
+    grasp: &JawGrasp,
+    pert: &Perturbation,
+    cfg: &GraspConfig,
+) -> Trial {
+    let obj = &scene.objects[index];
+    let Some((hits, gravity, _)) = perturbed_contacts(scene, index, grasp, pert, cfg) else {
+        return Trial::Fails;
+    };
     if squeeze_certificate(obj, &hits, &gravity, pert.friction, &cfg.contact, &cfg.jaw) {
         return Trial::Resists;
     }
@@ -308,6 +323,24 @@ pub(crate) fn jaw_trial(
         Some(_) => Trial::Fails,
         None => Trial::SolverFailed,
     }
+}
+
+/// Ferrari–Canny ε of the grasp in one perturbed world: 0 when [`perturbed_contacts`] finds
+/// none, `None` when the wrench set is refused.
+pub(crate) fn jaw_epsilon_trial(
+    scene: &GraspScene,
+    index: usize,
+    grasp: &JawGrasp,
+    pert: &Perturbation,
+    cfg: &GraspConfig,
+    fc: &FerrariCannyConfig,
+) -> Option<f64> {
+    let Some((hits, _, axis_o)) = perturbed_contacts(scene, index, grasp, pert, cfg) else {
+        return Some(0.0);
+    };
+    let obj = &scene.objects[index];
+    let wrenches = jaw_wrenches(obj, &hits, &axis_o, pert.friction, &cfg.contact, fc);
+    wrench_hull_epsilon(&wrenches).ok()
 }
 
 /// A unit direction within `half_angle` of the unit vector `axis`, uniform in angle and

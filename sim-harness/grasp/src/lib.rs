@@ -18,6 +18,7 @@
 
 mod collision;
 pub mod config;
+mod epsilon;
 mod error;
 mod evaluate;
 mod geometry;
@@ -32,15 +33,19 @@ pub mod suction;
 mod wrench;
 
 pub use config::{
-    ContactConfig, GraspConfig, JawConfig, ProximityConfig, RobustConfig, SuctionConfig,
+    ContactConfig, FerrariCannyConfig, GraspConfig, JawConfig, ProximityConfig, QualityMetric,
+    RobustConfig, SuctionConfig,
 };
+pub use epsilon::{wrench_hull_epsilon, MAX_WRENCHES};
 pub use error::GraspError;
-pub use evaluate::evaluate;
-pub use given::{evaluate_jaw_grasp, evaluate_suction_grasp, jaw_contacts};
+pub use evaluate::{evaluate, evaluate_with_metric};
+pub use given::{
+    evaluate_jaw_grasp, evaluate_jaw_grasp_epsilon, evaluate_suction_grasp, jaw_contacts,
+};
 pub use jaw::JawGrasp;
 pub use report::{
-    BestGrasp, Grasp, GraspReport, GripperSummary, ObjectQuality, SceneQuality, ScoredGrasp,
-    QUALITY_FORMAT_VERSION,
+    BestGrasp, EpsilonReport, Grasp, GraspReport, GripperSummary, ObjectQuality, SceneQuality,
+    ScoredGrasp, QUALITY_FORMAT_VERSION,
 };
 pub use scene::{BinBox, GraspObject, GraspScene};
 pub use suction::SuctionGrasp;

@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::{JawGrasp, SuctionGrasp};
+use crate::{JawGrasp, QualityMetric, SuctionGrasp};
 
 /// Version of the JSON written for a [`SceneQuality`].
 pub const QUALITY_FORMAT_VERSION: u32 = 1;
@@ -98,6 +98,10 @@ pub struct SceneQuality {
     pub best_suction: Option<BestGrasp>,
     /// The grasp reaching Q*_o (the jaw grasp on a tie).
     pub best_overall: Option<BestGrasp>,
+    /// What the qualities are; written only when it is not wrench resistance. Under
+    /// Ferrari–Canny every quality is a robust ε and suction is not scored (Q*_s = 0).
+    #[serde(default, skip_serializing_if = "QualityMetric::is_wrench_resistance")]
+    pub metric: QualityMetric,
 }
 
 /// How one given grasp fares.
@@ -111,4 +115,17 @@ pub struct GraspReport {
     pub quality: f64,
     /// Perturbed samples whose QP did not converge.
     pub solver_failures: usize,
+}
+
+/// Ferrari–Canny ε of one given parallel-jaw grasp.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct EpsilonReport {
+    /// The gripper is free of the bin and all objects at the pose and along the approach.
+    pub collision_free: bool,
+    /// ε in the unperturbed world (0 when the jaws miss or collide).
+    pub nominal_epsilon: f64,
+    /// Mean ε over the perturbed trials; 0 when the gripper collides.
+    pub robust_epsilon: f64,
+    /// Perturbed trials whose wrench set was refused (counted as ε = 0).
+    pub failures: usize,
 }
