@@ -119,12 +119,15 @@ impl PreparedObject {
                 return Err(bad("a convex-piece point is not finite or beyond 1 km"));
             }
             let pts: Vec<Point<f32>> = piece.iter().map(|v| Point::from(*v)).collect();
-            let hull = ConvexPolyhedron::from_convex_hull(&pts)
-                .ok_or_else(|| bad("a convex piece is degenerate (flat or fewer than 4 points)"))?;
-            // parry builds a hull of coplanar points too; it has no volume to collide with.
-            if hull.mass_properties(1.0).mass() <= MIN_PIECE_VOLUME {
-                return Err(bad("a convex piece is flat (no volume)"));
-            }
+            // A piece without volume (flat, fewer than 4 distinct points, or a sliver whose
+            // hull f32 rounding of the posed points breaks) has nothing to collide with: it is
+            // left out, as the simulator's collider builder leaves it out. parry builds a
+            // hull of coplanar points too, hence the volume check.
+            let Some(hull) = ConvexPolyhedron::from_convex_hull(&pts)
+                .filter(|h| h.mass_properties(1.0).mass() > MIN_PIECE_VOLUME)
+            else {
+                continue;
+            };
             piece_aabbs.push(Aabb::from_points(pts.iter().copied()));
             let adj = hull.vertices_adj_to_face();
             let planes = hull
@@ -139,6 +142,11 @@ impl PreparedObject {
                 .collect();
             piece_planes.push(planes);
             pieces.push(hull);
+        }
+        if pieces.is_empty() {
+            return Err(bad(
+                "no convex piece has volume (each is flat or has fewer than 4 distinct points)",
+            ));
         }
         let com = Point::from(obj.com);
         let length_scale = verts

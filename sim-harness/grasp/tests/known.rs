@@ -506,6 +506,20 @@ fn degenerate_input_never_panics() {
         [0.1, 0.1, 0.0],
     ]];
     assert!(GraspScene::new(&[flat], bin()).is_err());
+    // A flat piece beside a solid one is left out (nothing to collide with): the object
+    // scores exactly as without it.
+    let mut with_flat = cube4(6, 0.2, 0.15);
+    let solid = with_flat.clone();
+    with_flat.convex_pieces.push(vec![
+        [0.19, 0.14, 0.03],
+        [0.21, 0.14, 0.03],
+        [0.19, 0.16, 0.03],
+        [0.21, 0.16, 0.03],
+    ]);
+    assert_eq!(
+        evaluate(&scene(&[with_flat]), &cfg, 3).unwrap(),
+        evaluate(&scene(&[solid]), &cfg, 3).unwrap()
+    );
     // Repeated points only.
     let mut dup = cube4(2, 0.2, 0.15);
     dup.convex_pieces = vec![vec![[0.1, 0.1, 0.1]; 6]];
