@@ -470,6 +470,28 @@ mod tests {
     }
 
     #[test]
+    fn a_top_exactly_the_margin_under_the_fingertips_passes_under() {
+        let c = Config::default();
+        let z = 0.03;
+        let s = scene(&[
+            square(0.25, 0.2, 0.02, 0.06),
+            square(0.15, 0.2, 0.02, z - c.collision_margin),
+        ]);
+        let (start, end) = ([0.15, 0.2, z], [0.26, 0.2, z]);
+        assert!(check(&s, &c, 0, start, end, Strictness::Full).is_ok());
+        assert!(!is_obstacle(&s.footprints()[1], z, c.collision_margin));
+        let higher = f32::from_bits((z - c.collision_margin).to_bits() + 1);
+        let s = scene(&[
+            square(0.25, 0.2, 0.02, 0.06),
+            square(0.15, 0.2, 0.02, higher),
+        ]);
+        assert_eq!(
+            check(&s, &c, 0, start, end, Strictness::Full),
+            Err(Inadmissible::StartOverlaps { cluster: 1 })
+        );
+    }
+
+    #[test]
     fn low_objects_pass_under_the_fingers() {
         let c = Config::default();
         let s = scene(&[
@@ -486,6 +508,205 @@ mod tests {
             Strictness::Full
         )
         .is_ok());
+    }
+
+    #[test]
+    fn push_height_keeps_two_millimetres_of_finger_overlap() {
+        let c = Config::default();
+        let top = |h: f32| scene(&[square(0.25, 0.2, 0.02, h)]).footprints()[0].clone();
+        // Half of 1.1 cm is under the 1 cm floor, and at 1 cm the fingers overlap 1 mm only.
+        assert_eq!(push_height(&top(0.011), &c), None);
+        assert_eq!(push_height(&top(0.0125), &c), Some(0.01));
+        assert_eq!(push_height(&top(0.08), &c), Some(0.04));
+        assert_eq!(push_height(&top(0.2), &c), Some(0.05));
+    }
+
+    #[test]
+    fn the_lowest_push_height_is_admissible_and_below_it_is_not() {
+        let c = Config::default();
+        let s = scene(&[square(0.25, 0.2, 0.02, 0.04)]);
+        let at = |z: f32| check(&s, &c, 0, [0.15, 0.2, z], [0.25, 0.2, z], Strictness::Full);
+        assert!(at(c.min_push_height).is_ok());
+        assert_eq!(at(0.009), Err(Inadmissible::TargetTooLow));
+        assert!(at(0.037).is_ok());
+        // The highest: exactly the finger overlap under the top.
+        assert!(at(0.04 - MIN_FINGER_OVERLAP).is_ok());
+    }
+
+    /// A square of half-diagonal `r` whose corner faces the lowered pusher's corner (push
+    /// along +x from `s`) across `gap`: the corners are the closest points, so the gap equals
+    /// the distance between the two bounding circles.
+    fn corner_to_corner(s: V2, gap: f32, r: f32) -> [[f32; 3]; 4] {
+        let p = Pusher::default();
+        let corner = V2::new(0.5 * p.thickness, 0.5 * p.width);
+        let u = unit(corner).unwrap();
+        let c = s + u * (norm(corner) + gap + r);
+        let v = crate::geometry::perp(u);
+        [c - u * r, c + v * r, c + u * r, c - v * r].map(|q| [q.x, q.y, 0.04])
+    }
+
+    #[test]
+    fn a_corner_within_the_margin_of_the_pushers_corner_overlaps() {
+        let c = Config::default();
+        let s = V2::new(0.2, 0.2);
+        // 8 µm inside the margin: only the GJK tells, the bounding circles are 8 µm apart less.
+        let near = scene(&[corner_to_corner(s, c.collision_margin - 8.0e-6, 0.02)]);
+        let (start, end) = ([s.x, s.y, 0.02], [s.x + 0.1, s.y, 0.02]);
+        assert_eq!(
+            check(&near, &c, 0, start, end, Strictness::Full),
+            Err(Inadmissible::StartOverlaps { cluster: 0 })
+        );
+        // 8 µm outside it the pusher may be lowered (and then misses the box).
+        let far = scene(&[corner_to_corner(s, c.collision_margin + 8.0e-6, 0.02)]);
+        assert_eq!(
+            check(&far, &c, 0, start, end, Strictness::Full),
+            Err(Inadmissible::MissesTarget)
+        );
+    }
+
+    #[test]
+    fn a_gap_of_exactly_the_margin_is_enough() {
+        let s = scene(&[square(0.231, 0.2, 0.02, 0.04)]);
+        let (start, end) = ([0.2, 0.2, 0.02], [0.3, 0.2, 0.02]);
+        let to_local = pose(xy(start), V2::x()).inverse();
+        let g = gap(
+            &to_local,
+            &pusher_shape(s.pusher()),
+            &s.footprints()[0].hull,
+        );
+        assert!((g - 0.003).abs() < 1e-5, "{g}");
+        let at_gap = Config {
+            collision_margin: g,
+            ..Config::default()
+        };
+        assert!(check(&s, &at_gap, 0, start, end, Strictness::Full).is_ok());
+        let above = Config {
+            collision_margin: f32::from_bits(g.to_bits() + 1),
+            ..at_gap
+        };
+        assert_eq!(
+            check(&s, &above, 0, start, end, Strictness::Full),
+            Err(Inadmissible::StartOverlaps { cluster: 0 })
+        );
+    }
+
+    #[test]
+    fn a_push_of_exactly_the_minimum_travel_is_enough() {
+        let s = scene(&[square(0.25, 0.2, 0.02, 0.04)]);
+        let c = Config::default();
+        let (start, end) = ([0.15, 0.2, 0.02], [0.25, 0.2, 0.02]);
+        let past = check(&s, &c, 0, start, end, Strictness::Full)
+            .unwrap()
+            .travel_past_contact;
+        // The least minimum travel whose tolerance equals the travel, found by its bits.
+        let base = (past + LENGTH_EPS).to_bits();
+        let exact = (base - 8..base + 8)
+            .map(f32::from_bits)
+            .find(|&m| m - LENGTH_EPS == past)
+            .expect("a minimum travel exactly at the push's");
+        let at = |min_push_travel: f32| {
+            let config = Config {
+                min_push_travel,
+                ..c
+            };
+            check(&s, &config, 0, start, end, Strictness::Full)
+        };
+        assert!(at(exact).is_ok());
+        let next = (exact.to_bits()..)
+            .map(f32::from_bits)
+            .find(|&m| m - LENGTH_EPS > past)
+            .unwrap();
+        assert_eq!(at(next), Err(Inadmissible::TooShort));
+    }
+
+    #[test]
+    fn a_target_carried_to_exactly_the_wall_margin_is_admissible() {
+        // Box 0's +x face 4 cm from the x = 0.5 wall, pushed 5 cm past contact toward it.
+        let s = scene(&[square(0.44, 0.2, 0.02, 0.04)]);
+        let (start, end) = ([0.35, 0.2, 0.02], [0.452, 0.2, 0.02]);
+        let paper = Config {
+            target_at_wall: TargetAtWall::Ignore,
+            ..Config::default()
+        };
+        let past = check(&s, &paper, 0, start, end, Strictness::Full)
+            .unwrap()
+            .travel_past_contact;
+        // The wall margin that leaves the target exactly the tolerance more room than the
+        // carry, found by its bits: the carry does not depend on the margin.
+        let room = |margin: f32| footprint_room(&BIN, &s.footprints()[0], V2::x(), margin);
+        let guess = (0.5 - 0.46 - past + LENGTH_EPS).to_bits();
+        let exact = (guess - 4000..guess + 4000)
+            .map(f32::from_bits)
+            .find(|&m| past == room(m) + LENGTH_EPS)
+            .expect("a margin exactly at the carry");
+        let at = |collision_margin: f32| {
+            let config = Config {
+                collision_margin,
+                ..Config::default()
+            };
+            check(&s, &config, 0, start, end, Strictness::Full)
+        };
+        assert!(at(exact).is_ok());
+        let wider = (exact.to_bits()..)
+            .map(f32::from_bits)
+            .find(|&m| past > room(m) + LENGTH_EPS)
+            .unwrap();
+        assert_eq!(at(wider), Err(Inadmissible::TargetIntoWall));
+    }
+
+    /// A diamond (square on its corner) of half-diagonal `r` centred at `(x, y)`.
+    fn diamond(x: f32, y: f32, r: f32) -> [[f32; 3]; 4] {
+        [
+            [x, y - r, 0.04],
+            [x + r, y, 0.04],
+            [x, y + r, 0.04],
+            [x - r, y, 0.04],
+        ]
+    }
+
+    #[test]
+    fn a_corner_reaching_just_into_the_swept_band_is_met_first() {
+        let c = Config::default();
+        let half_width = 0.5 * Pusher::default().width;
+        let (start, end) = ([0.15, 0.2, 0.02], [0.292, 0.2, 0.02]);
+        // The diamond's lowest corner 4 µm inside the band the pusher sweeps toward box 0,
+        // and 4 µm outside it: its bounding circle meets the band's edge within the slack.
+        let (r, reach) = (0.01, 4.0e-6);
+        let inside = scene(&[
+            square(0.30, 0.2, 0.02, 0.04),
+            diamond(0.22, 0.2 + half_width + r - reach, r),
+        ]);
+        assert_eq!(
+            check(&inside, &c, 0, start, end, Strictness::Full),
+            Err(Inadmissible::FirstContact { cluster: 1 })
+        );
+        let outside = scene(&[
+            square(0.30, 0.2, 0.02, 0.04),
+            diamond(0.22, 0.2 + half_width + r + reach, r),
+        ]);
+        assert!(check(&outside, &c, 0, start, end, Strictness::Full).is_ok());
+    }
+
+    #[test]
+    fn a_neighbour_met_just_before_the_target_is_met_first() {
+        let c = Config::default();
+        let (start, end) = ([0.15, 0.2, 0.02], [0.292, 0.2, 0.02]);
+        // A flat target in the lower half of the swept band, its -x face at 0.28, and a
+        // diamond in the upper half whose -x corner is 5 µm ahead of that face, or behind it.
+        let target = [
+            [0.28, 0.191, 0.04],
+            [0.32, 0.191, 0.04],
+            [0.32, 0.199, 0.04],
+            [0.28, 0.199, 0.04],
+        ];
+        let (r, lead) = (0.004, 5.0e-6);
+        let ahead = scene(&[target, diamond(0.28 - lead + r, 0.205, r)]);
+        assert_eq!(
+            check(&ahead, &c, 0, start, end, Strictness::Full),
+            Err(Inadmissible::FirstContact { cluster: 1 })
+        );
+        let behind = scene(&[target, diamond(0.28 + lead + r, 0.205, r)]);
+        assert!(check(&behind, &c, 0, start, end, Strictness::Full).is_ok());
     }
 
     #[test]

@@ -513,6 +513,43 @@ mod tests {
     }
 
     #[test]
+    fn a_refused_cluster_leaves_a_non_empty_scene_unchanged() {
+        let mut s: Scene<3, 8> = Scene::new(BIN, Pusher::default()).unwrap();
+        s.add_cluster(&BOX).unwrap();
+        let before = s.clone();
+        let mut nan = BOX;
+        nan[3][0] = f32::NAN;
+        let mut out = BOX;
+        out[2][1] = 0.45;
+        let refused: [&[[f32; 3]]; 6] = [
+            &[],
+            &[[0.1, 0.1, 0.0]],
+            &[[0.1, 0.1, 0.0]; 9],
+            &nan,
+            &out,
+            &[[0.1, 0.1, 0.0], [0.1, 0.1, 0.03]],
+        ];
+        for points in refused {
+            let error = s.add_cluster(points).unwrap_err();
+            assert!(
+                matches!(
+                    error,
+                    SceneError::EmptyCluster { cluster: 1 }
+                        | SceneError::SinglePointCluster { cluster: 1 }
+                        | SceneError::TooManyPoints { cluster: 1, .. }
+                        | SceneError::NonFiniteCoordinate { cluster: 1, .. }
+                        | SceneError::ClusterOutsideBin { cluster: 1, .. }
+                        | SceneError::DegenerateCluster { cluster: 1 }
+                ),
+                "{error:?}"
+            );
+            assert_eq!(s, before);
+        }
+        // The next accepted cluster still gets the next index.
+        assert_eq!(s.add_cluster(&BOX), Ok(1));
+    }
+
+    #[test]
     fn the_coordinate_limit_keeps_the_stated_resolution() {
         let below = f32::from_bits(MAX_COORDINATE.to_bits() - 1);
         let spacing = MAX_COORDINATE - below;

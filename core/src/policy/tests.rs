@@ -485,3 +485,146 @@ fn clusters_link_below_the_gap_and_ties_go_to_the_first_pair() {
     };
     assert_eq!(labels(&triple, &pairs)[..3], [0, 0, 2]);
 }
+
+#[test]
+fn errors_and_policies_read_as_text() {
+    extern crate alloc;
+    use alloc::string::ToString;
+    assert_eq!(
+        PlanError::NoClusters.to_string(),
+        "the scene has no clusters"
+    );
+    assert_eq!(
+        PlanError::TooFewClusters {
+            needed: 2,
+            given: 1
+        }
+        .to_string(),
+        "the policy needs 2 clusters, the scene has 1"
+    );
+    assert_eq!(
+        PlanError::NoAdmissiblePush { candidates: 7 }.to_string(),
+        "none of 7 candidate pushes is admissible"
+    );
+    for p in Policy::ALL {
+        assert_eq!(p.to_string(), p.name());
+    }
+}
+
+#[test]
+fn a_push_direction_is_the_unit_vector_from_start_to_end() {
+    let push = |start: [f32; 3], end: [f32; 3]| PushAction {
+        policy: Policy::FreeSpace,
+        target: 0,
+        start,
+        end,
+        score: 0.0,
+        travel_to_contact: 0.0,
+        candidates: 1,
+        checked: 1,
+    };
+    assert_eq!(
+        push([0.1, 0.2, 0.02], [0.13, 0.24, 0.02]).direction(),
+        [0.6, 0.8]
+    );
+    assert_eq!(
+        push([0.1, 0.2, 0.02], [0.1, 0.2, 0.02]).direction(),
+        [0.0, 0.0]
+    );
+}
+
+#[test]
+fn missing_clusters_are_infinitely_far_and_give_no_candidate() {
+    let s = touching_pair();
+    let config = Config::default();
+    let ctx = Context {
+        scene: &s,
+        config: &config,
+    };
+    assert_eq!(ctx.distance(0, 2), f32::INFINITY);
+    assert_eq!(ctx.distance(5, 1), f32::INFINITY);
+    assert_eq!(ctx.distance(0, 1), 0.0);
+    assert!(ctx.candidate(2, V2::new(1.0, 0.0), 0.05).is_none());
+    // A target too low to push (5 mm) gives no candidate either.
+    let flat = scene(&[box_points(0.25, 0.2, 0.02, 0.02, 0.005)]);
+    let ctx = Context {
+        scene: &flat,
+        config: &config,
+    };
+    assert!(ctx.candidate(0, V2::new(1.0, 0.0), 0.05).is_none());
+}
+
+#[test]
+fn a_candidate_starts_a_standoff_behind_the_target_and_travels_standoff_plus_length() {
+    // A 4 cm box centred at (0.25, 0.2) pushed along +x: its rear face is at 0.23, the
+    // pusher's front face a standoff (1 cm) behind it, the pusher's centre half its
+    // thickness (8 mm) further; it travels the standoff and the push length (5 cm).
+    let s = scene(&[box_points(0.25, 0.2, 0.02, 0.02, 0.04)]);
+    let config = Config::default();
+    let ctx = Context {
+        scene: &s,
+        config: &config,
+    };
+    let c = ctx.candidate(0, V2::new(1.0, 0.0), 0.05).unwrap();
+    assert_eq!(c.target, 0);
+    assert!((c.start[0] - (0.23 - 0.01 - 0.008)).abs() < 1e-6, "{c:?}");
+    assert!((c.start[1] - 0.2).abs() < 1e-6, "{c:?}");
+    assert!((c.end[0] - c.start[0] - 0.06).abs() < 1e-6, "{c:?}");
+    assert_eq!((c.start[2], c.end[2]), (0.02, 0.02));
+    // Toward the near x = 0.5 wall the pusher stops the margin short of it: the box's
+    // +x face at 0.47 may move 2.7 cm, so the travel is the standoff and 2.7 cm.
+    let near = scene(&[box_points(0.45, 0.2, 0.02, 0.02, 0.04)]);
+    let ctx = Context {
+        scene: &near,
+        config: &config,
+    };
+    let c = ctx.candidate(0, V2::new(1.0, 0.0), 0.05).unwrap();
+    assert!((c.end[0] - c.start[0] - 0.037).abs() < 1e-6, "{c:?}");
+}
+
+#[test]
+fn the_best_candidate_keeps_the_first_of_equal_scores_and_counts_every_offer() {
+    let s = touching_pair();
+    let config = Config::default();
+    let ctx = Context {
+        scene: &s,
+        config: &config,
+    };
+    let along = |sign: f32| ctx.candidate(0, V2::new(0.0, sign), 0.05);
+    let mut best = Best::new(Policy::MaxClearance);
+    assert_eq!(best.bar(), f32::NEG_INFINITY);
+    assert!(best.offer(&ctx, along(1.0), 2.0, Strictness::Full));
+    assert_eq!(best.bar(), 2.0);
+    // A tie does not replace it (and is not checked), nor does a NaN or a missing candidate.
+    assert!(!best.offer(&ctx, along(-1.0), 2.0, Strictness::Full));
+    assert!(!best.offer(&ctx, along(-1.0), f32::NAN, Strictness::Full));
+    assert!(!best.offer(&ctx, None, 9.0, Strictness::Full));
+    let p = best.finish().unwrap();
+    assert!(dir(&p).y > 0.999, "{p:?}");
+    assert_eq!((p.candidates, p.checked, p.score), (4, 1, 2.0));
+    // A better score replaces it.
+    let mut best = Best::new(Policy::MaxClearance);
+    best.offer(&ctx, along(1.0), 2.0, Strictness::Full);
+    assert!(best.offer(&ctx, along(-1.0), 3.0, Strictness::Full));
+    let p = best.finish().unwrap();
+    assert!(dir(&p).y < -0.999, "{p:?}");
+    assert_eq!((p.candidates, p.checked, p.score), (2, 2, 3.0));
+    // Checked verdicts: refused ones are counted and never kept; scores are asked only of
+    // admissible ones.
+    let mut best = Best::new(Policy::ClusterDiffusion);
+    let c = along(1.0).unwrap();
+    best.offer_checked(c, Err(Inadmissible::TooShort), || unreachable!());
+    assert_eq!(best.bar(), f32::NEG_INFINITY);
+    let contact = check(&s, &config, 0, c.start, c.end, Strictness::Full).unwrap();
+    best.offer_checked(c, Ok(contact), || 0.5);
+    best.offer_checked(c, Ok(contact), || 0.5);
+    best.offer_checked(c, Ok(contact), || f32::NAN);
+    assert_eq!(best.bar(), 0.5);
+    let p = best.finish().unwrap();
+    assert_eq!((p.candidates, p.checked), (4, 4));
+    assert_eq!(p.travel_to_contact, contact.travel_to_contact);
+    assert_eq!(
+        Best::new(Policy::FreeSpace).finish(),
+        Err(PlanError::NoAdmissiblePush { candidates: 0 })
+    );
+}
