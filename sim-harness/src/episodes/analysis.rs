@@ -10,11 +10,12 @@ use statrs::distribution::{ContinuousCDF, StudentsT};
 
 use super::{Episode, EpisodeSettings, HeapEpisodes, Rule, Stop};
 use crate::study::stats::{repeated_measures_anova, Anova, Observation};
+use crate::study::tables::{p_text, signed};
 
 /// Name written in `report.json`.
 pub const REPORT_FORMAT: &str = "budge-sim-episodes-report";
 /// Version of the report layout.
-pub const REPORT_FORMAT_VERSION: u32 = 1;
+pub const REPORT_FORMAT_VERSION: u32 = 2;
 
 /// The per-episode metrics that get paired differences and the ANOVA.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -162,6 +163,22 @@ pub struct MetricTest {
     pub not_computed: Option<String>,
 }
 
+/// Heap-size groups of the split report, by objects in the bin at the start (inclusive).
+pub const SIZE_GROUPS: [[usize; 2]; 3] = [[1, 5], [6, 8], [9, usize::MAX]];
+
+/// The paired differences against grasp-only on the heaps of one size group.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SizeGroup {
+    /// Fewest objects at the start.
+    pub min_objects: usize,
+    /// Most objects at the start (`None`: no upper limit).
+    pub max_objects: Option<usize>,
+    /// Heaps in the group.
+    pub heaps: usize,
+    /// Per arm other than grasp-only and per metric, as in [`EpisodesReport::differences`].
+    pub differences: Vec<PairedDifference>,
+}
+
 /// What `report.json` holds.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct EpisodesReport {
@@ -181,6 +198,30 @@ pub struct EpisodesReport {
     pub differences: Vec<PairedDifference>,
     /// Per metric.
     pub tests: Vec<MetricTest>,
+    /// The paired differences split by objects at the start ([`SIZE_GROUPS`]).
+    pub by_size: Vec<SizeGroup>,
+}
+
+/// Each arm's paired differences against grasp-only (arm 0) over `heaps`, per metric.
+fn paired_differences(
+    settings: &EpisodeSettings,
+    heaps: &[&HeapEpisodes],
+) -> Vec<PairedDifference> {
+    let mut differences = Vec::new();
+    for (a, arm) in settings.arms.iter().enumerate().skip(1) {
+        for m in Metric::ALL {
+            let d: Vec<f64> = heaps
+                .iter()
+                .map(|h| m.value(&h.episodes[a], settings) - m.value(&h.episodes[0], settings))
+                .collect();
+            differences.push(PairedDifference {
+                arm: arm.label(),
+                metric: m,
+                difference: Interval::of(&d),
+            });
+        }
+    }
+    differences
 }
 
 /// The report of a run's heaps (sorted by heap index).
@@ -234,20 +275,23 @@ pub fn analyse(settings: &EpisodeSettings, heaps: &[HeapEpisodes]) -> EpisodesRe
             cumulative_picks,
         });
     }
-    let mut differences = Vec::new();
-    for (a, arm) in settings.arms.iter().enumerate().skip(1) {
-        for m in Metric::ALL {
-            let d: Vec<f64> = used
+    let differences = paired_differences(settings, &used);
+    let by_size = SIZE_GROUPS
+        .iter()
+        .map(|&[lo, hi]| {
+            let group: Vec<&HeapEpisodes> = used
                 .iter()
-                .map(|h| m.value(&h.episodes[a], settings) - m.value(&h.episodes[0], settings))
+                .copied()
+                .filter(|h| (lo..=hi).contains(&h.objects))
                 .collect();
-            differences.push(PairedDifference {
-                arm: arm.label(),
-                metric: m,
-                difference: Interval::of(&d),
-            });
-        }
-    }
+            SizeGroup {
+                min_objects: lo,
+                max_objects: (hi != usize::MAX).then_some(hi),
+                heaps: group.len(),
+                differences: paired_differences(settings, &group),
+            }
+        })
+        .collect();
     let tests = Metric::ALL
         .into_iter()
         .map(|m| {
@@ -287,6 +331,7 @@ pub fn analyse(settings: &EpisodeSettings, heaps: &[HeapEpisodes]) -> EpisodesRe
         arms,
         differences,
         tests,
+        by_size,
     }
 }
 
@@ -341,6 +386,19 @@ fn interval(i: &Interval, digits: usize) -> String {
     match (i.low, i.high) {
         (Some(l), Some(h)) => format!("{:.digits$} [{l:.digits$}, {h:.digits$}]", i.mean),
         _ => format!("{:.digits$}", i.mean),
+    }
+}
+
+/// A difference with its interval, signed (never `-0.000`).
+fn signed_interval(i: &Interval, digits: usize) -> String {
+    match (i.low, i.high) {
+        (Some(l), Some(h)) => format!(
+            "{} [{}, {}]",
+            signed(i.mean, digits),
+            signed(l, digits),
+            signed(h, digits)
+        ),
+        _ => signed(i.mean, digits),
     }
 }
 
@@ -403,19 +461,46 @@ pub fn report_markdown(r: &EpisodesReport) -> String {
             "| {} | {} | {} |\n",
             d.arm,
             d.metric.label(),
-            interval(&d.difference, 3)
+            signed_interval(&d.difference, 3)
         ));
+    }
+    md.push_str(
+        "\n## By heap size (objects at the start): picks and picks per hour against \
+         grasp-only\n\n| objects | heaps | arm | objects picked | picks per hour |\n\
+         |---|---|---|---|---|\n",
+    );
+    for g in &r.by_size {
+        let objects = match g.max_objects {
+            Some(hi) if hi == g.min_objects => hi.to_string(),
+            Some(hi) => format!("{}–{hi}", g.min_objects),
+            None => format!("≥ {}", g.min_objects),
+        };
+        let of = |arm: &str, m: Metric| {
+            g.differences
+                .iter()
+                .find(|d| d.arm == arm && d.metric == m)
+                .map_or("-".to_string(), |d| signed_interval(&d.difference, 3))
+        };
+        for a in r.arms.iter().skip(1) {
+            md.push_str(&format!(
+                "| {objects} | {} | {} | {} | {} |\n",
+                g.heaps,
+                a.arm,
+                of(&a.arm, Metric::Picks),
+                of(&a.arm, Metric::PicksPerHour)
+            ));
+        }
     }
     md.push_str("\n## Repeated-measures ANOVA across arms\n\n");
     for t in &r.tests {
         match (&t.anova, &t.not_computed) {
             (Some(a), _) => md.push_str(&format!(
-                "- {}: F({}, {}) = {:.3}, p = {:.4} ({} heaps)\n",
+                "- {}: F({}, {}) = {:.3}, p {} ({} heaps)\n",
                 t.metric.label(),
                 a.df_treatment,
                 a.df_error,
                 a.f,
-                a.p,
+                p_phrase(a.p),
                 a.subjects
             )),
             (None, why) => md.push_str(&format!(
@@ -426,4 +511,14 @@ pub fn report_markdown(r: &EpisodesReport) -> String {
         }
     }
     md
+}
+
+/// `= 0.123` or `< 0.001`.
+fn p_phrase(p: f64) -> String {
+    let text = p_text(p);
+    if text.starts_with('<') {
+        text
+    } else {
+        format!("= {text}")
+    }
 }

@@ -95,7 +95,8 @@ pub fn signed(v: f64, decimals: usize) -> String {
     }
 }
 
-fn p_text(p: f64) -> String {
+/// A p-value as the reports print it: three decimals, or `< 0.001`.
+pub fn p_text(p: f64) -> String {
     if p < 0.001 {
         "< 0.001".into()
     } else {
