@@ -50,8 +50,8 @@ pub const DEFAULT_THRESHOLD: f64 = 0.5;
 /// Default consecutive failed actions that end an episode.
 pub const DEFAULT_MAX_FAILURES: usize = 3;
 /// Default seconds per grasp and per push. The paper's Eq. 1 assumes one constant time per
-/// action; 12 s is the cycle Dex-Net 4.0 reports ("more than 300 mean picks per hour", Mahler et
-/// al., Science Robotics 2019: 3600 s / 300 picks).
+/// action; 12 s is the cycle Dex-Net 4.0 reports ("more than 300 mean picks per hour",
+/// Mahler et al., Science Robotics 4(26) eaau4984, 2019: 3600 s / 300 picks).
 pub const DEFAULT_ACTION_SECONDS: f64 = 12.0;
 
 /// How an arm chooses between pushing and grasping.
