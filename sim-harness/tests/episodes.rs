@@ -1,9 +1,9 @@
 //! Closed-loop episodes on hand-built heaps where the answer is known: a lone graspable cube is
 //! picked with no push under every rule; an ungraspable object in a corner is pushed under the
-//! threshold rule and the episode ends after F failures; paired arms start from identical
-//! heaps; the Ψ rules decide as Ψ computed by hand; runs are deterministic across thread and
-//! shard counts, resume after a kill, and refuse bad arguments by name.
-
+//! threshold rule and the episode ends after F failures; the scan arm pushes the segmented
+//! cluster; paired arms start from identical heaps; the Ψ rules decide as Ψ computed by hand;
+//! runs are deterministic across thread and shard counts, resume after a kill, and refuse bad
+//! arguments by name.
 use std::path::Path;
 use std::process::{Command, Output};
 
@@ -125,6 +125,40 @@ fn an_ungraspable_object_in_a_corner_is_pushed_and_the_episode_ends_after_f_fail
     assert_eq!(
         (g.stop, g.steps.len(), g.pushes()),
         (Stop::MaxFailures, 3, 0)
+    );
+}
+
+#[test]
+fn the_scan_arm_pushes_what_the_segmented_scan_shows() {
+    // The 43 kg block of the corner case, 10 cm from the left wall: Q*_o = 0 and the bin's
+    // middle is free, so the threshold rule pushes it toward the free-space point, now planned
+    // from the simulated scan's segmented cluster (the camera pose drawn from the heap seed)
+    // instead of the block's vertices; nothing the pusher can do moves it, so F failures end
+    // the episode.
+    let bin = BinSpec::default();
+    let half = 0.03;
+    let (state, shapes) = lone_box(
+        [half; 3],
+        200_000.0,
+        bin.min[0] + 0.1,
+        0.5 * (bin.min[1] + bin.max[1]),
+    );
+    let a = arm(Rule::Threshold, "free_space");
+    let mut c = config(vec![Arm::grasp_only(), a.clone()]);
+    c.settings.perception = Perception::Scan;
+    let e = run_episode(state.clone(), shapes.clone(), &a, &c, 11).unwrap();
+    assert_eq!(e.stop, Stop::MaxFailures, "{e:?}");
+    assert_eq!(e.steps.len(), 3, "{e:?}");
+    let first = &e.steps[0];
+    assert_eq!(
+        (first.action, first.target),
+        (Action::Push, Some(0)),
+        "the scan's one cluster is the block: {e:?}"
+    );
+    assert_eq!(
+        run_episode(state, shapes, &a, &c, 11).unwrap(),
+        e,
+        "same heap seed, same camera, same episode"
     );
 }
 
