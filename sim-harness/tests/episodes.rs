@@ -4,6 +4,7 @@
 //! cluster; paired arms start from identical heaps; the Ψ rules decide as Ψ computed by hand;
 //! runs are deterministic across thread and shard counts, resume after a kill, and refuse bad
 //! arguments by name.
+
 use std::path::Path;
 use std::process::{Command, Output};
 
