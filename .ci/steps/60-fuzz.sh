@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Bounded fuzzing of the targets (core planner over raw bytes, PLY, PCD, TIFF, scene JSON)
+# Bounded fuzzing of the targets (core planner over raw bytes, PLY, PCD, TIFF, scene JSON,
+# ROS 2 bags)
 # from the committed seeds in fuzz/seeds/<target>/. Any crash fails CI and leaves the input in
 # fuzz/artifacts/<target>/. FUZZ_SECONDS (default 45) bounds each target's run.
 set -euo pipefail
@@ -16,11 +17,7 @@ if ! command -v cargo-fuzz >/dev/null; then
 fi
 
 cd fuzz
-# `bag` (fuzz/fuzz_targets/bag.rs) is not run here until its first finding is fixed: an MCAP
-# chunk declaring an absurd uncompressed size aborts the process, because the mcap crate
-# allocates the declared size before decompressing. Reproduce with
-# `cargo +nightly fuzz run bag fuzz/seeds/bag`.
-targets=(plan_bytes ply pcd tiff scene_json)
+targets=(plan_bytes ply pcd tiff scene_json bag)
 # Overflow checks on: an arithmetic overflow in a parser is a finding too.
 cargo +nightly fuzz build --debug-assertions
 host="$(rustc +nightly -vV | sed -n 's/^host: //p')"

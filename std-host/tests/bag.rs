@@ -653,6 +653,36 @@ fn bad_bags_name_the_file_the_topic_and_the_message() {
     assert!(e.contains("x.mcap: not an MCAP file"), "{e}");
 }
 
+/// The fuzz target's first finding (`fuzz/seeds/bag/zstd-record-claims-exabytes.mcap`): a
+/// zstd chunk whose first record declares a length of about 8 EB. The mcap crate sized its
+/// buffer by it before decompressing and the process aborted; now the length is refused
+/// against the largest size the file's chunks can hold.
+#[test]
+fn a_record_claiming_more_than_its_chunk_can_hold_is_refused() {
+    let bytes = include_bytes!("../../fuzz/seeds/bag/zstd-record-claims-exabytes.mcap");
+    let e = budge_host::io::bag::read_point_cloud_bytes(bytes, "/points", 0)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("bag.mcap: ") && e.contains("malformed MCAP") && e.contains("exceeds limit"),
+        "{e}"
+    );
+}
+
+/// The fuzz target's second finding (`fuzz/seeds/bag/header-string-claims-3gb.mcap`): a
+/// header record whose profile string declares 3.2 GB, which the mcap crate reserved before
+/// reading it. Only schema, channel and message records are parsed now, their fields
+/// checked against the record first.
+#[test]
+fn a_record_string_longer_than_its_record_is_not_allocated() {
+    let bytes = include_bytes!("../../fuzz/seeds/bag/header-string-claims-3gb.mcap");
+    let e = budge_host::io::bag::read_point_cloud_bytes(bytes, "/points", 0)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("bag.mcap: "), "{e}");
+    assert!(e.contains("malformed MCAP"), "{e}");
+}
+
 /// Small bags for the fuzz target's seeds (`fuzz/seeds/bag`), topic `/points`; written only
 /// when `BUDGE_FUZZ_SEEDS` names the folder:
 /// `BUDGE_FUZZ_SEEDS=fuzz/seeds/bag cargo test --release -p budge-host --test bag`.

@@ -203,12 +203,7 @@ impl Bag {
         mut counted: impl FnMut() -> String,
     ) -> Result<(), BagError> {
         for (p, bytes) in &self.files {
-            let stream = mcap::MessageStream::new(bytes).map_err(|e| BagError::Mcap {
-                path: p.clone(),
-                after: counted(),
-                message: e.to_string(),
-            })?;
-            for m in stream {
+            for m in super::mcap_stream::Messages::new(bytes) {
                 let m = m.map_err(|e| BagError::Mcap {
                     path: p.clone(),
                     after: counted(),
@@ -266,24 +261,10 @@ impl Bag {
         Ok(topics.into_values().collect())
     }
 
+    /// The schema name, schema encoding and message encoding of the topic's first message.
+    /// (The summary section would name them without reading data, but the mcap crate
+    /// parses it without bounding its string lengths; see [`super::mcap_stream`].)
     fn schema_of(&self, topic: &str) -> Result<Option<(String, String, String)>, BagError> {
-        for (p, bytes) in &self.files {
-            // The summary names the channels without reading the data; without one, the
-            // first message on the topic does.
-            if let Ok(Some(summary)) = mcap::Summary::read(bytes) {
-                if let Some(c) = summary.channels.values().find(|c| c.topic == topic) {
-                    let (name, enc) = c
-                        .schema
-                        .as_ref()
-                        .map_or((String::new(), String::new()), |s| {
-                            (s.name.clone(), s.encoding.clone())
-                        });
-                    return Ok(Some((name, enc, c.message_encoding.clone())));
-                }
-                continue;
-            }
-            let _ = p;
-        }
         let mut found = None;
         self.for_each_message(
             |m| {

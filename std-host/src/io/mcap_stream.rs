@@ -1,0 +1,316 @@
+//! MCAP messages in file order from bytes in memory, through the `mcap` crate's sans-io
+//! record reader with every length the crate would allocate by checked first.
+//!
+//! The crate sizes buffers from lengths read out of the file before it reads what they
+//! describe, and its `MessageStream` bounds none of them, so one lying length aborts the
+//! process. Two kinds are bounded here:
+//! - a record inside a chunk: the reader's record length limit is the file's size or the
+//!   largest uncompressed size a chunk of the file can truly hold, whichever is larger; a
+//!   record claiming more is refused by the crate as too large;
+//! - a string or byte field in a schema or channel record: its u32 length must fit in the
+//!   record before the crate parses the record. Other records (header, indexes, statistics,
+//!   metadata, attachments, the summary's copies) are not parsed at all: messages need
+//!   only schemas and channels.
+
+use alloc::borrow::Cow;
+
+use mcap::read::ChannelAccumulator;
+use mcap::records::{op, Record};
+use mcap::sans_io::{LinearReadEvent, LinearReader, LinearReaderOptions};
+use mcap::{McapError, Message};
+
+/// Why the messages of an MCAP file could not be read.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum StreamError {
+    /// The mcap crate refused the structure.
+    #[error(transparent)]
+    Mcap(#[from] McapError),
+    /// A schema or channel record whose field is longer than the record.
+    #[error("a {record} record declares a field of {declared} bytes where {left} remain")]
+    FieldTooLong {
+        /// `schema` or `channel`.
+        record: &'static str,
+        /// The field's declared length.
+        declared: u64,
+        /// The record's bytes after the length.
+        left: usize,
+    },
+}
+
+/// The most bytes one zstd input byte can stand for: an RLE block is 4 bytes (a 3-byte
+/// header and the byte) for at most 128 KiB of output (RFC 8878 §3.1.1.2), the densest
+/// any zstd block encodes.
+const ZSTD_MAX_RATIO: u64 = 128 * 1024 / 4;
+/// LZ4's densest sequence spends one more byte per 255 bytes of match length.
+const LZ4_MAX_RATIO: u64 = 255;
+/// No message of a point cloud bag comes near this (a 4096 x 3000 cloud of 32-byte points
+/// is 393 MB); a chunk declaring more is not trusted with an allocation.
+pub const MAX_CHUNK_BYTES: u64 = 1 << 30;
+
+/// The largest uncompressed size a chunk can hold given its compressed size: bounded by
+/// the compression's densest encoding and [`MAX_CHUNK_BYTES`]. Unknown compressions are
+/// refused by the crate later, before any allocation by their sizes.
+fn chunk_bound(compression: &[u8], compressed: u64, declared: u64) -> u64 {
+    let ratio = match compression {
+        b"" => 1,
+        b"zstd" => ZSTD_MAX_RATIO,
+        b"lz4" => LZ4_MAX_RATIO,
+        _ => 0,
+    };
+    declared
+        .min(compressed.saturating_mul(ratio))
+        .min(MAX_CHUNK_BYTES)
+}
+
+fn u64_at(b: &[u8], at: usize) -> Option<u64> {
+    let s = b.get(at..at.checked_add(8)?)?;
+    Some(u64::from_le_bytes(s.try_into().ok()?))
+}
+
+fn u32_at(b: &[u8], at: usize) -> Option<u32> {
+    let s = b.get(at..at.checked_add(4)?)?;
+    Some(u32::from_le_bytes(s.try_into().ok()?))
+}
+
+/// The largest truthful chunk size of the file's data section: walks the top-level records
+/// (opcode, u64 length, body) from after the magic and reads each chunk's header
+/// (start and end time, uncompressed size, CRC, compression, compressed size). Written by
+/// hand because the crate's record reader copies every chunk it yields; the walk stops at
+/// the first record that does not fit, where the crate's own reader reports the damage.
+fn largest_chunk(bytes: &[u8]) -> u64 {
+    let mut at = super::MCAP_MAGIC.len();
+    let mut largest = 0;
+    while let (Some(&opcode), Some(len)) = (bytes.get(at), u64_at(bytes, at + 1)) {
+        let body = at + 9;
+        let Some(end) = usize::try_from(len)
+            .ok()
+            .and_then(|l| body.checked_add(l))
+            .filter(|&e| e <= bytes.len())
+        else {
+            break;
+        };
+        if opcode == op::FOOTER {
+            break;
+        }
+        if opcode == op::CHUNK {
+            let chunk = &bytes[body..end];
+            let header = (|| {
+                let declared = u64_at(chunk, 16)?;
+                let name_len = usize::try_from(u32_at(chunk, 28)?).ok()?;
+                let name = chunk.get(32..32usize.checked_add(name_len)?)?;
+                let compressed = u64_at(chunk, 32 + name_len)?;
+                Some(chunk_bound(name, compressed, declared))
+            })();
+            if let Some(bound) = header {
+                largest = largest.max(bound);
+            }
+        }
+        at = end;
+    }
+    largest
+}
+
+/// Checks that each length-prefixed field of a schema (name, encoding, data) or channel
+/// (topic, message encoding, metadata map and its strings) record fits in the record.
+fn fields_fit(opcode: u8, body: &[u8]) -> Result<(), StreamError> {
+    let (record, mut at, fields) = match opcode {
+        op::SCHEMA => ("schema", 2, 3),
+        op::CHANNEL => ("channel", 4, 2),
+        _ => return Ok(()),
+    };
+    let field = |at: usize| -> Result<(usize, usize), StreamError> {
+        let left = body.len().saturating_sub(at + 4);
+        let declared = u32_at(body, at).map_or(u64::MAX, u64::from);
+        match usize::try_from(declared).ok().filter(|&n| n <= left) {
+            Some(n) => Ok((at + 4, at + 4 + n)),
+            None => Err(StreamError::FieldTooLong {
+                record,
+                declared,
+                left,
+            }),
+        }
+    };
+    for _ in 0..fields {
+        at = field(at)?.1;
+    }
+    if opcode == op::CHANNEL {
+        // The metadata map: a byte length, then key and value strings.
+        let (mut entry, end) = field(at)?;
+        while entry < end {
+            entry = field(field(entry)?.1)?.1;
+        }
+    }
+    Ok(())
+}
+
+/// The messages of one MCAP file in file order, each linked to its channel and schema (the
+/// crate's checks: schema ID 0 is invalid, a redefinition must match, a channel's schema
+/// must come first), with every length bounded (see the module notes).
+pub struct Messages<'a> {
+    reader: LinearReader,
+    channels: ChannelAccumulator<'static>,
+    rest: &'a [u8],
+    done: bool,
+}
+
+impl<'a> Messages<'a> {
+    /// Reads `bytes`, a whole MCAP file (magic included).
+    #[must_use]
+    pub fn new(bytes: &'a [u8]) -> Self {
+        let limit = u64::try_from(bytes.len())
+            .unwrap_or(u64::MAX)
+            .max(largest_chunk(bytes));
+        let limit = usize::try_from(limit).unwrap_or(usize::MAX);
+        Self {
+            reader: LinearReader::new_with_options(
+                LinearReaderOptions::default().with_record_length_limit(limit),
+            ),
+            channels: ChannelAccumulator::default(),
+            rest: bytes,
+            done: false,
+        }
+    }
+}
+
+impl core::fmt::Debug for Messages<'_> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("Messages")
+            .field("unread_bytes", &self.rest.len())
+            .field("done", &self.done)
+            .finish_non_exhaustive()
+    }
+}
+
+impl Iterator for Messages<'_> {
+    type Item = Result<Message<'static>, StreamError>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        if self.done {
+            return None;
+        }
+        loop {
+            let need = match self.reader.next_event() {
+                None => {
+                    self.done = true;
+                    return None;
+                }
+                Some(Err(e)) => {
+                    self.done = true;
+                    return Some(Err(e.into()));
+                }
+                Some(Ok(LinearReadEvent::ReadRequest(need))) => need,
+                Some(Ok(LinearReadEvent::Record { opcode, data })) => {
+                    if !matches!(opcode, op::SCHEMA | op::CHANNEL | op::MESSAGE) {
+                        continue;
+                    }
+                    let linked = fields_fit(opcode, data)
+                        .and_then(|()| Ok(mcap::parse_record(opcode, data)?))
+                        .and_then(|record| {
+                            Ok(match record {
+                                Record::Schema { header, data } => {
+                                    self.channels
+                                        .add_schema(header, Cow::Owned(data.into_owned()))?;
+                                    None
+                                }
+                                Record::Channel(c) => {
+                                    self.channels.add_channel(c)?;
+                                    None
+                                }
+                                Record::Message { header, data } => {
+                                    let channel = self.channels.get(header.channel_id).ok_or(
+                                        McapError::UnknownChannel(
+                                            header.sequence,
+                                            header.channel_id,
+                                        ),
+                                    )?;
+                                    Some(Message {
+                                        channel,
+                                        sequence: header.sequence,
+                                        log_time: header.log_time,
+                                        publish_time: header.publish_time,
+                                        data: Cow::Owned(data.into_owned()),
+                                    })
+                                }
+                                _ => None,
+                            })
+                        });
+                    match linked {
+                        Ok(None) => continue,
+                        Ok(Some(m)) => return Some(Ok(m)),
+                        Err(e) => {
+                            self.done = true;
+                            return Some(Err(e));
+                        }
+                    }
+                }
+            };
+            let n = need.min(self.rest.len());
+            self.reader.insert(n).copy_from_slice(&self.rest[..n]);
+            self.reader.notify_read(n);
+            self.rest = &self.rest[n..];
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn chunk_bounds_follow_the_compression() {
+        assert_eq!(chunk_bound(b"", 100, 1 << 40), 100);
+        assert_eq!(chunk_bound(b"lz4", 100, 1 << 40), 25_500);
+        assert_eq!(chunk_bound(b"zstd", 100, 1 << 40), 3_276_800);
+        assert_eq!(chunk_bound(b"zstd", 100, 5_000), 5_000);
+        assert_eq!(chunk_bound(b"zstd", 1 << 40, 1 << 40), MAX_CHUNK_BYTES);
+        assert_eq!(chunk_bound(b"brotli", 100, 1 << 40), 0);
+    }
+
+    #[test]
+    fn schema_and_channel_fields_must_fit_their_record() {
+        let string = |s: &str| {
+            let mut b = u32::try_from(s.len()).unwrap().to_le_bytes().to_vec();
+            b.extend_from_slice(s.as_bytes());
+            b
+        };
+        let mut schema = 1u16.to_le_bytes().to_vec();
+        for f in ["sensor_msgs/msg/PointCloud2", "ros2msg", "uint32 height"] {
+            schema.extend(string(f));
+        }
+        assert!(fields_fit(op::SCHEMA, &schema).is_ok());
+        assert!(mcap::parse_record(op::SCHEMA, &schema).is_ok());
+        let mut lying = schema.clone();
+        lying[2..6].copy_from_slice(&u32::MAX.to_le_bytes());
+        let e = fields_fit(op::SCHEMA, &lying).unwrap_err().to_string();
+        assert!(
+            e.contains("schema record declares a field of 4294967295 bytes"),
+            "{e}"
+        );
+        let mut channel = [1u16.to_le_bytes(), 1u16.to_le_bytes()].concat();
+        channel.extend(string("/points"));
+        channel.extend(string("cdr"));
+        let map = [string("offered_qos_profiles"), string("")].concat();
+        channel.extend(string(""));
+        let n = channel.len();
+        channel.truncate(n - 4);
+        channel.extend(u32::try_from(map.len()).unwrap().to_le_bytes());
+        channel.extend(&map);
+        assert!(fields_fit(op::CHANNEL, &channel).is_ok());
+        assert!(mcap::parse_record(op::CHANNEL, &channel).is_ok());
+        // A map value claiming more than the record holds.
+        let at = channel.len() - 4;
+        channel[at..].copy_from_slice(&1000u32.to_le_bytes());
+        assert!(fields_fit(op::CHANNEL, &channel).is_err());
+    }
+
+    #[test]
+    fn a_truncated_walk_stops_without_reading_past_the_end() {
+        let mut b = super::super::MCAP_MAGIC.to_vec();
+        b.push(op::CHUNK);
+        b.extend_from_slice(&u64::MAX.to_le_bytes());
+        assert_eq!(largest_chunk(&b), 0);
+        b.truncate(10);
+        assert_eq!(largest_chunk(&b), 0);
+    }
+}
