@@ -200,6 +200,98 @@ fn binary_stride(e: &ElementDef) -> Option<u64> {
         .sum()
 }
 
+/// Where a vertex property goes: the slot of [`Vertex::set`] it fills, or none.
+#[derive(Clone, Copy)]
+enum Slot {
+    P(usize),
+    N(usize),
+    Conf,
+}
+
+fn slot(key: &str) -> Option<Slot> {
+    Some(match key {
+        "x" => Slot::P(0),
+        "y" => Slot::P(1),
+        "z" => Slot::P(2),
+        "nx" => Slot::N(0),
+        "ny" => Slot::N(1),
+        "nz" => Slot::N(2),
+        "Confidence32" => Slot::Conf,
+        _ => return None,
+    })
+}
+
+/// One scalar at the start of `b` as f32, converted as [`Vertex`]'s property access does.
+#[allow(clippy::cast_possible_truncation, clippy::cast_precision_loss)]
+fn scalar_f32(t: &ScalarType, b: &[u8], big_endian: bool) -> f32 {
+    macro_rules! num {
+        ($ty:ty, $n:expr) => {{
+            let mut a = [0u8; $n];
+            a.copy_from_slice(&b[..$n]);
+            if big_endian {
+                <$ty>::from_be_bytes(a)
+            } else {
+                <$ty>::from_le_bytes(a)
+            }
+        }};
+    }
+    match t {
+        ScalarType::Char => f32::from(num!(i8, 1)),
+        ScalarType::UChar => f32::from(num!(u8, 1)),
+        ScalarType::Short => f32::from(num!(i16, 2)),
+        ScalarType::UShort => f32::from(num!(u16, 2)),
+        ScalarType::Int => num!(i32, 4) as f32,
+        ScalarType::UInt => num!(u32, 4) as f32,
+        ScalarType::Float => num!(f32, 4),
+        ScalarType::Double => num!(f64, 8) as f32,
+    }
+}
+
+/// The vertex rows of a binary PLY whose vertex properties are all scalars (every PhoXi,
+/// PCL and Open3D export), decoded straight from the bytes: the same values as the
+/// parser's per-property reads at a fraction of their cost, since a row is fixed-size and
+/// only the fields kept are touched. Advances `payload` past the rows; `None` (nothing
+/// consumed) for ASCII, lists or rows the bytes do not hold, left to the parser.
+fn read_binary_vertices(payload: &mut &[u8], e: &ElementDef, enc: Encoding) -> Option<Vec<Vertex>> {
+    let big_endian = match enc {
+        Encoding::BinaryLittleEndian => false,
+        Encoding::BinaryBigEndian => true,
+        Encoding::Ascii => return None,
+    };
+    let mut fields = Vec::new();
+    let mut stride = 0usize;
+    for (key, p) in &e.properties {
+        let PropertyType::Scalar(t) = &p.data_type else {
+            return None;
+        };
+        if let Some(s) = slot(key) {
+            fields.push((s, stride, t.clone()));
+        }
+        stride += usize::try_from(scalar_size(t)).ok()?;
+    }
+    let len = e.count.checked_mul(stride)?;
+    let rows = payload.get(..len)?;
+    let mut vertices = Vec::with_capacity(e.count);
+    if stride == 0 {
+        vertices.resize(e.count, Vertex::default());
+    } else {
+        for row in rows.chunks_exact(stride) {
+            let mut v = Vertex::default();
+            for (s, at, t) in &fields {
+                let x = scalar_f32(t, &row[*at..], big_endian);
+                match *s {
+                    Slot::P(i) => v.p[i] = x,
+                    Slot::N(i) => v.n[i] = x,
+                    Slot::Conf => v.conf = x,
+                }
+            }
+            vertices.push(v);
+        }
+    }
+    *payload = &payload[len..];
+    Some(vertices)
+}
+
 /// Parses "Photoneo PLY PointCloud ( Width = 2064; Height = 1544)".
 fn parse_phoxi_comment(c: &str) -> Option<(usize, usize)> {
     if !c.contains(PHOXI_COMMENT) {
@@ -284,9 +376,12 @@ pub fn read_ply_with_units(bytes: &[u8], units: Units) -> Result<Cloud, ReadErro
     for e in header.elements.values() {
         match e.name.as_str() {
             "vertex" => {
-                vertices = vparser
-                    .read_payload_for_element(&mut reader, e, &header)
-                    .map_err(ply_err)?;
+                vertices = match read_binary_vertices(reader.get_mut(), e, header.encoding) {
+                    Some(v) => v,
+                    None => vparser
+                        .read_payload_for_element(&mut reader, e, &header)
+                        .map_err(ply_err)?,
+                };
             }
             "camera_matrix" | "phoxi_frame_params" | "distortion_matrix" => {
                 let mut recs = rparser
@@ -607,5 +702,66 @@ mod tests {
             Some((2064, 1544))
         );
         assert_eq!(parse_phoxi_comment("made by hand"), None);
+    }
+
+    /// The direct row decoder gives the parser's vertices bit for bit, for every scalar
+    /// type in either byte order, kept and ignored fields mixed.
+    #[test]
+    fn binary_rows_decode_as_the_parser_reads_them() {
+        let props = "property float x\nproperty uchar red\nproperty double y\nproperty short z\n\
+                     property int nx\nproperty uint ny\nproperty char nz\n\
+                     property float Confidence32\nproperty ushort extra\n";
+        for (big, name) in [(false, "binary_little_endian"), (true, "binary_big_endian")] {
+            let mut bytes =
+                format!("ply\nformat {name} 1.0\nelement vertex 7\n{props}end_header\n")
+                    .into_bytes();
+            for i in 0..7i32 {
+                let f = i as f32 * -1.37 + 0.1;
+                macro_rules! put {
+                    ($v:expr) => {
+                        if big {
+                            bytes.extend_from_slice(&$v.to_be_bytes())
+                        } else {
+                            bytes.extend_from_slice(&$v.to_le_bytes())
+                        }
+                    };
+                }
+                put!(f);
+                put!(200u8 + i as u8);
+                put!(f64::from(f) * 1e3 + 1e-9);
+                put!(-300i16 * i as i16);
+                put!(-7_000_001i32 * i);
+                put!(4_000_000_003u32 - i as u32);
+                put!(-100i8 + i as i8);
+                put!(f * 0.5);
+                put!(60_000u16);
+            }
+            let parse = |fast: bool| {
+                let mut reader = Reader::new(&bytes[..]);
+                let parser = Parser::<Vertex>::new();
+                let header = parser.read_header(&mut reader).unwrap();
+                let e = &header.elements["vertex"];
+                let v = if fast {
+                    read_binary_vertices(reader.get_mut(), e, header.encoding).unwrap()
+                } else {
+                    parser
+                        .read_payload_for_element(&mut reader, e, &header)
+                        .unwrap()
+                };
+                assert!(reader.get_ref().is_empty());
+                v
+            };
+            let (fast, slow) = (parse(true), parse(false));
+            assert_eq!(fast.len(), 7);
+            for (a, b) in fast.iter().zip(&slow) {
+                let bits = |v: &Vertex| {
+                    let mut all = v.p.to_vec();
+                    all.extend(v.n);
+                    all.push(v.conf);
+                    all.into_iter().map(f32::to_bits).collect::<Vec<_>>()
+                };
+                assert_eq!(bits(a), bits(b));
+            }
+        }
     }
 }
