@@ -1,6 +1,14 @@
 #!/usr/bin/env bash
-# Side by side on one machine: PCL's pcl_cluster_extraction (Debian pcl-tools) on the object
-# points of a synthetic frame versus budge's whole path from the PLY file to five pushes.
+# Side by side in one run, alternating: PCL 1.13's EuclideanClusterExtraction (Debian
+# pcl-tools' pcl_cluster_extraction; its own timer around the clustering alone) on the object
+# points of a synthetic frame, against the `budge` process from the PLY file to printed pushes.
+# Frames (the `synthetic_scan` example): ten boxes, 0.2 mm depth noise plus 0.3 mm isotropic
+# noise, 1 % dropouts, at 1032 x 772 and 2064 x 1544.
+# For budge: median wall time, median user+sys CPU time (getrusage of the child, so load on
+# the machine inflates wall but not CPU), and peak RSS against the file's size. For PCL: the
+# clustering's wall time as PCL prints it, and the whole PCL process's user+sys CPU (load,
+# clustering and writing the clusters). Prints `uptime` before and after: read wall figures
+# with the load in mind; CPU times are the ones that compare.
 # Usage: std-host/benches/pcl_compare.sh [RUNS]   (needs `apt-get install pcl-tools`)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -10,21 +18,67 @@ cargo build --release -p budge-host --bin budge --example synthetic_scan >/dev/n
 target_dir="${CARGO_TARGET_DIR:-$PWD/target}"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
-median() { sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
+echo "load before: $(uptime)"
 for scale in 1 2; do
-  d="$work/s$scale"
-  "$target_dir/release/examples/synthetic_scan" "$d" "$scale" 0
-  : > "$d/pcl.txt"; : > "$d/budge.txt"
-  for _ in $(seq "$runs"); do
-    pcl_cluster_extraction "$d/objects.pcd" "$d/out.pcd" -tolerance 0.004 -min 100 -max 10000000 \
-      2>/dev/null | sed -n 's/.*\[done, \([0-9.]*\) ms : \([0-9]*\) clusters\].*/\1 \2/p' >> "$d/pcl.txt"
-    s=$(date +%s.%N)
-    "$target_dir/release/budge" plan --cloud "$d/scan.ply" --bin "$d/bin.toml" \
-      --extrinsics "$d/extrinsics.toml" --min-cluster-size 100 --json > "$d/plan.json" 2>/dev/null
-    e=$(date +%s.%N)
-    echo "($e - $s) * 1000" | bc >> "$d/budge.txt"
-  done
-  n=$(python3 -c "import json; print(len(json.load(open('$d/plan.json'))['clusters']))")
-  echo "scale $scale: PCL clustering median $(cut -d' ' -f1 "$d/pcl.txt" | median) ms ($(head -1 "$d/pcl.txt" | cut -d' ' -f2) clusters);" \
-       "budge file -> pushes median $(median < "$d/budge.txt") ms ($n clusters to the planner, at most 16)"
+  "$target_dir/release/examples/synthetic_scan" "$work/s$scale" "$scale" 0 0.0003 0.01 >/dev/null
 done
+python3 - "$target_dir/release/budge" "$work" "$runs" <<'EOF'
+import os, re, resource, statistics, subprocess, sys, time, json
+
+budge, work, runs = sys.argv[1], sys.argv[2], int(sys.argv[3])
+
+def run(cmd):
+    """Wall s, user+sys s and stdout of one child process."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t = time.perf_counter()
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL)
+    out, _ = p.communicate()
+    wall = time.perf_counter() - t
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    if p.returncode != 0:
+        sys.exit(f"{cmd[0]} failed ({p.returncode})")
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return wall, cpu, out.decode()
+
+def peak_rss(cmd):
+    """Peak RSS KiB of one run: ru_maxrss of RUSAGE_CHILDREN is the largest child so far, so
+    each is measured from a fresh interpreter."""
+    code = ("import resource,subprocess,sys;"
+            "subprocess.run(sys.argv[1:],stdout=subprocess.DEVNULL,stderr=subprocess.DEVNULL,check=True);"
+            "print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)")
+    return int(subprocess.run([sys.executable, "-c", code, *cmd], capture_output=True, text=True, check=True).stdout)
+
+rows = []
+for scale in (1, 2):
+    d = f"{work}/s{scale}"
+    ply = f"{d}/scan.ply"
+    plan = [budge, "plan", "--cloud", ply, "--bin", f"{d}/bin.toml",
+            "--extrinsics", f"{d}/extrinsics.toml", "--min-cluster-size", "100", "--json"]
+    pcl = ["pcl_cluster_extraction", f"{d}/objects.pcd", f"{d}/out.pcd",
+           "-tolerance", "0.004", "-min", "100", "-max", "10000000"]
+    b_wall, b_cpu, p_ms, p_cpu = [], [], [], []
+    for _ in range(runs):
+        w, c, out = run(plan)
+        b_wall.append(w); b_cpu.append(c)
+        clusters = len(json.loads(out)["clusters"])
+        w, c, out = run(pcl)
+        m = re.search(r"\[done, ([0-9.]+) ms : ([0-9]+) clusters\]", out)
+        p_ms.append(float(m.group(1)) / 1e3); p_cpu.append(c)
+        pcl_clusters = int(m.group(2))
+        for f in os.listdir(d):
+            if f.startswith("out"):
+                os.remove(os.path.join(d, f))
+    rss = peak_rss(plan)
+    med = statistics.median
+    rows.append((scale, med(b_wall), med(b_cpu), rss, os.path.getsize(ply), clusters,
+                 med(p_ms), med(p_cpu), pcl_clusters))
+
+print(f"medians of {runs} alternating runs")
+print("| frame | budge wall | budge user+sys | budge peak RSS / PLY size | PCL clustering alone (wall) | PCL process user+sys | budge wall / PCL clustering | clusters budge, PCL |")
+print("| --- | --- | --- | --- | --- | --- | --- | --- |")
+for scale, bw, bc, rss, size, n, pw, pc, pn in rows:
+    frame = "1032 x 772" if scale == 1 else "2064 x 1544"
+    print(f"| {frame} | {bw*1e3:.0f} ms | {bc*1e3:.0f} ms | {rss/1024:.0f} MiB / {size/2**20:.1f} MiB = {rss*1024/size:.1f}x "
+          f"| {pw*1e3:.0f} ms | {pc*1e3:.0f} ms | {bw/pw:.2f} | {n}, {pn} |")
+EOF
+echo "load after: $(uptime)"

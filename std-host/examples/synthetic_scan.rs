@@ -2,8 +2,11 @@
 //! intrinsics files `budge plan --cloud` needs, and the object points as PCD for comparing
 //! with PCL's `pcl_cluster_extraction`.
 //!
-//! `cargo run --release -p budge-host --example synthetic_scan -- OUT_DIR [SCALE] [SEED]`
-//! (SCALE 1: 1032 x 772, 2: 2064 x 1544).
+//! `cargo run --release -p budge-host --example synthetic_scan -- OUT_DIR [SCALE] [SEED]
+//! [NOISE_M DROPOUT]` (SCALE 1: 1032 x 772, 2: 2064 x 1544). NOISE_M adds isotropic sensor
+//! noise, uniform in +-NOISE_M metres on each camera axis, on top of the frame's 0.2 mm
+//! depth noise; DROPOUT is the fraction of valid pixels turned into missing ones (the
+//! issue's frames: `0.0003 0.01`).
 
 use std::io::BufWriter;
 use std::path::PathBuf;
@@ -15,6 +18,29 @@ use budge_host::io::ply::{write_phoxi_ply_file, PlyEncoding};
 use budge_host::io::tiff::write_depth_tiff_file;
 use budge_host::segment::{crop, remove_floor, SegmentParams};
 use budge_host::synthetic::phoxi_like;
+use rand_core::{RngCore, SeedableRng};
+
+/// A uniform draw in [0, 1).
+#[allow(clippy::cast_precision_loss)]
+fn unit(rng: &mut impl RngCore) -> f64 {
+    (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+}
+
+/// Isotropic noise and dropouts over the valid points, deterministic in `seed`.
+#[allow(clippy::cast_possible_truncation)]
+fn degrade(cloud: &mut Cloud, noise: f64, dropout: f64, seed: u64) {
+    let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(seed ^ 0x5eed_d20b);
+    for p in cloud.points_cam.iter_mut() {
+        let Some(q) = p else { continue };
+        if unit(&mut rng) < dropout {
+            *p = None;
+            continue;
+        }
+        for c in q.iter_mut() {
+            *c += (noise * (unit(&mut rng) * 2.0 - 1.0)) as f32;
+        }
+    }
+}
 
 fn main() -> Result<(), Box<dyn core::error::Error>> {
     let mut args = std::env::args().skip(1);
@@ -24,8 +50,13 @@ fn main() -> Result<(), Box<dyn core::error::Error>> {
     );
     let scale: usize = args.next().map_or(Ok(1), |s| s.parse())?;
     let seed: u64 = args.next().map_or(Ok(0), |s| s.parse())?;
+    let noise: f64 = args.next().map_or(Ok(0.0), |s| s.parse())?;
+    let dropout: f64 = args.next().map_or(Ok(0.0), |s| s.parse())?;
     std::fs::create_dir_all(&dir)?;
-    let s = phoxi_like(scale, seed);
+    let mut s = phoxi_like(scale, seed);
+    if noise > 0.0 || dropout > 0.0 {
+        degrade(&mut s.cloud, noise, dropout, seed);
+    }
     write_phoxi_ply_file(
         &dir.join("scan.ply"),
         &s.cloud,
