@@ -683,6 +683,21 @@ fn a_record_string_longer_than_its_record_is_not_allocated() {
     assert!(e.contains("malformed MCAP"), "{e}");
 }
 
+/// The fuzz target's third finding (`fuzz/seeds/bag/plain-chunk-record-overruns.mcap`): an
+/// uncompressed chunk whose record runs past the chunk's end, which underflowed the mcap
+/// crate's count of the chunk's bytes; the chunk is refused, naming its offset.
+#[test]
+fn a_record_running_past_its_uncompressed_chunk_is_refused() {
+    let bytes = include_bytes!("../../fuzz/seeds/bag/plain-chunk-record-overruns.mcap");
+    let e = budge_host::io::bag::read_point_cloud_bytes(bytes, "/points", 0)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("bag.mcap: ") && e.contains("malformed MCAP: the chunk at byte "),
+        "{e}"
+    );
+}
+
 /// Small bags for the fuzz target's seeds (`fuzz/seeds/bag`), topic `/points`; written only
 /// when `BUDGE_FUZZ_SEEDS` names the folder:
 /// `BUDGE_FUZZ_SEEDS=fuzz/seeds/bag cargo test --release -p budge-host --test bag`.

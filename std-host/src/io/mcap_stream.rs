@@ -26,6 +26,17 @@ pub enum StreamError {
     /// The mcap crate refused the structure.
     #[error(transparent)]
     Mcap(#[from] McapError),
+    /// A record inside an uncompressed chunk that runs past the chunk's end (the crate would
+    /// underflow its count of the chunk's remaining bytes).
+    #[error("the chunk at byte {chunk} holds a record of {declared} bytes where {left} remain")]
+    ChunkOverrun {
+        /// The chunk record's offset in the file.
+        chunk: usize,
+        /// The inner record's size with its opcode and length (9 bytes when cut short).
+        declared: u64,
+        /// The chunk's bytes left at the record.
+        left: u64,
+    },
     /// A schema or channel record whose field is longer than the record.
     #[error("a {record} record declares a field of {declared} bytes where {left} remain")]
     FieldTooLong {
@@ -75,10 +86,11 @@ fn u32_at(b: &[u8], at: usize) -> Option<u32> {
 
 /// The largest truthful chunk size of the file's data section: walks the top-level records
 /// (opcode, u64 length, body) from after the magic and reads each chunk's header
-/// (start and end time, uncompressed size, CRC, compression, compressed size). Written by
-/// hand because the crate's record reader copies every chunk it yields; the walk stops at
-/// the first record that does not fit, where the crate's own reader reports the damage.
-fn largest_chunk(bytes: &[u8]) -> u64 {
+/// (start and end time, uncompressed size, CRC, compression, compressed size); the records
+/// of an uncompressed chunk must tile it. Written by hand because the crate's record reader
+/// copies every chunk it yields; the walk stops at the first top-level record that does not
+/// fit, where the crate's own reader reports the damage.
+fn scan_chunks(bytes: &[u8]) -> Result<u64, StreamError> {
     let mut at = super::MCAP_MAGIC.len();
     let mut largest = 0;
     while let (Some(&opcode), Some(len)) = (bytes.get(at), u64_at(bytes, at + 1)) {
@@ -100,15 +112,44 @@ fn largest_chunk(bytes: &[u8]) -> u64 {
                 let name_len = usize::try_from(u32_at(chunk, 28)?).ok()?;
                 let name = chunk.get(32..32usize.checked_add(name_len)?)?;
                 let compressed = u64_at(chunk, 32 + name_len)?;
-                Some(chunk_bound(name, compressed, declared))
+                let records = chunk.get(40 + name_len..)?;
+                Some((name, compressed, declared, records))
             })();
-            if let Some(bound) = header {
-                largest = largest.max(bound);
+            if let Some((name, compressed, declared, records)) = header {
+                largest = largest.max(chunk_bound(name, compressed, declared));
+                if name.is_empty() {
+                    check_tiling(records, compressed).map_err(|(declared, left)| {
+                        StreamError::ChunkOverrun {
+                            chunk: at,
+                            declared,
+                            left,
+                        }
+                    })?;
+                }
             }
         }
         at = end;
     }
-    largest
+    Ok(largest)
+}
+
+/// Each record (opcode, u64 length, body) of an uncompressed chunk's `size` bytes ends
+/// within them; else the record's declared size and the bytes left. A `size` beyond the
+/// bytes present is the crate's to report.
+fn check_tiling(records: &[u8], size: u64) -> Result<(), (u64, u64)> {
+    let Some(records) = usize::try_from(size).ok().and_then(|n| records.get(..n)) else {
+        return Ok(());
+    };
+    let mut at = 0usize;
+    while at < records.len() {
+        let left = (records.len() - at) as u64;
+        let declared = u64_at(records, at + 1).map_or(9, |l| l.saturating_add(9));
+        if declared > left {
+            return Err((declared, left));
+        }
+        at += usize::try_from(declared).map_err(|_| (declared, left))?;
+    }
+    Ok(())
 }
 
 /// Checks that each length-prefixed field of a schema (name, encoding, data) or channel
@@ -148,6 +189,8 @@ fn fields_fit(opcode: u8, body: &[u8]) -> Result<(), StreamError> {
 /// crate's checks: schema ID 0 is invalid, a redefinition must match, a channel's schema
 /// must come first), with every length bounded (see the module notes).
 pub struct Messages<'a> {
+    /// A chunk found broken before reading, reported first.
+    pending: Option<StreamError>,
     reader: LinearReader,
     channels: ChannelAccumulator<'static>,
     rest: &'a [u8],
@@ -158,11 +201,14 @@ impl<'a> Messages<'a> {
     /// Reads `bytes`, a whole MCAP file (magic included).
     #[must_use]
     pub fn new(bytes: &'a [u8]) -> Self {
-        let limit = u64::try_from(bytes.len())
-            .unwrap_or(u64::MAX)
-            .max(largest_chunk(bytes));
+        let (largest, pending) = match scan_chunks(bytes) {
+            Ok(n) => (n, None),
+            Err(e) => (0, Some(e)),
+        };
+        let limit = u64::try_from(bytes.len()).unwrap_or(u64::MAX).max(largest);
         let limit = usize::try_from(limit).unwrap_or(usize::MAX);
         Self {
+            pending,
             reader: LinearReader::new_with_options(
                 LinearReaderOptions::default().with_record_length_limit(limit),
             ),
@@ -188,6 +234,10 @@ impl Iterator for Messages<'_> {
     fn next(&mut self) -> Option<Self::Item> {
         if self.done {
             return None;
+        }
+        if let Some(e) = self.pending.take() {
+            self.done = true;
+            return Some(Err(e));
         }
         loop {
             let need = match self.reader.next_event() {
@@ -309,8 +359,27 @@ mod tests {
         let mut b = super::super::MCAP_MAGIC.to_vec();
         b.push(op::CHUNK);
         b.extend_from_slice(&u64::MAX.to_le_bytes());
-        assert_eq!(largest_chunk(&b), 0);
+        assert_eq!(scan_chunks(&b).unwrap(), 0);
         b.truncate(10);
-        assert_eq!(largest_chunk(&b), 0);
+        assert_eq!(scan_chunks(&b).unwrap(), 0);
+    }
+
+    #[test]
+    fn records_of_an_uncompressed_chunk_must_end_inside_it() {
+        let record = |len: u64| {
+            let mut r = vec![op::MESSAGE];
+            r.extend_from_slice(&len.to_le_bytes());
+            r.extend(core::iter::repeat_n(0u8, usize::try_from(len).unwrap()));
+            r
+        };
+        let two = [record(3), record(5)].concat();
+        assert_eq!(check_tiling(&two, 26), Ok(()));
+        // The chunk says 25 bytes: the second record's 14 overrun the 13 left.
+        assert_eq!(check_tiling(&two, 25), Err((14, 13)));
+        // A record header cut short by the chunk's end.
+        assert_eq!(check_tiling(&two, 16), Err((9, 4)));
+        let mut lying = record(0);
+        lying[1..9].copy_from_slice(&u64::MAX.to_le_bytes());
+        assert_eq!(check_tiling(&lying, 9), Err((u64::MAX, 9)));
     }
 }
