@@ -20,6 +20,14 @@ pub struct ContactConfig {
     pub residual_tolerance: f64,
 }
 
+impl ContactConfig {
+    /// The soft-finger torsion limit per newton of normal force at friction `mu`, metres:
+    /// γ = (2/3)·patch_radius·μ.
+    pub fn torsion_per_newton(&self, mu: f64) -> f64 {
+        2.0 / 3.0 * f64::from(self.patch_radius) * mu
+    }
+}
+
 impl Default for ContactConfig {
     fn default() -> Self {
         Self {

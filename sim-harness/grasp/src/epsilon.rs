@@ -33,6 +33,7 @@ use parry3d::na::{DMatrix, Matrix6, Vector6};
 
 use crate::config::{ContactConfig, FerrariCannyConfig};
 use crate::geometry::{complete_frame, PreparedObject, SurfaceHit};
+use crate::jaw::cone_generator;
 use crate::GraspError;
 
 /// A wrench set whose centred points have a singular value below this fraction of the
@@ -180,7 +181,7 @@ pub(crate) fn jaw_wrenches(
         .unwrap_or(1.0 / f64::from(obj.length_scale));
     let mu = f64::from(friction);
     let faces = contact.cone_faces;
-    let gamma = 2.0 / 3.0 * f64::from(contact.patch_radius) * mu;
+    let gamma = contact.torsion_per_newton(mu);
     let com = obj.com.coords.cast::<f64>();
     let mut out = Vec::with_capacity(2 * (faces + 2));
     for (hit, closing) in hits.iter().zip([*axis, -axis]) {
@@ -191,8 +192,7 @@ pub(crate) fn jaw_wrenches(
         let press = closing.cast::<f64>().dot(&n).max(0.0);
         let r = hit.point.coords.cast::<f64>() - com;
         for i in 0..faces {
-            let th = core::f64::consts::TAU * i as f64 / faces as f64;
-            let f = (n + (t1 * th.cos() + t2 * th.sin()) * mu) * press;
+            let f = cone_generator(&n, &t1, &t2, mu, i, faces) * press;
             let tau = r.cross(&f) * s;
             out.push([f.x, f.y, f.z, tau.x, tau.y, tau.z]);
         }

@@ -1,6 +1,7 @@
 //! Parallel-jaw grasps (Dex-Net 2.0): antipodal sampling, contacts, soft-finger wrench.
 
 use parry3d::math::{Point, Vector};
+use parry3d::na::Vector3;
 use rand::Rng;
 use rand_pcg::Pcg64;
 use serde::{Deserialize, Serialize};
@@ -86,6 +87,20 @@ pub(crate) fn close_jaws(
     Some([a, b])
 }
 
+/// Generator `i` of `faces` of the linearised friction cone about the inward normal `n`
+/// (tangents `t1`, `t2`): unit normal part, tangential part μ.
+pub(crate) fn cone_generator(
+    n: &Vector3<f64>,
+    t1: &Vector3<f64>,
+    t2: &Vector3<f64>,
+    mu: f64,
+    i: usize,
+    faces: usize,
+) -> Vector3<f64> {
+    let th = core::f64::consts::TAU * i as f64 / faces as f64;
+    n + (t1 * th.cos() + t2 * th.sin()) * mu
+}
+
 /// The soft-finger contact-force problem of two contacts (`hits`, outward normals) on
 /// an object whose gravity points along `gravity` (unit, object frame).
 pub(crate) fn jaw_problem(
@@ -100,7 +115,7 @@ pub(crate) fn jaw_problem(
     let mu = f64::from(friction);
     let faces = contact.cone_faces;
     // Soft finger: |τ_n| ≤ γ f_n with γ = (2/3)·a·μ (uniform pressure on a disc of radius a).
-    let gamma = 2.0 / 3.0 * f64::from(contact.patch_radius) * mu;
+    let gamma = contact.torsion_per_newton(mu);
     let com = obj.com.coords.cast::<f64>();
     let mut columns = Vec::with_capacity(2 * (faces + 2));
     let mut limits = Vec::with_capacity(2 * (faces + 4));
@@ -111,8 +126,7 @@ pub(crate) fn jaw_problem(
         let r = hit.point.coords.cast::<f64>() - com;
         let first = columns.len();
         for i in 0..faces {
-            let th = core::f64::consts::TAU * i as f64 / faces as f64;
-            let f = n + (t1 * th.cos() + t2 * th.sin()) * mu;
+            let f = cone_generator(&n, &t1, &t2, mu, i, faces);
             let tau = r.cross(&f) * s;
             columns.push([f.x, f.y, f.z, tau.x, tau.y, tau.z]);
         }
@@ -157,7 +171,7 @@ pub(crate) fn squeeze_certificate(
     contact: &ContactConfig,
     jaw: &JawConfig,
 ) -> bool {
-    use parry3d::na::{Matrix6, SMatrix, Vector3, Vector6};
+    use parry3d::na::{Matrix6, SMatrix, Vector6};
     let com = obj.com.coords.cast::<f64>();
     let p = hits.map(|h| h.point.coords.cast::<f64>());
     let n = hits.map(|h| (-h.normal).cast::<f64>());
@@ -186,7 +200,7 @@ pub(crate) fn squeeze_certificate(
     let x = a.transpose() * y;
     let mu = f64::from(friction);
     let faces = contact.cone_faces;
-    let gamma = 2.0 / 3.0 * f64::from(contact.patch_radius) * mu;
+    let gamma = contact.torsion_per_newton(mu);
     let inscribed = mu * (core::f64::consts::PI / faces as f64).cos();
     let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
     // Adds the constraint c0 + c1·s ≤ 0 on the squeeze s (newtons).
@@ -242,7 +256,7 @@ pub(crate) fn line_torque_rejects(
     let weight = f64::from(obj.mass) * f64::from(contact.gravity);
     let arm = obj.com.coords.cast::<f64>() - p[0];
     let need = arm.cross(&(gravity.cast::<f64>() * weight)).dot(&u).abs();
-    let gamma = 2.0 / 3.0 * f64::from(contact.patch_radius) * f64::from(friction);
+    let gamma = contact.torsion_per_newton(f64::from(friction));
     let reach: f64 = hits
         .iter()
         .map(|h| h.normal.cast::<f64>().dot(&u).abs())
