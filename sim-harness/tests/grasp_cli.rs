@@ -123,3 +123,42 @@ fn mesh_only_options_are_refused_with_a_heap_file() {
         );
     }
 }
+
+#[test]
+fn quality_can_score_by_ferrari_canny_epsilon() {
+    use budge_sim::cli::quality::MetricName;
+    let mesh = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/named/cube.obj");
+    // A 4 cm cube fits the 5 cm opening across its faces.
+    let base = QualityArgs {
+        size: Some(0.04),
+        ..mesh_args(mesh, None)
+    };
+    let fc = QualityArgs {
+        metric: MetricName::FerrariCanny,
+        json: true,
+        ..base.clone()
+    };
+    let mut out = Vec::new();
+    run_quality(&fc, &mut out).unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&out).unwrap();
+    assert_eq!(v["metric"]["name"], "ferrari_canny");
+    assert_eq!(v["metric"]["soft_fingers"], true);
+    assert!(v["q_jaw"].as_f64().unwrap() > 0.0, "{v}");
+    assert!(v["best_suction"].is_null());
+    // Point contacts cannot resist torsion about the grasp axis: every ε is 0.
+    let hard = QualityArgs {
+        hard_fingers: true,
+        ..fc.clone()
+    };
+    let mut out = Vec::new();
+    run_quality(&hard, &mut out).unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&out).unwrap();
+    assert_eq!(v["q_jaw"].as_f64().unwrap(), 0.0, "{v}");
+    // The ε options alone are refused rather than ignored.
+    let stray = QualityArgs {
+        hard_fingers: true,
+        ..base
+    };
+    let err = run_quality(&stray, &mut Vec::new()).unwrap_err();
+    assert!(err.to_string().contains("--metric ferrari-canny"), "{err}");
+}

@@ -1,5 +1,6 @@
 //! Scoring grasps the caller gives: collision check, nominal trial and robust quality.
 
+use crate::epsilon::jaw_wrenches;
 use crate::evaluate::{robust_epsilon, robust_quality};
 use crate::geometry::PreparedObject;
 use crate::jaw::{self, Trial};
@@ -105,6 +106,27 @@ pub fn evaluate_jaw_grasp_epsilon(
         robust_epsilon,
         failures,
     })
+}
+
+/// The primitive wrenches whose hull gives Ferrari–Canny ε (see [`crate::wrench_hull_epsilon`])
+/// for a given jaw grasp on object `index`'s unperturbed geometry, object frame about its
+/// centre of mass, torques scaled: `None` when a jaw misses the object or starts inside it.
+pub fn jaw_wrench_set(
+    scene: &GraspScene,
+    index: usize,
+    grasp: &JawGrasp,
+    cfg: &GraspConfig,
+    fc: &FerrariCannyConfig,
+) -> Result<Option<Vec<[f64; 6]>>, GraspError> {
+    cfg.validate()?;
+    fc.validate()?;
+    let obj = object_index(scene, index)?;
+    check_jaw_frame(grasp)?;
+    let centre = parry3d::math::Point::from(grasp.centre);
+    let axis = parry3d::math::Vector::from(grasp.axis);
+    let friction = cfg.contact.friction;
+    Ok(jaw::close_jaws(obj, &centre, &axis, cfg.jaw.max_opening)
+        .map(|hits| jaw_wrenches(obj, &hits, &axis, friction, &cfg.contact, fc)))
 }
 
 /// A given grasp's report: its trial in the unperturbed world and, when it is collision-free,

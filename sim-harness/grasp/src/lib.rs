@@ -41,6 +41,7 @@ pub use error::GraspError;
 pub use evaluate::{evaluate, evaluate_with_metric};
 pub use given::{
     evaluate_jaw_grasp, evaluate_jaw_grasp_epsilon, evaluate_suction_grasp, jaw_contacts,
+    jaw_wrench_set,
 };
 pub use jaw::JawGrasp;
 pub use report::{

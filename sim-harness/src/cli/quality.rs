@@ -4,8 +4,10 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use crate::error::{io_err, SimError};
-use crate::geometry::{heap_quality, single_mesh_state};
-use crate::grasp::{BestGrasp, GraspConfig};
+use crate::geometry::{heap_scene, single_mesh_state};
+use crate::grasp::{
+    evaluate_with_metric, BestGrasp, FerrariCannyConfig, GraspConfig, QualityMetric,
+};
 use crate::objects::Library;
 use crate::state::{BinSpec, HeapState};
 
@@ -43,6 +45,46 @@ pub struct QualityArgs {
     /// assets); every mesh the heap uses must match the content hash it records.
     #[arg(long, conflicts_with = "mesh")]
     pub assets: Option<PathBuf>,
+    /// What the grasps are scored by: robust wrench resistance (the study's metric) or the
+    /// mean Ferrari–Canny ε over the same perturbed trials (parallel-jaw grasps only).
+    #[arg(long, value_enum, default_value_t = MetricName::WrenchResistance)]
+    pub metric: MetricName,
+    /// With --metric ferrari-canny: point contacts, no soft-finger torsion.
+    #[arg(long)]
+    pub hard_fingers: bool,
+    /// With --metric ferrari-canny: factor on torques, 1/m [default: 1 / the object's
+    /// largest vertex distance from its centre of mass].
+    #[arg(long)]
+    pub torque_scaling: Option<f64>,
+}
+
+/// `--metric` values.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum MetricName {
+    /// Fraction of perturbed trials that hold the object against gravity.
+    WrenchResistance,
+    /// Mean Ferrari–Canny ε over the perturbed trials.
+    FerrariCanny,
+}
+
+impl QualityArgs {
+    /// The metric the arguments ask for; refuses the ε options without `--metric ferrari-canny`.
+    pub fn quality_metric(&self) -> Result<QualityMetric, SimError> {
+        match self.metric {
+            MetricName::WrenchResistance => {
+                if self.hard_fingers || self.torque_scaling.is_some() {
+                    return Err(SimError::InvalidParameter(
+                        "--hard-fingers and --torque-scaling go with --metric ferrari-canny".into(),
+                    ));
+                }
+                Ok(QualityMetric::WrenchResistance)
+            }
+            MetricName::FerrariCanny => Ok(QualityMetric::FerrariCanny(FerrariCannyConfig {
+                soft_fingers: !self.hard_fingers,
+                torque_scaling: self.torque_scaling,
+            })),
+        }
+    }
 }
 
 impl QualityArgs {
@@ -57,6 +99,9 @@ impl QualityArgs {
             seed: None,
             json: false,
             assets: None,
+            metric: MetricName::WrenchResistance,
+            hard_fingers: false,
+            torque_scaling: None,
         }
     }
 }
@@ -131,9 +176,14 @@ fn scene_of(args: &QualityArgs) -> Result<(PathBuf, HeapState, Library, GraspCon
 /// `budge-sim quality`: per object the grasps sampled and kept, the best parallel-jaw and
 /// suction quality and the overall best; then the heap's Q*_j, Q*_s, Q*_o.
 pub fn run_quality(args: &QualityArgs, out: &mut dyn Write) -> Result<(), SimError> {
+    let metric = args.quality_metric()?;
     let (path, state, lib, cfg) = scene_of(args)?;
     let seed = args.seed.unwrap_or(state.seed);
-    let q = heap_quality(&state, &lib, &cfg, seed, &path)?;
+    let scene = heap_scene(&state, &lib, &path)?;
+    let q = evaluate_with_metric(&scene, &cfg, seed, &metric).map_err(|e| SimError::BadFile {
+        path: path.clone(),
+        message: format!("grasp oracle: {e}"),
+    })?;
     let err = io_err(&path);
     if args.json {
         let text = serde_json::to_string_pretty(&q)
@@ -141,9 +191,15 @@ pub fn run_quality(args: &QualityArgs, out: &mut dyn Write) -> Result<(), SimErr
         writeln!(out, "{text}").map_err(&err)?;
         return Ok(());
     }
+    let scored_by = match metric {
+        QualityMetric::WrenchResistance => "",
+        QualityMetric::FerrariCanny(_) => {
+            ", Q = robust Ferrari–Canny ε (parallel jaw only, suction not scored)"
+        }
+    };
     writeln!(
         out,
-        "{}: seed {seed}, {} objects",
+        "{}: seed {seed}, {} objects{scored_by}",
         path.display(),
         q.objects.len()
     )
