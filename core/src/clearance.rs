@@ -556,6 +556,16 @@ mod tests {
             check(&near, &c, 0, start, end, Strictness::Full),
             Err(Inadmissible::StartOverlaps { cluster: 0 })
         );
+        // A speck 0.2 mm across (a diamond) whose centre is 12.5 mm from the pusher's centre toward its
+        // corner (12.8 mm away) lies under the pusher.
+        let p = Pusher::default();
+        let u = unit(V2::new(p.thickness, p.width)).unwrap();
+        let speck = s + u * 0.0125;
+        let specked = scene(&[diamond(speck.x, speck.y, 1.0e-4)]);
+        assert_eq!(
+            check(&specked, &c, 0, start, end, Strictness::Full),
+            Err(Inadmissible::StartOverlaps { cluster: 0 })
+        );
         // 8 µm outside it the pusher may be lowered (and then misses the box).
         let far = scene(&[corner_to_corner(s, c.collision_margin + 8.0e-6, 0.02)]);
         assert_eq!(
@@ -707,6 +717,70 @@ mod tests {
         );
         let behind = scene(&[target, diamond(0.28 + lead + r, 0.205, r)]);
         assert!(check(&behind, &c, 0, start, end, Strictness::Full).is_ok());
+    }
+
+    #[test]
+    fn the_pushers_corners_are_half_its_thickness_along_and_half_its_width_across() {
+        let p = Pusher::default();
+        let near = |a: V2, b: [f32; 2]| (a.x - b[0]).abs() < 1e-7 && (a.y - b[1]).abs() < 1e-7;
+        // Facing +x: thickness (1.6 cm) along x, width (2 cm) along y.
+        let c = corners(&p, V2::new(0.1, 0.2), V2::x());
+        let expected = [[0.108, 0.21], [0.108, 0.19], [0.092, 0.21], [0.092, 0.19]];
+        for (got, want) in c.iter().zip(expected) {
+            assert!(near(*got, want), "{c:?}");
+        }
+        // Facing +y: the other way round.
+        let c = corners(&p, V2::new(0.1, 0.2), V2::y());
+        let expected = [[0.09, 0.208], [0.11, 0.208], [0.09, 0.192], [0.11, 0.192]];
+        for (got, want) in c.iter().zip(expected) {
+            assert!(near(*got, want), "{c:?}");
+        }
+    }
+
+    #[test]
+    fn max_travel_stops_at_the_first_wall_in_every_direction() {
+        let p = Pusher::default();
+        let m = 0.003;
+        let at = |x: f32, y: f32, dx: f32, dy: f32| {
+            max_travel(&BIN, &p, V2::new(x, y), V2::new(dx, dy), m)
+        };
+        let close = |t: f32, want: f32| assert!((t - want).abs() < 1e-6, "{t} != {want}");
+        // Front face 8 mm ahead of the centre; walls at x = 0, 0.5 and y = 0, 0.4.
+        close(at(0.1, 0.2, -1.0, 0.0), 0.092 - m);
+        close(at(0.1, 0.2, 0.0, 1.0), 0.4 - m - 0.208);
+        close(at(0.1, 0.15, 0.0, -1.0), 0.142 - m);
+        // Diagonally (0.6, 0.8) from (0.25, 0.2): the leading corner reaches y = 0.2124,
+        // the +y wall limits the travel to (0.397 - 0.2124) / 0.8; and mirrored.
+        close(at(0.25, 0.2, 0.6, 0.8), (0.4 - m - 0.2124) / 0.8);
+        close(at(0.25, 0.2, -0.6, -0.8), (0.1876 - m) / 0.8);
+        // Mostly along x: the x walls limit it.
+        close(at(0.25, 0.2, 0.8, 0.6), (0.5 - m - 0.2624) / 0.8);
+        close(at(0.25, 0.2, -0.8, -0.6), (0.2376 - m) / 0.8);
+    }
+
+    #[test]
+    fn footprint_room_is_the_travel_to_the_first_wall_margin() {
+        // A 4 cm square centred at (0.25, 0.2): faces at x 0.23, 0.27 and y 0.18, 0.22.
+        let s = scene(&[square(0.25, 0.2, 0.02, 0.04)]);
+        let f = &s.footprints()[0];
+        let m = 0.003;
+        let room = |dx: f32, dy: f32| footprint_room(&BIN, f, V2::new(dx, dy), m);
+        let close = |t: f32, want: f32| assert!((t - want).abs() < 1e-6, "{t} != {want}");
+        close(room(1.0, 0.0), 0.5 - m - 0.27);
+        close(room(-1.0, 0.0), 0.23 - m);
+        close(room(0.0, 1.0), 0.4 - m - 0.22);
+        close(room(0.0, -1.0), 0.18 - m);
+        // Diagonals: the nearer wall along the direction, divided by that component.
+        close(room(0.6, 0.8), (0.4 - m - 0.22) / 0.8);
+        close(room(-0.6, -0.8), (0.18 - m) / 0.8);
+        close(room(0.8, -0.6), (0.5 - m - 0.27) / 0.8);
+        close(room(-0.8, 0.6), (0.23 - m) / 0.8);
+        // Already inside the margin of a wall: negative.
+        let at_wall = scene(&[square(0.021, 0.2, 0.02, 0.04)]);
+        close(
+            footprint_room(&BIN, &at_wall.footprints()[0], V2::new(-1.0, 0.0), m),
+            0.001 - m,
+        );
     }
 
     #[test]

@@ -552,6 +552,19 @@ fn missing_clusters_are_infinitely_far_and_give_no_candidate() {
         config: &config,
     };
     assert!(ctx.candidate(0, V2::new(1.0, 0.0), 0.05).is_none());
+    // A wall margin that leaves the pusher no room ahead (20 cm: the pusher's front face at
+    // 0.37 is already past 0.3) gives none either.
+    let wide = Config {
+        collision_margin: 0.2,
+        target_at_wall: TargetAtWall::Ignore,
+        ..config
+    };
+    let far = scene(&[box_points(0.4, 0.2, 0.02, 0.02, 0.04)]);
+    let ctx = Context {
+        scene: &far,
+        config: &wide,
+    };
+    assert!(ctx.candidate(0, V2::new(1.0, 0.0), 0.05).is_none());
 }
 
 #[test]
@@ -617,14 +630,78 @@ fn the_best_candidate_keeps_the_first_of_equal_scores_and_counts_every_offer() {
     assert_eq!(best.bar(), f32::NEG_INFINITY);
     let contact = check(&s, &config, 0, c.start, c.end, Strictness::Full).unwrap();
     best.offer_checked(c, Ok(contact), || 0.5);
-    best.offer_checked(c, Ok(contact), || 0.5);
-    best.offer_checked(c, Ok(contact), || f32::NAN);
+    // A tie, a lower score and a NaN do not replace it.
+    let other = along(-1.0).unwrap();
+    let other_contact = check(&s, &config, 0, other.start, other.end, Strictness::Full).unwrap();
+    best.offer_checked(other, Ok(other_contact), || 0.5);
+    best.offer_checked(other, Ok(other_contact), || 0.25);
+    best.offer_checked(other, Ok(other_contact), || f32::NAN);
     assert_eq!(best.bar(), 0.5);
     let p = best.finish().unwrap();
-    assert_eq!((p.candidates, p.checked), (4, 4));
+    assert!(dir(&p).y > 0.999, "{p:?}");
+    assert_eq!((p.candidates, p.checked), (5, 5));
     assert_eq!(p.travel_to_contact, contact.travel_to_contact);
     assert_eq!(
         Best::new(Policy::FreeSpace).finish(),
         Err(PlanError::NoAdmissiblePush { candidates: 0 })
     );
+}
+
+#[test]
+fn the_closest_pair_is_the_first_of_equally_close_pairs() {
+    let b = box_points(0.25, 0.2, 0.02, 0.02, 0.04);
+    let triple = scene(&[b, b, b]);
+    let config = Config::default();
+    let ctx = Context {
+        scene: &triple,
+        config: &config,
+    };
+    assert_eq!(ctx.closest_pair(), Some((0, 1)));
+    let one = scene(&[b]);
+    let ctx = Context {
+        scene: &one,
+        config: &config,
+    };
+    assert_eq!(ctx.closest_pair(), None);
+}
+
+#[test]
+fn max_clearance_scores_the_forward_to_backward_ratio() {
+    // Pushes run along one of the 16 directions k · 22.5°.
+    let on_a_direction = |p: &PushAction| {
+        let d = dir(p);
+        let k = libm::atan2f(d.y, d.x) / (core::f32::consts::TAU / 16.0);
+        (k - libm::roundf(k)).abs() < 1e-3
+    };
+    // Alone at (0.4, 0.1): toward -x the box has 38 cm of room to the wall ahead and 8 cm
+    // behind (157.5° gives the same), a ratio of 4.75, the largest of the 16 directions.
+    let s = scene(&[box_points(0.4, 0.1, 0.02, 0.02, 0.04)]);
+    let p = planner().plan(&s, Policy::MaxClearance, 0).unwrap();
+    assert!((p.score - 4.75).abs() < 1e-3, "{p:?}");
+    assert!(dir(&p).x < -0.9 && on_a_direction(&p), "{p:?}");
+    assert_eq!(p.candidates, 16);
+    // Three boxes: the middle one pushed +x has the wall 28 cm ahead (the third box, 6 cm
+    // off its line, is not in the way) and its neighbour 4 cm behind: a ratio of 7, which
+    // no other object and direction reaches.
+    let s = scene(&[
+        box_points(0.12, 0.2, 0.02, 0.02, 0.04),
+        box_points(0.2, 0.2, 0.02, 0.02, 0.04),
+        box_points(0.3, 0.26, 0.02, 0.02, 0.04),
+    ]);
+    let p = planner().plan(&s, Policy::MaxClearance, 0).unwrap();
+    assert_eq!(p.target, 1, "{p:?}");
+    assert!((p.score - 7.0).abs() < 1e-3, "{p:?}");
+    assert!(dir(&p).x > 0.9 && on_a_direction(&p), "{p:?}");
+    assert_eq!(p.candidates, 48);
+    assert_admissible(&s, &p, Strictness::Full);
+    // A box 3.5 cm off the lone box's -x path (their half widths add to 4 cm) blocks it
+    // 16 cm ahead: the best is now 3.5, up the y room (90°, 112.5° and 135° tie).
+    let s = scene(&[
+        box_points(0.4, 0.1, 0.02, 0.02, 0.04),
+        box_points(0.2, 0.135, 0.02, 0.02, 0.04),
+    ]);
+    let p = planner().plan(&s, Policy::MaxClearance, 0).unwrap();
+    assert!((p.score - 3.5).abs() < 1e-3, "{p:?}");
+    assert!(on_a_direction(&p), "{p:?}");
+    assert_eq!((p.target, p.candidates), (0, 32), "{p:?}");
 }
