@@ -103,6 +103,40 @@ pub trait Settings: Serialize + DeserializeOwned + Clone + PartialEq {
     fn differences(&self, other: &Self) -> Vec<String>;
 }
 
+/// Builds [`Settings::differences`]: one `--name: journal X, now Y` line per argument whose
+/// shown value differs (compared as shown, so the line never reads `journal X, now X`).
+#[derive(Debug, Default)]
+pub struct Differences(Vec<String>);
+
+impl Differences {
+    /// Compares an argument shown with `Display`.
+    pub fn shown<T: core::fmt::Display>(&mut self, name: &str, journal: &T, now: &T) -> &mut Self {
+        self.push(name, journal.to_string(), now.to_string())
+    }
+
+    /// Compares an argument shown with `Debug` (options, enums).
+    pub fn debugged<T: core::fmt::Debug>(&mut self, name: &str, journal: &T, now: &T) -> &mut Self {
+        self.push(name, format!("{journal:?}"), format!("{now:?}"))
+    }
+
+    fn push(&mut self, name: &str, journal: String, now: String) -> &mut Self {
+        if journal != now {
+            self.0
+                .push(format!("--{name}: journal {journal}, now {now}"));
+        }
+        self
+    }
+
+    /// The lines; when no argument differs but the settings do (`settings_differ`), one line
+    /// naming `rest`, the settings no argument shows.
+    pub fn finish(&mut self, settings_differ: bool, rest: &str) -> Vec<String> {
+        if self.0.is_empty() && settings_differ {
+            self.0.push(rest.into());
+        }
+        core::mem::take(&mut self.0)
+    }
+}
+
 /// One journal line: a finished unit.
 pub trait Line: Serialize + DeserializeOwned {
     /// The unit's index in the run.

@@ -12,6 +12,7 @@ use super::dataset::{DatasetEntry, HeapRun, RecordReason};
 use super::rollout::PolicyRecord;
 use super::Qualities;
 use crate::error::SimError;
+use crate::journal::Differences;
 pub use crate::journal::{publish, Shard, JOURNAL_FILE};
 
 /// Name written in the journal's header line.
@@ -35,44 +36,19 @@ impl crate::journal::Settings for StudySettings {
 
     fn differences(&self, b: &Self) -> Vec<String> {
         let a = self;
-        let mut out = Vec::new();
-        let mut cmp = |name: &str, x: String, y: String| {
-            if x != y {
-                out.push(format!("--{name}: journal {x}, now {y}"));
-            }
-        };
-        cmp("seed", a.seed.to_string(), b.seed.to_string());
-        cmp("heaps", a.heaps.to_string(), b.heaps.to_string());
-        cmp("objects", a.objects.clone(), b.objects.clone());
-        cmp(
-            "perception",
-            format!("{:?}", a.perception),
-            format!("{:?}", b.perception),
-        );
-        cmp(
-            "threshold",
-            a.threshold.to_string(),
-            b.threshold.to_string(),
-        );
-        cmp(
-            "max-failures",
-            a.max_failures.to_string(),
-            b.max_failures.to_string(),
-        );
-        cmp(
-            "oracle-repeats",
-            a.oracle_repeats.to_string(),
-            b.oracle_repeats.to_string(),
-        );
-        cmp(
-            "proximity",
-            format!("{:?}", a.proximity),
-            format!("{:?}", b.proximity),
-        );
-        if out.is_empty() && a != b {
-            out.push("the study's settings (oracle or physics parameters)".into());
-        }
-        out
+        Differences::default()
+            .shown("seed", &a.seed, &b.seed)
+            .shown("heaps", &a.heaps, &b.heaps)
+            .shown("objects", &a.objects, &b.objects)
+            .debugged("perception", &a.perception, &b.perception)
+            .shown("threshold", &a.threshold, &b.threshold)
+            .shown("max-failures", &a.max_failures, &b.max_failures)
+            .shown("oracle-repeats", &a.oracle_repeats, &b.oracle_repeats)
+            .debugged("proximity", &a.proximity, &b.proximity)
+            .finish(
+                a != b,
+                "the study's settings (oracle or physics parameters)",
+            )
     }
 }
 

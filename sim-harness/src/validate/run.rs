@@ -14,6 +14,7 @@ use super::promise::{classify, Verdicts};
 use crate::episode::{plan_and_push_on, ExecutedPush, PolicyRun};
 use crate::error::SimError;
 use crate::heap::{sample_heap, HeapParams};
+use crate::journal::Differences;
 use crate::objects::{Library, ObjectShape};
 use crate::push::PushParams;
 use crate::state::HeapState;
@@ -46,21 +47,12 @@ impl crate::journal::Settings for ValidateSettings {
     }
 
     fn differences(&self, other: &Self) -> Vec<String> {
-        let mut out = Vec::new();
-        let mut cmp = |name: &str, x: String, y: String| {
-            if x != y {
-                out.push(format!("--{name}: journal {x}, now {y}"));
-            }
-        };
-        cmp("seed", self.seed.to_string(), other.seed.to_string());
-        cmp("heaps", self.heaps.to_string(), other.heaps.to_string());
-        cmp(
-            "perception",
-            format!("{:?}", self.perception),
-            format!("{:?}", other.perception),
-        );
-        cmp("objects", self.objects.clone(), other.objects.clone());
-        out
+        Differences::default()
+            .shown("seed", &self.seed, &other.seed)
+            .shown("heaps", &self.heaps, &other.heaps)
+            .debugged("perception", &self.perception, &other.perception)
+            .shown("objects", &self.objects, &other.objects)
+            .finish(self != other, "the run's settings")
     }
 }
 
