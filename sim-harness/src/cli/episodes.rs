@@ -5,16 +5,15 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::time::Instant;
 
-use crate::cli::study::ObjectChoice;
+use super::args::{analyse_target, assets_object_set, count, ObjectChoice};
 use crate::episodes::{
     merge, run, write_outputs, Arm, EpisodeConfig, EpisodeSettings, Rule, DEFAULT_ACTION_SECONDS,
     DEFAULT_MAX_FAILURES, DEFAULT_THRESHOLD,
 };
 use crate::error::{io_err, SimError};
-use crate::heap::{HeapParams, ObjectSet};
+use crate::heap::HeapParams;
 use crate::journal::Shard;
 use crate::study::rollout::Perception;
-use crate::study::run::usable_meshes;
 
 fn unit_interval(s: &str) -> Result<f64, String> {
     let v: f64 = s
@@ -125,9 +124,6 @@ pub struct AnalyseArgs {
 
 /// The run's settings and configuration from the arguments (the mesh folder, if any, named).
 pub fn config_from_args(args: &EpisodesArgs) -> Result<EpisodeConfig, SimError> {
-    let usize_of = |v: u64, name: &str| {
-        usize::try_from(v).map_err(|e| SimError::InvalidParameter(format!("--{name}: {e}")))
-    };
     let mut arms = vec![Arm::grasp_only()];
     if args.policy != "none" {
         for p in crate::episode::policies(&args.policy)? {
@@ -139,29 +135,26 @@ pub fn config_from_args(args: &EpisodesArgs) -> Result<EpisodeConfig, SimError> 
     }
     let settings = EpisodeSettings {
         seed: args.seed,
-        heaps: usize_of(args.heaps, "heaps")?,
+        heaps: count(args.heaps, "heaps")?,
         objects: match (&args.assets, args.objects) {
             (Some(dir), ObjectChoice::Library) => format!("meshes in {}", dir.display()),
             (_, ObjectChoice::Library) => "library".into(),
             (_, ObjectChoice::Procedural) => "procedural".into(),
         },
-        count: args.count.map(|c| usize_of(c, "count")).transpose()?,
+        count: args.count.map(|c| count(c, "count")).transpose()?,
         arms,
         threshold: args.threshold,
         max_actions: args
             .max_actions
-            .map(|a| usize_of(a, "max-actions"))
+            .map(|a| count(a, "max-actions"))
             .transpose()?,
-        max_failures: usize_of(args.max_failures, "max-failures")?,
+        max_failures: count(args.max_failures, "max-failures")?,
         perception: args.perception,
         grasp_seconds: args.grasp_seconds,
         push_seconds: args.push_seconds,
     };
     let heap = HeapParams {
-        objects: match args.objects {
-            ObjectChoice::Procedural => ObjectSet::Procedural,
-            ObjectChoice::Library => ObjectSet::Library,
-        },
+        objects: args.objects.object_set(),
         ..HeapParams::default()
     };
     let config = EpisodeConfig::new(settings, heap, args.shard.unwrap_or(Shard::WHOLE));
@@ -178,17 +171,7 @@ pub fn run_episodes(args: &EpisodesArgs, out: &mut dyn Write) -> Result<(), SimE
     let mut config = config_from_args(args)?;
     let lib = super::library(args.assets.as_deref())?;
     if let (Some(dir), ObjectChoice::Library) = (&args.assets, args.objects) {
-        let (good, refused) = usable_meshes(&lib);
-        for (name, e) in &refused {
-            eprintln!("warning: skipping mesh `{name}`: {e}");
-        }
-        if good.is_empty() {
-            return Err(SimError::InvalidParameter(format!(
-                "--assets {}: the loader refused every mesh",
-                dir.display()
-            )));
-        }
-        config.heap.objects = ObjectSet::Named(good);
+        config.heap.objects = assets_object_set(&lib, dir)?;
     }
     let started = Instant::now();
     let total = config.shard.units(config.settings.heaps);
@@ -256,15 +239,7 @@ fn finish(
 
 /// `budge-sim episodes analyse DIR... [--out OUT]`.
 pub fn run_analyse(args: &AnalyseArgs, out: &mut dyn Write) -> Result<(), SimError> {
-    let target = match (&args.out, args.dirs.as_slice()) {
-        (Some(o), _) => o.clone(),
-        (None, [one]) => one.clone(),
-        (None, _) => {
-            return Err(SimError::InvalidParameter(
-                "analyse of several folders needs --out".into(),
-            ))
-        }
-    };
+    let target = analyse_target(args.out.as_ref(), &args.dirs)?;
     let (settings, heaps) = if args.partial {
         let [dir] = args.dirs.as_slice() else {
             return Err(SimError::InvalidParameter(

@@ -1,6 +1,7 @@
 //! The `budge-sim` subcommands, one file each: the arguments (clap derives the parsing) and a
 //! `run_*` function that calls the library, writes the files and prints a summary.
 
+mod args;
 pub mod episodes;
 mod heap;
 mod push;

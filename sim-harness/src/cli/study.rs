@@ -6,36 +6,19 @@ use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 use std::time::Instant;
 
+use super::args::{analyse_target, assets_object_set, count};
 use crate::error::{io_err, SimError};
-use crate::heap::{HeapParams, ObjectSet};
-use crate::objects::Library;
+use crate::heap::HeapParams;
 use crate::study::analysis::StudySettings;
 use crate::study::dataset::{DatasetParams, DEFAULT_MAX_FAILURES};
 use crate::study::journal::Shard;
 use crate::study::rollout::{Perception, ProximityModel, RolloutParams, MAX_ORACLE_REPEATS};
 use crate::study::run::{
-    gather_dataset, heap_line, merge, run, usable_meshes, write_outputs, StudyConfig, StudyResult,
+    gather_dataset, heap_line, merge, run, write_outputs, StudyConfig, StudyResult,
 };
 use crate::study::tables::signed;
 
-/// Which objects heaps are drawn from.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
-pub enum ObjectChoice {
-    /// Boxes and cylinders.
-    Procedural,
-    /// The bundled meshes.
-    #[default]
-    Library,
-}
-
-impl ObjectChoice {
-    fn name(self) -> &'static str {
-        match self {
-            Self::Procedural => "procedural",
-            Self::Library => "library",
-        }
-    }
-}
+pub use super::args::ObjectChoice;
 
 fn threshold(s: &str) -> Result<f64, String> {
     let v: f64 = s
@@ -127,18 +110,12 @@ pub struct AnalyseArgs {
 
 /// The configuration of `budge-sim study` with these arguments (default oracle and physics).
 pub fn config_from_args(args: &StudyArgs) -> Result<StudyConfig, SimError> {
-    let heaps = usize::try_from(args.heaps)
-        .map_err(|e| SimError::InvalidParameter(format!("--heaps: {e}")))?;
-    let max_failures = usize::try_from(args.max_failures)
-        .map_err(|e| SimError::InvalidParameter(format!("--max-failures: {e}")))?;
-    let oracle_repeats = usize::try_from(args.oracle_repeats)
-        .map_err(|e| SimError::InvalidParameter(format!("--oracle-repeats: {e}")))?;
+    let heaps = count(args.heaps, "heaps")?;
+    let max_failures = count(args.max_failures, "max-failures")?;
+    let oracle_repeats = count(args.oracle_repeats, "oracle-repeats")?;
     let dataset = DatasetParams {
         heap: HeapParams {
-            objects: match args.objects {
-                ObjectChoice::Procedural => ObjectSet::Procedural,
-                ObjectChoice::Library => ObjectSet::Library,
-            },
+            objects: args.objects.object_set(),
             ..HeapParams::default()
         },
         threshold: args.threshold,
@@ -289,24 +266,11 @@ pub fn run_study(args: &StudyArgs, out: &mut dyn Write) -> Result<(), SimError> 
         return run_analyse(a, out);
     }
     let mut config = config_from_args(args)?;
-    let lib = match args.assets.as_deref() {
-        Some(p) => Library::open(p)?,
-        None => Library::bundled()?,
-    };
+    let lib = super::library(args.assets.as_deref())?;
     if let (Some(dir), ObjectChoice::Library) = (&args.assets, args.objects) {
-        let (good, refused) = usable_meshes(&lib);
-        for (name, e) in &refused {
-            eprintln!("warning: skipping mesh `{name}`: {e}");
-        }
-        if good.is_empty() {
-            return Err(SimError::InvalidParameter(format!(
-                "--assets {}: the loader refused every mesh",
-                dir.display()
-            )));
-        }
+        config.dataset.heap.objects = assets_object_set(&lib, dir)?;
         // The folder is part of what the study is (a resume elsewhere is refused).
         config.settings.objects = format!("meshes in {}", dir.display());
-        config.dataset.heap.objects = ObjectSet::Named(good);
     }
     let started = Instant::now();
     let total = (0..config.settings.heaps)
@@ -343,15 +307,7 @@ pub fn run_study(args: &StudyArgs, out: &mut dyn Write) -> Result<(), SimError> 
 
 /// `budge-sim study analyse DIR... [--out OUT]`.
 pub fn run_analyse(args: &AnalyseArgs, out: &mut dyn Write) -> Result<(), SimError> {
-    let target = match (&args.out, args.dirs.as_slice()) {
-        (Some(o), _) => o.clone(),
-        (None, [one]) => one.clone(),
-        (None, _) => {
-            return Err(SimError::InvalidParameter(
-                "analyse of several folders needs --out".into(),
-            ))
-        }
-    };
+    let target = analyse_target(args.out.as_ref(), &args.dirs)?;
     let (_, result) = merge(&args.dirs, args.partial)?;
     gather_dataset(&result, &args.dirs, &target)?;
     finish(&result, &target, out)?;

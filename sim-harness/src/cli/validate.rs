@@ -5,12 +5,12 @@ use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 use std::time::Instant;
 
+use super::args::{accepted_meshes, analyse_target, count};
 use crate::error::{io_err, SimError};
 use crate::heap::{HeapParams, ObjectSet};
 use crate::journal::{merge, publish, Shard};
 use crate::objects::Library;
 use crate::study::rollout::Perception;
-use crate::study::run::usable_meshes;
 use crate::validate::report::{analyse, render_worst, report_markdown, ValidateReport};
 use crate::validate::run::{run, HeapChecks, MeshSplit, ValidateConfig, ValidateSettings};
 
@@ -79,16 +79,9 @@ pub struct ValidateAnalyseArgs {
 
 /// The library and run configuration of these arguments (default planner and physics).
 pub fn config_from_args(args: &ValidateArgs) -> Result<(Library, ValidateConfig), SimError> {
-    let heaps = usize::try_from(args.heaps)
-        .map_err(|e| SimError::InvalidParameter(format!("--heaps: {e}")))?;
-    let lib = match args.assets.as_deref() {
-        Some(p) => Library::open(p)?,
-        None => Library::bundled()?,
-    };
-    let (good, refused) = usable_meshes(&lib);
-    for (name, e) in &refused {
-        eprintln!("warning: skipping mesh `{name}`: {e}");
-    }
+    let heaps = count(args.heaps, "heaps")?;
+    let lib = super::library(args.assets.as_deref())?;
+    let good = accepted_meshes(&lib);
     let names = args.meshes.select(&good);
     if names.is_empty() {
         return Err(SimError::InvalidParameter(format!(
@@ -220,15 +213,7 @@ pub fn run_validate(args: &ValidateArgs, out: &mut dyn Write) -> Result<(), SimE
 
 /// `budge-sim validate analyse DIR... [--out OUT]`.
 pub fn run_analyse(args: &ValidateAnalyseArgs, out: &mut dyn Write) -> Result<(), SimError> {
-    let target = match (&args.out, args.dirs.as_slice()) {
-        (Some(o), _) => o.clone(),
-        (None, [one]) => one.clone(),
-        (None, _) => {
-            return Err(SimError::InvalidParameter(
-                "analyse of several folders needs --out".into(),
-            ))
-        }
-    };
+    let target = analyse_target(args.out.as_ref(), &args.dirs)?;
     let (settings, lines) = if args.unfinished {
         let [dir] = args.dirs.as_slice() else {
             return Err(SimError::InvalidParameter(
