@@ -10,83 +10,11 @@ use std::path::{Path, PathBuf};
 
 use parry3d::math::Point;
 use parry3d::shape::SharedShape;
-use serde::{Deserialize, Serialize};
 use sha2::Digest;
 
 use crate::error::SimError;
+pub use crate::state::ShapeSpec;
 use crate::state::{HeapState, MeshSource};
-
-/// What an object is made of, as saved in a heap file.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case")]
-pub enum ShapeSpec {
-    /// A mesh of the library, by name (`random/011`, `named/duck_vhacd`), scaled so that the
-    /// longest side of its bounding box is `size` metres.
-    Mesh {
-        /// Library name: the path under `assets/` without `.obj`.
-        name: String,
-        /// Longest bounding-box side, metres.
-        #[serde(with = "crate::exact::scalar")]
-        size: f32,
-    },
-    /// A box with these half extents, metres, along its local x, y, z.
-    Cuboid {
-        /// Half extents, metres.
-        #[serde(with = "crate::exact::array")]
-        half_extents: [f32; 3],
-    },
-    /// A solid cylinder whose axis is its local z.
-    Cylinder {
-        /// Radius, metres.
-        #[serde(with = "crate::exact::scalar")]
-        radius: f32,
-        /// Half of the length along the axis, metres.
-        #[serde(with = "crate::exact::scalar")]
-        half_height: f32,
-    },
-}
-
-impl ShapeSpec {
-    /// A short human name for reports.
-    pub fn label(&self) -> String {
-        match self {
-            Self::Mesh { name, size } => format!("{name} ({:.1} cm)", size * 100.0),
-            Self::Cuboid { half_extents: h } => format!(
-                "box {:.1}x{:.1}x{:.1} cm",
-                h[0] * 200.0,
-                h[1] * 200.0,
-                h[2] * 200.0
-            ),
-            Self::Cylinder {
-                radius,
-                half_height,
-            } => format!(
-                "cylinder r {:.1} cm, h {:.1} cm",
-                radius * 100.0,
-                half_height * 200.0
-            ),
-        }
-    }
-
-    fn check(&self) -> Result<(), SimError> {
-        let ok = |v: f32| v.is_finite() && v > 1e-4 && v < 2.0;
-        let good = match self {
-            Self::Mesh { size, .. } => ok(*size),
-            Self::Cuboid { half_extents } => half_extents.iter().all(|v| ok(*v)),
-            Self::Cylinder {
-                radius,
-                half_height,
-            } => ok(*radius) && ok(*half_height),
-        };
-        if good {
-            Ok(())
-        } else {
-            Err(SimError::InvalidShape(format!(
-                "{self:?}: every length must be finite and between 0.1 mm and 2 m"
-            )))
-        }
-    }
-}
 
 /// One object's geometry in its local frame (metres): convex pieces, each with its hull's
 /// vertices and triangles (outward, counter-clockwise), and the rapier shapes built from them.
