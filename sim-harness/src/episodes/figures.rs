@@ -8,7 +8,9 @@ use plotters::backend::{BitMapBackend, RGBPixel};
 use plotters::prelude::*;
 
 use super::analysis::EpisodesReport;
-use crate::study::figures::{register_font, write_bar_chart, BarChart, FONT, PALETTE};
+use crate::study::figures::{
+    encode_chart, register_font, write_bar_chart, BarChart, FONT, PALETTE,
+};
 use crate::study::stats::Summary;
 use crate::SimError;
 
@@ -127,15 +129,6 @@ fn write_cumulative(report: &EpisodesReport, path: &Path) -> Result<(), SimError
     let mut pixels = vec![255_u8; WIDTH as usize * HEIGHT as usize * 3];
     draw_cumulative(report, &mut pixels)
         .map_err(|e| SimError::Internal(format!("drawing chart {}: {e}", path.display())))?;
-    let mut encoded = Vec::new();
-    {
-        let mut encoder = png::Encoder::new(&mut encoded, WIDTH, HEIGHT);
-        encoder.set_color(png::ColorType::Rgb);
-        encoder.set_depth(png::BitDepth::Eight);
-        encoder
-            .write_header()
-            .and_then(|mut w| w.write_image_data(&pixels))
-            .map_err(|e| SimError::Internal(format!("encoding chart {}: {e}", path.display())))?;
-    }
+    let encoded = encode_chart(&pixels, WIDTH, HEIGHT, path)?;
     crate::journal::publish(path, &encoded)
 }

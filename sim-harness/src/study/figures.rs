@@ -227,20 +227,29 @@ pub fn write_bar_chart(
     let mut pixels = vec![255_u8; width as usize * height as usize * 3];
     draw(chart, &mut pixels, width, height)
         .map_err(|e| SimError::Internal(format!("drawing chart {}: {e}", path.display())))?;
-    let mut encoded = Vec::new();
-    {
-        let mut encoder = png::Encoder::new(&mut encoded, width, height);
-        encoder.set_color(png::ColorType::Rgb);
-        encoder.set_depth(png::BitDepth::Eight);
-        encoder
-            .write_header()
-            .and_then(|mut w| w.write_image_data(&pixels))
-            .map_err(|e| SimError::Internal(format!("encoding chart {}: {e}", path.display())))?;
-    }
+    let encoded = encode_chart(&pixels, width, height, path)?;
     std::fs::write(path, encoded).map_err(|source| SimError::Io {
         path: path.to_path_buf(),
         source,
     })
+}
+
+/// A drawn chart's RGB pixels (width x height) as PNG bytes; errors name the chart's file.
+pub(crate) fn encode_chart(
+    pixels: &[u8],
+    width: u32,
+    height: u32,
+    path: &Path,
+) -> Result<Vec<u8>, SimError> {
+    let mut encoded = Vec::new();
+    let mut encoder = png::Encoder::new(&mut encoded, width, height);
+    encoder.set_color(png::ColorType::Rgb);
+    encoder.set_depth(png::BitDepth::Eight);
+    encoder
+        .write_header()
+        .and_then(|mut w| w.write_image_data(pixels))
+        .map_err(|e| SimError::Internal(format!("encoding chart {}: {e}", path.display())))?;
+    Ok(encoded)
 }
 
 type DrawResult = Result<(), Box<dyn core::error::Error>>;
