@@ -5,13 +5,13 @@ use super::settings::EpisodeConfig;
 use crate::episode::plan_and_push_on;
 use crate::error::SimError;
 use crate::grasp::GraspConfig;
-use crate::heap::{kept_shapes, settle_and_remove_lost, HeapParams};
+use crate::heap::{kept_shapes, HeapParams};
 use crate::objects::ObjectShape;
 use crate::push::PushParams;
 use crate::state::HeapState;
+use crate::study::dataset::remove_and_settle;
 use crate::study::rollout::perceive;
 use crate::study::{assess, seed_for, Assessment, Stream};
-use crate::world::World;
 
 pub(super) fn seconds(steps: usize, params: &PushParams) -> f64 {
     #[allow(clippy::cast_precision_loss)] // step counts are far below 2^52
@@ -102,21 +102,8 @@ pub(super) fn lift(
     id: u32,
     params: &HeapParams,
 ) -> Result<(HeapState, Vec<ObjectShape>, usize, usize), SimError> {
-    // Restored awake: whatever rested on the lifted object must fall.
-    let mut awake = state.clone();
-    for o in &mut awake.objects {
-        o.asleep = false;
-    }
-    let mut world = World::from_state(&awake, shapes, params.sim)?;
-    if world.remove_objects(&[id]) != 1 {
-        return Err(SimError::Internal(format!(
-            "object {id} to lift is not in the heap"
-        )));
-    }
-    let settled = settle_and_remove_lost(&mut world);
-    let after = world.state();
-    let kept = kept_shapes(state, shapes, &after);
-    Ok((after, kept, settled.lost().len(), settled.settled.steps))
+    let (after, kept, lost, steps) = remove_and_settle(state, shapes, id, params)?;
+    Ok((after, kept, lost.len(), steps))
 }
 
 /// The outcome of a planned, executed push, not yet committed.

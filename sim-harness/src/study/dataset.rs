@@ -226,13 +226,14 @@ impl HeapRun {
 }
 
 /// Lifts object `id` out of the heap and lets the rest settle; returns the new state, its
-/// shapes, and the ids of objects that escaped or sank while settling (also removed).
+/// shapes, the ids of objects that escaped or sank while settling (also removed), and the
+/// settling's steps.
 pub fn remove_and_settle(
     state: &HeapState,
     shapes: &[ObjectShape],
     id: u32,
     params: &HeapParams,
-) -> Result<(HeapState, Vec<ObjectShape>, Vec<u32>), SimError> {
+) -> Result<(HeapState, Vec<ObjectShape>, Vec<u32>, usize), SimError> {
     // Restored awake: whatever rested on the lifted object must fall.
     let mut awake = state.clone();
     for o in &mut awake.objects {
@@ -244,10 +245,10 @@ pub fn remove_and_settle(
             "object {id} to remove is not in the heap"
         )));
     }
-    let lost = settle_and_remove_lost(&mut world).lost();
+    let settled = settle_and_remove_lost(&mut world);
     let after = world.state();
     let kept = kept_shapes(state, shapes, &after);
-    Ok((after, kept, lost))
+    Ok((after, kept, settled.lost(), settled.settled.steps))
 }
 
 /// Runs Algorithm 1 on the heap sampled from `seed` (index `heap_index` in the study).
@@ -351,7 +352,7 @@ pub fn grasp_until_stuck(
         let succeeded = draw < best.scored.quality;
         let mut lost = Vec::new();
         if succeeded {
-            let (s, k, l) = remove_and_settle(&state, &shapes, best.object_id, &params.heap)?;
+            let (s, k, l, _) = remove_and_settle(&state, &shapes, best.object_id, &params.heap)?;
             (state, shapes, lost) = (s, k, l);
             failures = 0;
         } else {
