@@ -71,38 +71,37 @@ impl Hull {
         if !far {
             return None;
         }
-        Some(Self::wrap(points, start).unwrap_or_else(|| Self::support_polygon(points)))
+        let hull = match wrap_candidates(points) {
+            Some(candidates) => Self::wrap(candidates.iter().copied(), start),
+            None => Self::wrap(points.iter().map(|p| [p[0], p[1]]), start),
+        };
+        Some(hull.unwrap_or_else(|| Self::support_polygon(points)))
     }
 
-    fn wrap(points: &[[f32; 3]], start: [f32; 2]) -> Option<Self> {
+    fn wrap(points: impl Iterator<Item = [f32; 2]> + Clone, start: [f32; 2]) -> Option<Self> {
         let mut vertices = heapless::Vec::new();
         let mut current = start;
         for _ in 0..=HULL_CAPACITY {
             vertices.push(current).ok()?;
             // Next vertex: every other point lies to the left of current -> next; among
             // collinear candidates take the farthest so collinear points are skipped.
-            let mut next: Option<[f32; 2]> = None;
-            for p in points {
-                let q = [p[0], p[1]];
-                if q == current {
-                    continue;
-                }
-                let Some(n) = next else {
-                    next = Some(q);
-                    continue;
-                };
-                let (ax, ay) = (n[0] - current[0], n[1] - current[1]);
+            let mut rest = points.clone();
+            let mut next = rest.by_ref().find(|&q| q != current)?;
+            // `next - current`, kept rather than recomputed per point (the same values).
+            let (mut ax, mut ay) = (next[0] - current[0], next[1] - current[1]);
+            for q in rest {
                 let (bx, by) = (q[0] - current[0], q[1] - current[1]);
                 let cross = ax * by - ay * bx;
+                // A point equal to `current` has cross 0 and length 0, so it is never
+                // taken: the same as skipping it, without a comparison per point.
                 if cross < 0.0 || (cross == 0.0 && bx * bx + by * by > ax * ax + ay * ay) {
-                    next = Some(q);
+                    (next, ax, ay) = (q, bx, by);
                 }
             }
-            let n = next?;
-            if n == start {
+            if next == start {
                 return Some(Self { vertices });
             }
-            current = n;
+            current = next;
         }
         None
     }
@@ -110,18 +109,23 @@ impl Hull {
     /// Enclosing polygon of [`HULL_CAPACITY`] supporting lines at uniform angles.
     fn support_polygon(points: &[[f32; 3]]) -> Self {
         let step = core::f32::consts::TAU / HULL_CAPACITY as f32;
-        let normal = |k: usize| crate::geometry::direction(step * k as f32);
-        let support = |n: V2| {
-            points
-                .iter()
-                .map(|p| p[0] * n.x + p[1] * n.y)
-                .fold(f32::NEG_INFINITY, f32::max)
-        };
+        // Line k + 1 of the last corner is at angle `step * HULL_CAPACITY`, not bitwise line 0
+        // (f32 TAU is not 2 pi): HULL_CAPACITY + 1 lines, each support computed once.
+        let mut normals = [V2::zeros(); HULL_CAPACITY + 1];
+        let mut supports = [f32::NEG_INFINITY; HULL_CAPACITY + 1];
+        for (k, n) in normals.iter_mut().enumerate() {
+            *n = crate::geometry::direction(step * k as f32);
+        }
+        for p in points {
+            for (n, s) in normals.iter().zip(supports.iter_mut()) {
+                *s = s.max(p[0] * n.x + p[1] * n.y);
+            }
+        }
         let det = libm::sinf(step);
         let mut vertices = heapless::Vec::new();
         for k in 0..HULL_CAPACITY {
-            let (a, b) = (normal(k), normal(k + 1));
-            let (sa, sb) = (support(a), support(b));
+            let (a, b) = (normals[k], normals[k + 1]);
+            let (sa, sb) = (supports[k], supports[k + 1]);
             // Corner where supporting lines k and k+1 meet: solve [a; b] v = [sa; sb].
             let v = [(sa * b.y - a.y * sb) / det, (a.x * sb - b.x * sa) / det];
             // Capacity equals the loop bound, so this push cannot fail.
@@ -129,6 +133,80 @@ impl Hull {
         }
         Self { vertices }
     }
+}
+
+/// Most points [`wrap_candidates`] keeps: 512 B of stack. A cluster with more points outside
+/// its octagon is wrapped over all its points.
+const CANDIDATE_CAPACITY: usize = 64;
+
+/// How far (m) inside the octagon a point must lie to be dropped: well above the rounding of
+/// the edge tests, so no point on or near the hull's boundary is dropped.
+const CANDIDATE_MARGIN: f32 = 1.0e-5;
+
+/// The points that can be hull vertices, when at most [`CANDIDATE_CAPACITY`]: those not
+/// deeper than [`CANDIDATE_MARGIN`] inside the octagon of the extreme points along the eight
+/// directions at multiples of 45°, in input order (Akl-Toussaint). The octagon's corners are
+/// input points, so a point left of each of its edges is inside the hull (the edges wind round
+/// it) and never a vertex: gift wrapping then visits, per vertex, the few points near the
+/// boundary (32 of a 256-point disc) instead of all. `None` when the octagon has fewer than
+/// three distinct corners or too many points lie outside it. Work: two passes over `points`.
+fn wrap_candidates(points: &[[f32; 3]]) -> Option<heapless::Vec<[f32; 2], CANDIDATE_CAPACITY>> {
+    // Extent along (1, 0), (1, 1), (0, 1), (-1, 1), ... (1, -1): counter-clockwise.
+    let extents = |p: &[f32; 3]| {
+        let (x, y) = (p[0], p[1]);
+        [x, x + y, y, y - x, -x, -x - y, -y, x - y]
+    };
+    let first = points.first()?;
+    let mut best = extents(first);
+    let mut corners = [[first[0], first[1]]; 8];
+    for p in points {
+        for ((b, c), e) in best.iter_mut().zip(corners.iter_mut()).zip(extents(p)) {
+            if e > *b {
+                (*b, *c) = (e, [p[0], p[1]]);
+            }
+        }
+    }
+    // An edge shorter than the margin has no direction to measure depth by: merge its ends.
+    let apart = |a: &[f32; 2], b: &[f32; 2]| {
+        let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+        dx * dx + dy * dy > CANDIDATE_MARGIN * CANDIDATE_MARGIN
+    };
+    let mut octagon: heapless::Vec<[f32; 2], 8> = heapless::Vec::new();
+    for c in corners {
+        if octagon.last().is_none_or(|last| apart(last, &c)) {
+            let _ = octagon.push(c);
+        }
+    }
+    let last_meets_first =
+        |o: &[[f32; 2]]| o.first().zip(o.last()).is_some_and(|(f, l)| !apart(f, l));
+    while octagon.len() > 1 && last_meets_first(&octagon) {
+        octagon.pop();
+    }
+    if octagon.len() < 3 {
+        return None;
+    }
+    // Edge a -> b by its left normal n (its length |b - a|) and the margin times that length:
+    // p is inside by the margin when n . (p - a) > depth. Measured from a, not the origin, so
+    // the rounding is relative to the cluster's extent (at most 3.5e-6 |n| over a 10 m bin
+    // diagonal), not to the coordinates' magnitude.
+    let mut edges: heapless::Vec<([f32; 2], [f32; 2], f32), 8> = heapless::Vec::new();
+    let ends = octagon.iter().skip(1).chain(octagon.first());
+    for (a, b) in octagon.iter().zip(ends) {
+        let n = [a[1] - b[1], b[0] - a[0]];
+        let length = libm::sqrtf(n[0] * n[0] + n[1] * n[1]);
+        // As many edges as corners, so this push cannot fail.
+        let _ = edges.push((*a, n, CANDIDATE_MARGIN * length));
+    }
+    let mut candidates = heapless::Vec::new();
+    for p in points {
+        let inside = edges
+            .iter()
+            .all(|(a, n, depth)| n[0] * (p[0] - a[0]) + n[1] * (p[1] - a[1]) > *depth);
+        if !inside {
+            candidates.push([p[0], p[1]]).ok()?;
+        }
+    }
+    Some(candidates)
 }
 
 impl SupportMap for Hull {
@@ -271,6 +349,169 @@ mod tests {
         }
         for v in hull.vertices() {
             assert!(libm::sqrtf(v[0] * v[0] + v[1] * v[1]) < 0.0505);
+        }
+    }
+
+    fn xy(points: &[[f32; 3]]) -> impl Iterator<Item = [f32; 2]> + Clone + '_ {
+        points.iter().map(|p| [p[0], p[1]])
+    }
+
+    fn start(points: &[[f32; 3]]) -> [f32; 2] {
+        let min = |a: [f32; 2], b: [f32; 2]| if (b[0], b[1]) < (a[0], a[1]) { b } else { a };
+        xy(points).fold([f32::INFINITY; 2], min)
+    }
+
+    /// `n` points on a circle of radius `r` about `centre`, then `rings` inner rings of `n`.
+    fn disc(centre: [f32; 2], r: f32, n: usize, rings: usize) -> heapless::Vec<[f32; 3], 256> {
+        let mut pts = heapless::Vec::new();
+        for ring in 0..=rings {
+            let radius = r * (rings + 1 - ring) as f32 / (rings + 1) as f32;
+            for k in 0..n {
+                let t = (k as f32 + 0.37 * ring as f32) * core::f32::consts::TAU / n as f32;
+                let p = [
+                    centre[0] + radius * libm::cosf(t),
+                    centre[1] + radius * libm::sinf(t),
+                ];
+                let _ = pts.push([p[0], p[1], 0.03]);
+            }
+        }
+        pts
+    }
+
+    #[test]
+    fn the_octagon_filter_keeps_a_grids_boundary_and_drops_its_inside() {
+        // 10 x 10 grid: the octagon is the square of its corners; the 8 x 8 points off the
+        // boundary lie at least 0.01 m inside it.
+        let pts = square(10);
+        let kept = wrap_candidates(&pts).unwrap();
+        assert_eq!(kept.len(), 36);
+        for p in &pts {
+            let boundary = [p[0], p[1]].iter().any(|v| *v == 0.0 || *v == 9.0 * 0.01);
+            assert_eq!(kept.contains(&[p[0], p[1]]), boundary, "{p:?}");
+        }
+    }
+
+    #[test]
+    fn the_octagon_filter_keeps_a_discs_rim_alone() {
+        // The octagon of a circle's points is inscribed in it: its edges lie at least
+        // r cos(22.5 deg) = 0.924 r from the centre, so the rings at 7/8 r and less are dropped.
+        let pts = disc([0.2, 0.15], 0.04, 32, 7);
+        let kept = wrap_candidates(&pts).unwrap();
+        assert_eq!(
+            &kept[..],
+            &pts[..32]
+                .iter()
+                .map(|p| [p[0], p[1]])
+                .collect::<heapless::Vec<_, 32>>()[..]
+        );
+        let filtered = Hull::wrap(kept.iter().copied(), start(&pts)).unwrap();
+        assert_eq!(filtered, Hull::wrap(xy(&pts), start(&pts)).unwrap());
+        assert_eq!(filtered.vertices().len(), 32);
+    }
+
+    #[test]
+    fn the_octagon_filter_gives_up_when_it_keeps_too_many_or_has_no_inside() {
+        // 100 points on a circle: all of them on the hull, more than the filter holds.
+        assert_eq!(wrap_candidates(&disc([0.2, 0.2], 0.05, 100, 0)), None);
+        // Collinear points: the octagon has two corners, no inside.
+        let line = [[0.1, 0.1, 0.0], [0.15, 0.1, 0.0], [0.2, 0.1, 0.0]];
+        assert_eq!(wrap_candidates(&line), None);
+        // A point within the margin of a corner is merged with it: a triangle's two corners
+        // 5 um apart leave two distinct corners, no inside.
+        let sliver = [[0.1, 0.1, 0.0], [0.3, 0.1, 0.0], [0.3, 0.100005, 0.0]];
+        assert_eq!(wrap_candidates(&sliver), None);
+    }
+
+    #[test]
+    fn a_point_within_the_margin_inside_the_octagon_is_kept() {
+        // Square 0.1 m, one point 5 um inside its bottom edge (kept), one 20 um (dropped).
+        let pts = [
+            [0.0, 0.0, 0.0],
+            [0.1, 0.0, 0.0],
+            [0.1, 0.1, 0.0],
+            [0.0, 0.1, 0.0],
+            [0.05, 0.000005, 0.0],
+            [0.05, 0.00002, 0.0],
+        ];
+        let kept = wrap_candidates(&pts).unwrap();
+        assert_eq!(
+            &kept[..],
+            &[
+                [0.0, 0.0],
+                [0.1, 0.0],
+                [0.1, 0.1],
+                [0.0, 0.1],
+                [0.05, 0.000005]
+            ]
+        );
+    }
+
+    #[test]
+    fn the_filtered_wrap_finds_the_hull_of_all_points() {
+        // Random clouds (uniform squares, discs, thin slivers, far from the origin): the hull
+        // over the kept points is the hull over all points, and every dropped point is
+        // strictly inside it.
+        use rand_core::{RngCore, SeedableRng};
+        let mut rng = rand_pcg::Pcg32::seed_from_u64(18);
+        let mut unit = move || (rng.next_u32() >> 8) as f32 / (1u32 << 24) as f32;
+        let mut filtered = 0;
+        for case in 0..400 {
+            let n = 3 + (unit() * 250.0) as usize;
+            let origin = if case % 4 == 3 {
+                [120.0, -90.0]
+            } else {
+                [0.2, 0.1]
+            };
+            let (sx, sy) = (0.01 + 0.2 * unit(), [0.0001, 0.01, 0.2][case % 3]);
+            let round = case % 2 == 0;
+            let mut pts: heapless::Vec<[f32; 3], 256> = heapless::Vec::new();
+            for _ in 0..n {
+                let (u, v) = (unit() - 0.5, unit() - 0.5);
+                let (u, v) = if round && u * u + v * v > 0.25 {
+                    (0.5 * u, 0.5 * v)
+                } else {
+                    (u, v)
+                };
+                let _ = pts.push([origin[0] + sx * u, origin[1] + sy * v, 0.02]);
+            }
+            let all = Hull::wrap(xy(&pts), start(&pts));
+            let Some(kept) = wrap_candidates(&pts) else {
+                continue;
+            };
+            filtered += 1;
+            assert_eq!(
+                Hull::wrap(kept.iter().copied(), start(&pts)),
+                all,
+                "case {case}"
+            );
+            if let Some(hull) = all {
+                let v = hull.vertices();
+                for p in pts.iter().filter(|p| !kept.contains(&[p[0], p[1]])) {
+                    for (i, a) in v.iter().enumerate() {
+                        let b = v[(i + 1) % v.len()];
+                        let cross = (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]);
+                        assert!(cross > 0.0, "case {case}: dropped {p:?} not inside");
+                    }
+                }
+            }
+        }
+        assert!(filtered > 200, "{filtered}");
+    }
+
+    #[test]
+    fn the_support_polygon_has_its_corners_on_the_supporting_lines() {
+        // 64 points on a circle of radius 0.05, every other one on a supporting line's
+        // normal: each corner lies where lines k and k + 1 at angles k tau / 32 meet,
+        // r / cos(pi / 32) from the centre, at angle (k + 1/2) tau / 32.
+        let pts = disc([0.0, 0.0], 0.05, 64, 0);
+        let hull = Hull::support_polygon(&pts);
+        let step = core::f32::consts::TAU / HULL_CAPACITY as f32;
+        let corner = 0.05 / libm::cosf(0.5 * step);
+        for (k, v) in hull.vertices().iter().enumerate() {
+            let t = (k as f32 + 0.5) * step;
+            let expected = [corner * libm::cosf(t), corner * libm::sinf(t)];
+            let error = libm::hypotf(v[0] - expected[0], v[1] - expected[1]);
+            assert!(error < 1e-6, "corner {k}: {v:?} against {expected:?}");
         }
     }
 

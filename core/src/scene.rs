@@ -559,6 +559,111 @@ mod tests {
     }
 
     #[test]
+    fn each_bin_limit_is_checked_on_its_own() {
+        let refused = |bin: Bin| Scene::<2, 8>::new(bin, Pusher::default()).err();
+        let at = |min: [f32; 2], max: [f32; 2], wall_height: f32| Bin {
+            min,
+            max,
+            wall_height,
+        };
+        // An infinite corner with a finite wall is degenerate, not merely far.
+        assert_eq!(
+            refused(at([f32::NEG_INFINITY, 0.0], [0.5, 0.4], 0.12)),
+            Some(SceneError::DegenerateBin)
+        );
+        // Wall height: above zero and at most MAX_BIN_SIDE.
+        assert_eq!(
+            refused(at([0.0; 2], [0.5, 0.4], 0.0)),
+            Some(SceneError::DegenerateBin)
+        );
+        assert_eq!(
+            refused(at([0.0; 2], [0.5, 0.4], 10.5)),
+            Some(SceneError::DegenerateBin)
+        );
+        assert_eq!(refused(at([0.0; 2], [0.5, 0.4], 10.0)), None);
+        // Each side at most MAX_BIN_SIDE, the other one fine.
+        assert_eq!(
+            refused(at([0.0; 2], [10.5, 0.4], 0.12)),
+            Some(SceneError::DegenerateBin)
+        );
+        assert_eq!(
+            refused(at([0.0; 2], [0.5, 10.5], 0.12)),
+            Some(SceneError::DegenerateBin)
+        );
+        // A corner 3 mm short of MAX_COORDINATE is within OUTSIDE_TOLERANCE of it: refused.
+        assert_eq!(
+            refused(at([127.0, 0.0], [127.997, 0.4], 0.12)),
+            Some(SceneError::BinTooFarFromOrigin)
+        );
+        assert_eq!(refused(at([127.0, 0.0], [127.99, 0.4], 0.12)), None);
+    }
+
+    #[test]
+    fn a_pusher_as_wide_as_the_bins_narrow_side_fits() {
+        let exact = Pusher {
+            width: 0.4,
+            ..Pusher::default()
+        };
+        assert!(Scene::<2, 8>::new(BIN, exact).is_ok());
+        let wider = Pusher {
+            width: 0.401,
+            ..Pusher::default()
+        };
+        assert_eq!(
+            Scene::<2, 8>::new(BIN, wider),
+            Err(SceneError::PusherDoesNotFit)
+        );
+    }
+
+    #[test]
+    fn errors_read_as_text() {
+        extern crate alloc;
+        use alloc::string::ToString;
+        assert_eq!(
+            SceneError::TooManyPoints {
+                cluster: 3,
+                given: 9,
+                capacity: 8
+            }
+            .to_string(),
+            "cluster 3 has 9 points, more than the capacity of 8"
+        );
+        assert_eq!(
+            SceneError::ClusterOutsideBin {
+                cluster: 1,
+                point: 4
+            }
+            .to_string(),
+            "cluster 1 point 4 lies outside the bin"
+        );
+        assert_eq!(
+            SceneError::BinTooFarFromOrigin.to_string(),
+            "bin corner lies 128 m or more from the origin, where f32 coordinates are coarser \
+             than 0.00001 m"
+        );
+    }
+
+    #[test]
+    fn points_within_the_tolerance_past_each_wall_are_kept_and_beyond_it_refused() {
+        // Tote 0.5 x 0.4 m at the origin; tolerance 5 mm past each of the four walls.
+        let beyond = [[-0.006, 0.2], [0.506, 0.2], [0.2, -0.006], [0.2, 0.406]];
+        let within = [[-0.004, 0.2], [0.504, 0.2], [0.2, -0.004], [0.2, 0.404]];
+        for (out, inside) in beyond.iter().zip(&within) {
+            let mut s = scene();
+            let cluster = |p: &[f32; 2]| [[p[0], p[1], 0.02], [0.25, 0.2, 0.02]];
+            assert_eq!(
+                s.add_cluster(&cluster(out)),
+                Err(SceneError::ClusterOutsideBin {
+                    cluster: 0,
+                    point: 0
+                }),
+                "{out:?}"
+            );
+            assert_eq!(s.add_cluster(&cluster(inside)), Ok(0), "{inside:?}");
+        }
+    }
+
+    #[test]
     fn points_just_inside_the_tolerance_are_kept() {
         let mut s = scene();
         let mut edge = BOX;
