@@ -566,7 +566,12 @@ mod tests {
             max,
             wall_height,
         };
-        // An infinite corner with a finite wall is degenerate, not merely far.
+        // An infinite corner with a finite wall is degenerate, not merely far, also when it
+        // makes a side negative infinite (which passes the size checks).
+        assert_eq!(
+            refused(at([0.0; 2], [f32::NEG_INFINITY, 0.4], 0.12)),
+            Some(SceneError::DegenerateBin)
+        );
         assert_eq!(
             refused(at([f32::NEG_INFINITY, 0.0], [0.5, 0.4], 0.12)),
             Some(SceneError::DegenerateBin)
@@ -596,6 +601,61 @@ mod tests {
             Some(SceneError::BinTooFarFromOrigin)
         );
         assert_eq!(refused(at([127.0, 0.0], [127.99, 0.4], 0.12)), None);
+    }
+
+    #[test]
+    fn a_cluster_of_exactly_p_points_is_accepted() {
+        let mut s = scene();
+        let mut eight = [[0.0; 3]; 8];
+        for (k, p) in eight.iter_mut().enumerate() {
+            *p = [0.1 + 0.01 * k as f32, 0.1 + 0.005 * (k % 3) as f32, 0.02];
+        }
+        assert_eq!(s.add_cluster(&eight), Ok(0));
+        assert_eq!(s.footprints()[0].point_count, 8);
+    }
+
+    #[test]
+    fn heights_from_the_tolerance_below_the_floor_to_half_a_metre_above_the_walls() {
+        // Tote walls 0.12 m high: z from -0.005 to 0.62 m is accepted, beyond either refused.
+        let top = BIN.wall_height + MAX_HEIGHT_ABOVE_WALLS;
+        let heights = [
+            (-OUTSIDE_TOLERANCE, true),
+            (-0.0051, false),
+            (top, true),
+            (0.621, false),
+        ];
+        for (z, ok) in heights {
+            let mut s = scene();
+            let points = [[0.1, 0.1, z], [0.2, 0.1, 0.02]];
+            let expected = if ok {
+                Ok(0)
+            } else {
+                Err(SceneError::ClusterOutsideBin {
+                    cluster: 0,
+                    point: 0,
+                })
+            };
+            assert_eq!(s.add_cluster(&points), expected, "z = {z}");
+        }
+    }
+
+    #[test]
+    fn from_clusters_is_new_then_add_cluster_in_order() {
+        let other = BOX.map(|p| [p[0] + 0.2, p[1], 0.06]);
+        let clusters: [&[[f32; 3]]; 2] = [&BOX, &other];
+        let built = Scene::<2, 8>::from_clusters(BIN, Pusher::default(), clusters).unwrap();
+        let mut by_hand = scene();
+        by_hand.add_cluster(&BOX).unwrap();
+        by_hand.add_cluster(&other).unwrap();
+        assert_eq!(built, by_hand);
+        assert_eq!(built.bin(), &BIN);
+        assert_eq!(built.pusher(), &Pusher::default());
+        assert_eq!(built.footprints().len(), 2);
+        assert_eq!(built.footprints()[1].top_height, 0.06);
+        assert_eq!(
+            Scene::<2, 8>::from_clusters(BIN, Pusher::default(), [&BOX[..1]]),
+            Err(SceneError::SinglePointCluster { cluster: 0 })
+        );
     }
 
     #[test]
