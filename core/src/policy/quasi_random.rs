@@ -41,3 +41,18 @@ pub(super) fn plan<const K: usize, const P: usize>(
 fn unit_interval(bits: u32) -> f32 {
     (bits >> 8) as f32 * (1.0 / 16_777_216.0)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn unit_interval_is_the_top_24_bits_over_two_to_the_24() {
+        assert_eq!(unit_interval(0), 0.0);
+        assert_eq!(unit_interval(0xff), 0.0);
+        assert_eq!(unit_interval(0x100), 1.0 / 16_777_216.0);
+        assert_eq!(unit_interval(0x8000_0000), 0.5);
+        assert_eq!(unit_interval(0xc000_00ff), 0.75);
+        assert_eq!(unit_interval(u32::MAX), 1.0 - 1.0 / 16_777_216.0);
+    }
+}

@@ -272,6 +272,27 @@ fn quasi_random_is_seeded_and_executable() {
 }
 
 #[test]
+fn quasi_random_draws_every_object_and_directions_all_round() {
+    // Three small boxes far from each other and the walls: the first draw is executable for
+    // any object and direction, so over 64 seeds each object is a target and the push
+    // directions fall in all four quadrants (a uniform draw misses one with odds 4 (3/4)^64).
+    let s = scene(&[
+        box_points(0.12, 0.12, 0.01, 0.01, 0.04),
+        box_points(0.38, 0.12, 0.01, 0.01, 0.04),
+        box_points(0.25, 0.28, 0.01, 0.01, 0.04),
+    ]);
+    let (mut targets, mut quadrants) = ([false; 3], [false; 4]);
+    for seed in 0..64 {
+        let p = planner().plan(&s, Policy::QuasiRandom, seed).unwrap();
+        targets[p.target] = true;
+        let d = dir(&p);
+        quadrants[usize::from(d.x < 0.0) + 2 * usize::from(d.y < 0.0)] = true;
+    }
+    assert_eq!(targets, [true; 3]);
+    assert_eq!(quadrants, [true; 4]);
+}
+
+#[test]
 fn every_push_passes_through_its_target_and_stays_level() {
     let s = scene(&[
         box_points(0.10, 0.10, 0.03, 0.02, 0.05),
