@@ -272,6 +272,23 @@ fn quasi_random_is_seeded_and_executable() {
 }
 
 #[test]
+fn the_first_object_links_like_any_other() {
+    // Boxes 0 and 1 are 3 cm apart (under the 5 cm link gap), box 2 is 20 cm from both:
+    // {0, 1} and {2}. Object 0's pairs are read like every other object's.
+    let s = scene(&[
+        box_points(0.09, 0.2, 0.02, 0.02, 0.04),
+        box_points(0.16, 0.2, 0.02, 0.02, 0.04),
+        box_points(0.40, 0.2, 0.02, 0.02, 0.04),
+    ]);
+    let config = Config::default();
+    let ctx = Context {
+        scene: &s,
+        config: &config,
+    };
+    assert_eq!(cluster_diffusion::cluster_labels(&ctx)[..3], [0, 0, 2]);
+}
+
+#[test]
 fn quasi_random_draws_every_object_and_directions_all_round() {
     // Three small boxes far from each other and the walls: the first draw is executable for
     // any object and direction, so over 64 seeds each object is a target and the push
