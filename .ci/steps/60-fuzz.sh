@@ -17,11 +17,7 @@ if ! command -v cargo-fuzz >/dev/null; then
 fi
 
 cd fuzz
-# `bag` is left out until its fourth finding is fixed: fuzz/findings/bag/crash-7c361bd1... makes
-# the mcap crate's LinearReader subtract a record's length from an uncompressed chunk's
-# remaining bytes past zero (linear_reader.rs:745, an overflow panic with debug assertions, a
-# wrap without). Reproduce: cd fuzz && cargo +nightly fuzz run bag findings/bag/<file>
-targets=(plan_bytes ply pcd tiff scene_json)
+targets=(plan_bytes ply pcd tiff scene_json bag)
 # Overflow checks on: an arithmetic overflow in a parser is a finding too.
 cargo +nightly fuzz build --debug-assertions
 host="$(rustc +nightly -vV | sed -n 's/^host: //p')"

@@ -698,6 +698,25 @@ fn a_record_running_past_its_uncompressed_chunk_is_refused() {
     );
 }
 
+/// The fuzz target's fourth finding (`fuzz/seeds/bag/truncated-chunk-record-overruns.mcap`):
+/// the third finding's underflow in a file that ends inside the chunk. The crate streams a
+/// chunk's records before it finds the file short, so it counted a 9-byte record against
+/// the chunk's 5 declared bytes; the records present of a chunk cut short are checked too.
+#[test]
+fn a_record_running_past_a_truncated_uncompressed_chunk_is_refused() {
+    let bytes = include_bytes!("../../fuzz/seeds/bag/truncated-chunk-record-overruns.mcap");
+    let e = budge_host::io::bag::read_point_cloud_bytes(bytes, "/points", 0)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("bag.mcap: ")
+            && e.contains(
+                "malformed MCAP: the chunk at byte 45 holds a record of 9 bytes where 5 remain"
+            ),
+        "{e}"
+    );
+}
+
 /// Small bags for the fuzz target's seeds (`fuzz/seeds/bag`), topic `/points`; written only
 /// when `BUDGE_FUZZ_SEEDS` names the folder:
 /// `BUDGE_FUZZ_SEEDS=fuzz/seeds/bag cargo test --release -p budge-host --test bag`.

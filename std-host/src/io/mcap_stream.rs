@@ -84,40 +84,40 @@ fn u32_at(b: &[u8], at: usize) -> Option<u32> {
     Some(u32::from_le_bytes(s.try_into().ok()?))
 }
 
-/// The largest truthful chunk size of the file's data section: walks the top-level records
+/// The largest truthful chunk size of the data section: walks the top-level records
 /// (opcode, u64 length, body) from after the magic and reads each chunk's header
 /// (start and end time, uncompressed size, CRC, compression, compressed size); the records
 /// of an uncompressed chunk must tile it. Written by hand because the crate's record reader
-/// copies every chunk it yields; the walk stops at the first top-level record that does not
-/// fit, where the crate's own reader reports the damage.
+/// copies every chunk it yields. The walk stops at the first top-level record that runs past
+/// the file's end, where the crate's own reader reports the damage, after checking the
+/// records present of a chunk cut short: the crate streams a chunk's records as they arrive,
+/// so it counts them down before it finds the file truncated.
 fn scan_chunks(bytes: &[u8]) -> Result<u64, StreamError> {
     let mut at = super::MCAP_MAGIC.len();
     let mut largest = 0;
     while let (Some(&opcode), Some(len)) = (bytes.get(at), u64_at(bytes, at + 1)) {
         let body = at + 9;
-        let Some(end) = usize::try_from(len)
-            .ok()
-            .and_then(|l| body.checked_add(l))
-            .filter(|&e| e <= bytes.len())
-        else {
-            break;
-        };
+        let end = usize::try_from(len).ok().and_then(|l| body.checked_add(l));
+        let whole = end.filter(|&e| e <= bytes.len());
         if opcode == op::FOOTER {
             break;
         }
         if opcode == op::CHUNK {
-            let chunk = &bytes[body..end];
+            // The chunk's bytes present in the file, all of them when it fits.
+            let chunk = &bytes[body.min(bytes.len())..whole.unwrap_or(bytes.len())];
             let header = (|| {
                 let declared = u64_at(chunk, 16)?;
                 let name_len = usize::try_from(u32_at(chunk, 28)?).ok()?;
                 let name = chunk.get(32..32usize.checked_add(name_len)?)?;
                 let compressed = u64_at(chunk, 32 + name_len)?;
                 let records = chunk.get(40 + name_len..)?;
-                Some((name, compressed, declared, records))
+                // The crate refuses a compressed size past the chunk's declared end itself.
+                let room = len.checked_sub(u64::try_from(40 + name_len).ok()?)?;
+                Some((name, compressed, declared, records, compressed <= room))
             })();
-            if let Some((name, compressed, declared, records)) = header {
+            if let Some((name, compressed, declared, records, fits)) = header {
                 largest = largest.max(chunk_bound(name, compressed, declared));
-                if name.is_empty() {
+                if name.is_empty() && fits {
                     check_tiling(records, compressed).map_err(|(declared, left)| {
                         StreamError::ChunkOverrun {
                             chunk: at,
@@ -128,26 +128,36 @@ fn scan_chunks(bytes: &[u8]) -> Result<u64, StreamError> {
                 }
             }
         }
-        at = end;
+        match whole {
+            Some(end) => at = end,
+            None => break,
+        }
     }
     Ok(largest)
 }
 
 /// Each record (opcode, u64 length, body) of an uncompressed chunk's `size` bytes ends
-/// within them; else the record's declared size and the bytes left. A `size` beyond the
-/// bytes present is the crate's to report.
+/// within them; else the record's declared size and the bytes left. `records` are the
+/// chunk's bytes present in the file, `size` or fewer when the file is cut short: the walk
+/// ends at the first record not wholly present, which the crate reports as truncated
+/// before it counts it.
 fn check_tiling(records: &[u8], size: u64) -> Result<(), (u64, u64)> {
-    let Some(records) = usize::try_from(size).ok().and_then(|n| records.get(..n)) else {
-        return Ok(());
-    };
-    let mut at = 0usize;
-    while at < records.len() {
-        let left = (records.len() - at) as u64;
-        let declared = u64_at(records, at + 1).map_or(9, |l| l.saturating_add(9));
+    let mut at = 0u64;
+    while at < size {
+        let left = size - at;
+        let Some(start) = usize::try_from(at).ok().filter(|&a| a < records.len()) else {
+            return Ok(());
+        };
+        let declared = match u64_at(records, start + 1) {
+            Some(l) => l.saturating_add(9),
+            // A header cut short by the chunk's end is read on into what follows.
+            None if left < 9 => 9,
+            None => return Ok(()),
+        };
         if declared > left {
             return Err((declared, left));
         }
-        at += usize::try_from(declared).map_err(|_| (declared, left))?;
+        at += declared;
     }
     Ok(())
 }
@@ -365,6 +375,30 @@ mod tests {
     }
 
     #[test]
+    fn a_chunk_cut_short_is_checked_on_the_records_present() {
+        // An uncompressed chunk declaring 5 record bytes that holds a 9-byte record, in a
+        // file that ends before the chunk's declared end.
+        let mut b = super::super::MCAP_MAGIC.to_vec();
+        b.push(op::CHUNK);
+        b.extend_from_slice(&1000u64.to_le_bytes());
+        for field in [0u64, 0, 5] {
+            b.extend_from_slice(&field.to_le_bytes());
+        }
+        b.extend_from_slice(&[0; 8]); // CRC and an empty compression name
+        b.extend_from_slice(&5u64.to_le_bytes());
+        b.push(op::MESSAGE);
+        b.extend_from_slice(&0u64.to_le_bytes());
+        let e = scan_chunks(&b).unwrap_err().to_string();
+        assert_eq!(
+            e,
+            "the chunk at byte 8 holds a record of 9 bytes where 5 remain"
+        );
+        // The same chunk declaring 9 record bytes holds its record exactly.
+        b[8 + 9 + 32..8 + 9 + 40].copy_from_slice(&9u64.to_le_bytes());
+        assert_eq!(scan_chunks(&b).unwrap(), 5);
+    }
+
+    #[test]
     fn records_of_an_uncompressed_chunk_must_end_inside_it() {
         let record = |len: u64| {
             let mut r = vec![op::MESSAGE];
@@ -376,8 +410,15 @@ mod tests {
         assert_eq!(check_tiling(&two, 26), Ok(()));
         // The chunk says 25 bytes: the second record's 14 overrun the 13 left.
         assert_eq!(check_tiling(&two, 25), Err((14, 13)));
+        // The second record's header read on past the chunk's 16 bytes.
+        assert_eq!(check_tiling(&two, 16), Err((14, 4)));
         // A record header cut short by the chunk's end.
-        assert_eq!(check_tiling(&two, 16), Err((9, 4)));
+        assert_eq!(check_tiling(&two[..14], 16), Err((9, 4)));
+        // A file cut short inside a record or its header: the crate reports the truncation.
+        assert_eq!(check_tiling(&two[..20], 26), Ok(()));
+        assert_eq!(check_tiling(&two[..15], 26), Ok(()));
+        // A file cut short after a record that overruns the chunk: the crate would count it.
+        assert_eq!(check_tiling(&record(0), 5), Err((9, 5)));
         let mut lying = record(0);
         lying[1..9].copy_from_slice(&u64::MAX.to_le_bytes());
         assert_eq!(check_tiling(&lying, 9), Err((u64::MAX, 9)));
