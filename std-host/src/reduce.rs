@@ -113,6 +113,61 @@ mod tests {
     }
 
     #[test]
+    fn a_hull_over_half_the_capacity_keeps_evenly_spaced_vertices() {
+        // 1200 points on a 10 cm circle (all hull vertices) around an interior grid: the
+        // hull alone is over the 512 vertices half of 1024 allows.
+        let (cx, cy, radius) = (0.3f64, 0.2f64, 0.1f64);
+        let n_ring = 1200;
+        let mut g: Vec<[f32; 3]> = (0..n_ring)
+            .map(|i| {
+                let a = core::f64::consts::TAU * f64::from(i) / f64::from(n_ring);
+                [
+                    (cx + radius * a.cos()) as f32,
+                    (cy + radius * a.sin()) as f32,
+                    0.03,
+                ]
+            })
+            .collect();
+        for j in 0..30 {
+            for i in 0..30 {
+                let (x, y) = (f64::from(i) / 29.0 - 0.5, f64::from(j) / 29.0 - 0.5);
+                g.push([(cx + 0.1 * x) as f32, (cy + 0.1 * y) as f32, 0.04]);
+            }
+        }
+        let hull = floor_hull_indices(&g);
+        assert!(hull.len() > 512, "{} hull vertices", hull.len());
+        let r = reduce_cluster(&g, 1024);
+        assert_eq!(r.len(), 1024);
+        for k in 0..512 {
+            let v = g[hull[k * hull.len() / 512]];
+            assert!(r.contains(&v), "sampled hull vertex {k} lost");
+        }
+        assert!(r.iter().any(|p| p[2] == 0.04), "the top is kept");
+        // The footprint shrinks by at most the sagitta of the widest gap between kept
+        // vertices: every ring point lies within it of the kept hull's edges.
+        let kept: Vec<[f32; 3]> = floor_hull_indices(&r).iter().map(|&i| r[i]).collect();
+        let gap_steps = hull.len().div_ceil(512) as f64;
+        let half_gap = core::f64::consts::PI * gap_steps / f64::from(n_ring);
+        let sagitta = radius * (1.0 - half_gap.cos());
+        let mut worst = 0.0f64;
+        for p in &g[..n_ring as usize] {
+            let outside = (0..kept.len())
+                .map(|j| {
+                    let (a, b) = (kept[j], kept[(j + 1) % kept.len()]);
+                    let (ex, ey) = (f64::from(b[0] - a[0]), f64::from(b[1] - a[1]));
+                    let (px, py) = (f64::from(p[0] - a[0]), f64::from(p[1] - a[1]));
+                    -(ex * py - ey * px) / ex.hypot(ey)
+                })
+                .fold(f64::MIN, f64::max);
+            worst = worst.max(outside);
+        }
+        assert!(
+            worst <= sagitta + 1e-7,
+            "a ring point lies {worst} m outside the kept hull (sagitta {sagitta} m)"
+        );
+    }
+
+    #[test]
     fn small_clusters_pass_through() {
         let g = grid(10, 10);
         assert_eq!(reduce_cluster(&g, 1024), g);

@@ -1,6 +1,7 @@
 //! Synthetic organised scans: a PhoXi-like pinhole camera looking straight down into a bin
-//! of boxes, ray cast from the geometry. Used by the end-to-end test, the benchmark and for
-//! trying the command line without a sensor.
+//! of boxes (or from any pose, through a lens with radial distortion), ray cast from the
+//! geometry. Used by the end-to-end test, the benchmark and for trying the command line
+//! without a sensor.
 
 use rand_core::{RngCore, SeedableRng};
 
@@ -109,14 +110,7 @@ pub fn render(
     noise: f64,
     seed: u64,
 ) -> SyntheticScan {
-    let k = Intrinsics {
-        width: width as u32,
-        height: height_px as u32,
-        fx: f,
-        fy: f,
-        cx: (width as f64 - 1.0) / 2.0,
-        cy: (height_px as f64 - 1.0) / 2.0,
-    };
+    let k = pinhole(width, height_px, f);
     let cxb = f64::from(bin.min[0] + bin.max[0]) / 2.0;
     let cyb = f64::from(bin.min[1] + bin.max[1]) / 2.0;
     // Camera x along bin x, camera y along bin -y, optical axis along bin -z.
@@ -128,6 +122,99 @@ pub fn render(
             [0.0, 0.0, 0.0, 1.0],
         ],
     };
+    let rays = |u: usize, v: usize| {
+        let (rx, ry) = ((u as f64 - k.cx) / f, (v as f64 - k.cy) / f);
+        ([rx, ry], [rx, -ry, -1.0])
+    };
+    cast(boxes, bin, k, camera_to_bin, rays, noise, seed)
+}
+
+/// A camera pose and lens for [`render_view`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct View {
+    /// Camera-to-bin transform: any pose that sees the bin.
+    pub camera_to_bin: CameraToBin,
+    /// Radial lens distortion the scan's pinhole intrinsics leave out: the pixel at
+    /// normalised image coordinates (x, y) sees the ray (x, y) (1 + `k1` (x² + y²)), so
+    /// points reproject off their pixels by about `k1` r³ f (0: a pinhole).
+    pub k1: f64,
+}
+
+impl View {
+    /// A camera `distance` m from the bin's floor centre looking at it, tilted `tilt` rad
+    /// about the bin's x axis from straight down (camera x stays along bin x).
+    #[must_use]
+    pub fn tilted(bin: BinSpec, distance: f64, tilt: f64) -> Self {
+        let cxb = f64::from(bin.min[0] + bin.max[0]) / 2.0;
+        let cyb = f64::from(bin.min[1] + bin.max[1]) / 2.0;
+        let (s, c) = tilt.sin_cos();
+        // Columns: camera x, y, z (optical axis) in the bin frame; straight down rotated
+        // about bin x.
+        let (y, z) = ([0.0, -c, -s], [0.0, s, -c]);
+        Self {
+            camera_to_bin: CameraToBin {
+                matrix: [
+                    [1.0, y[0], z[0], cxb - distance * z[0]],
+                    [0.0, y[1], z[1], cyb - distance * z[1]],
+                    [0.0, y[2], z[2], -distance * z[2]],
+                    [0.0, 0.0, 0.0, 1.0],
+                ],
+            },
+            k1: 0.0,
+        }
+    }
+}
+
+/// Renders `boxes` in `bin` as [`render`] does, from any pose and with a lens the pinhole
+/// intrinsics (focal length `f` pixels, centred principal point) do not fully describe.
+#[allow(clippy::too_many_arguments, clippy::cast_precision_loss)]
+pub fn render_view(
+    boxes: &[BoxObject],
+    bin: BinSpec,
+    width: usize,
+    height_px: usize,
+    f: f64,
+    view: &View,
+    noise: f64,
+    seed: u64,
+) -> SyntheticScan {
+    let k = pinhole(width, height_px, f);
+    let m = view.camera_to_bin.matrix;
+    let rays = |u: usize, v: usize| {
+        let (x, y) = ((u as f64 - k.cx) / f, (v as f64 - k.cy) / f);
+        let bend = 1.0 + view.k1 * (x * x + y * y);
+        let (rx, ry) = (x * bend, y * bend);
+        let d = [0, 1, 2].map(|r| m[r][0] * rx + m[r][1] * ry + m[r][2]);
+        ([rx, ry], d)
+    };
+    cast(boxes, bin, k, view.camera_to_bin, rays, noise, seed)
+}
+
+#[allow(clippy::cast_possible_truncation, clippy::cast_precision_loss)]
+fn pinhole(width: usize, height_px: usize, f: f64) -> Intrinsics {
+    Intrinsics {
+        width: width as u32,
+        height: height_px as u32,
+        fx: f,
+        fy: f,
+        cx: (width as f64 - 1.0) / 2.0,
+        cy: (height_px as f64 - 1.0) / 2.0,
+    }
+}
+
+/// Casts one ray a pixel: `rays(u, v)` gives the ray's camera-frame direction (x, y, 1) as
+/// (x, y) and the same direction in the bin frame, from the camera's position.
+#[allow(clippy::cast_possible_truncation, clippy::cast_precision_loss)]
+fn cast(
+    boxes: &[BoxObject],
+    bin: BinSpec,
+    k: Intrinsics,
+    camera_to_bin: CameraToBin,
+    rays: impl Fn(usize, usize) -> ([f64; 2], [f64; 3]),
+    noise: f64,
+    seed: u64,
+) -> SyntheticScan {
+    let (width, height_px) = (k.width as usize, k.height as usize);
     let (bx0, by0) = (f64::from(bin.min[0]), f64::from(bin.min[1]));
     let (bx1, by1) = (f64::from(bin.max[0]), f64::from(bin.max[1]));
     let wh = f64::from(bin.wall_height);
@@ -138,13 +225,13 @@ pub fn render(
         ([bx0, by1, 0.0], [bx1, by1 + WALL, wh]),
     ];
     let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(seed);
-    let o = [cxb, cyb, camera_height];
+    let m = camera_to_bin.matrix;
+    let o = [m[0][3], m[1][3], m[2][3]];
     let mut points_cam = Vec::with_capacity(width * height_px);
     let mut hit = Vec::with_capacity(width * height_px);
     for v in 0..height_px {
         for u in 0..width {
-            let (rx, ry) = ((u as f64 - k.cx) / f, (v as f64 - k.cy) / f);
-            let d = [rx, -ry, -1.0];
+            let ([rx, ry], d) = rays(u, v);
             let mut best = f64::INFINITY;
             let mut who = None;
             for (i, b) in boxes.iter().enumerate() {
@@ -174,16 +261,23 @@ pub fn render(
                 }
             }
             // Floor (and the table around the bin) at z = 0.
-            let t_floor = camera_height;
+            let t_floor = if d[2] < 0.0 {
+                -o[2] / d[2]
+            } else {
+                f64::INFINITY
+            };
             if t_floor < best {
                 best = t_floor;
                 who = None;
             }
-            // Ray parameter t is the camera-frame depth (d has unit z component).
+            // Ray parameter t is the camera-frame depth (d has unit camera z component).
             let r = rng.next_u64();
             let jitter = noise * ((r >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0);
             let z = best + jitter;
-            points_cam.push(Some([(rx * z) as f32, (ry * z) as f32, z as f32]));
+            points_cam.push(
+                z.is_finite()
+                    .then_some([(rx * z) as f32, (ry * z) as f32, z as f32]),
+            );
             hit.push(who);
         }
     }

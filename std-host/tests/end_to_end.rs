@@ -4,10 +4,10 @@
 
 use budge_host::cluster::{kdtree_clusters, organised_clusters};
 use budge_host::frame::to_bin_frame;
-use budge_host::pipeline::{segment_cloud, ClusterMethod, Timings};
+use budge_host::pipeline::{segment_cloud, ClusterMethod, Segmentation, Timings};
 use budge_host::plan::{plan_scene, PolicyChoice};
 use budge_host::segment::{crop, remove_floor, SegmentParams};
-use budge_host::synthetic::{render, ten_boxes, SyntheticScan, BIN};
+use budge_host::synthetic::{render, render_view, ten_boxes, BoxObject, SyntheticScan, View, BIN};
 
 /// Half a PhoXi M frame (516 x 386, f = 561 px) from 1 m: about 1.8 mm between pixels.
 fn scan() -> SyntheticScan {
@@ -333,4 +333,191 @@ fn outliers_off_their_pixel_keep_the_organised_search_and_its_clusters_exact() {
     if let Ok(seg) = seg {
         assert_eq!(seg.method, "kdtree");
     }
+}
+
+/// The scan's points above the floor in the bin, as the pipeline clusters them.
+fn objects(s: &SyntheticScan) -> budge_host::frame::BinPoints {
+    let params = SegmentParams::default();
+    let mut pts = to_bin_frame(&s.cloud, &s.camera_to_bin);
+    crop(&mut pts, &s.bin, &params);
+    remove_floor(&mut pts, &params);
+    pts
+}
+
+/// How many of `pts` reproject through the scan's pinhole intrinsics more than `px` pixels
+/// off their raster position.
+#[allow(clippy::cast_precision_loss)]
+fn off_their_pixel(s: &SyntheticScan, pts: &budge_host::frame::BinPoints, px: f64) -> usize {
+    let k = s.cloud.intrinsics.unwrap();
+    pts.pixel
+        .iter()
+        .filter(|&&pix| {
+            let p = s.cloud.points_cam[pix as usize].unwrap().map(f64::from);
+            let (u, v) = (k.fx * p[0] / p[2] + k.cx, k.fy * p[1] / p[2] + k.cy);
+            let (pu, pv) = (
+                f64::from(pix % s.cloud.width as u32),
+                f64::from(pix / s.cloud.width as u32),
+            );
+            (u - pu).abs().max((v - pv).abs()) > px
+        })
+        .count()
+}
+
+fn viewed(tilt: f64, k1: f64) -> SyntheticScan {
+    let view = View {
+        k1,
+        ..View::tilted(BIN, 1.0, tilt)
+    };
+    render_view(&ten_boxes(), BIN, 516, 386, 561.0, &view, 0.0002, 11)
+}
+
+#[test]
+fn tilted_and_distorted_scans_keep_the_organised_clusters_exact() {
+    // A camera tilted 20 degrees, one straight down through a lens the intrinsics leave
+    // out (up to 8 px off at the bin's corners), and both.
+    for (tilt, k1) in [(0.35, 0.0), (0.0, 0.3), (0.35, 0.3)] {
+        let s = viewed(tilt, k1);
+        let pts = objects(&s);
+        assert!(
+            pts.len() > 10_000,
+            "tilt {tilt}, k1 {k1}: {} points",
+            pts.len()
+        );
+        let off = off_their_pixel(&s, &pts, 2.0);
+        if k1 > 0.0 {
+            // The outlier path is exercised, under the share that falls back.
+            assert!(
+                off > 100 && off * 4 < pts.len(),
+                "tilt {tilt}, k1 {k1}: {off} of {} off",
+                pts.len()
+            );
+        } else {
+            assert_eq!(off, 0, "tilt {tilt}");
+        }
+        for t in [0.004, 0.01] {
+            let a = organised_clusters(&pts, &s.cloud, t, 2, usize::MAX)
+                .unwrap_or_else(|| panic!("tilt {tilt}, k1 {k1}: fell back"));
+            let b = kdtree_clusters(&pts.points_bin, t, 2, usize::MAX);
+            assert_eq!(a, b, "tilt {tilt}, k1 {k1}, tolerance {t}");
+        }
+        // The pipeline takes the image windows and gives what the kd-tree gives.
+        let run = |method| {
+            let mut timings = Timings::default();
+            segment_cloud(
+                &s.cloud,
+                &s.camera_to_bin,
+                &BIN,
+                &SegmentParams::default(),
+                method,
+                &mut timings,
+            )
+            .unwrap()
+        };
+        let auto = run(ClusterMethod::Auto);
+        assert_eq!(auto.method, "organised");
+        let kd = run(ClusterMethod::Kdtree);
+        assert_eq!(kd.method, "kdtree");
+        assert_eq!(
+            auto,
+            Segmentation {
+                method: "organised",
+                ..kd
+            },
+            "tilt {tilt}, k1 {k1}"
+        );
+        assert!(auto.clusters.len() >= 10, "{}", auto.clusters.len());
+    }
+}
+
+#[test]
+fn a_lens_the_intrinsics_do_not_describe_falls_back_to_the_same_clusters() {
+    // Most points several pixels off: the image windows cannot be trusted.
+    let s = viewed(0.2, 1.0);
+    let pts = objects(&s);
+    assert!(off_their_pixel(&s, &pts, 2.0) * 4 > pts.len());
+    assert!(organised_clusters(&pts, &s.cloud, 0.004, 2, usize::MAX).is_none());
+    let run = |method| {
+        let mut t = Timings::default();
+        segment_cloud(
+            &s.cloud,
+            &s.camera_to_bin,
+            &BIN,
+            &SegmentParams::default(),
+            method,
+            &mut t,
+        )
+        .unwrap()
+    };
+    let auto = run(ClusterMethod::Auto);
+    assert_eq!(auto.method, "kdtree");
+    assert_eq!(auto, run(ClusterMethod::Kdtree));
+    assert!(auto.clusters.len() >= 10, "{}", auto.clusters.len());
+}
+
+#[test]
+fn the_host_warns_of_a_raised_floor_oversized_components_and_surplus_clusters() {
+    // Extrinsics 3 cm off in height: the floor is found at z = 0.03.
+    let mut s = scan();
+    s.camera_to_bin.matrix[2][3] += 0.03;
+    let mut t = Timings::default();
+    let params = SegmentParams::default();
+    let seg = segment_cloud(
+        &s.cloud,
+        &s.camera_to_bin,
+        &BIN,
+        &params,
+        ClusterMethod::Auto,
+        &mut t,
+    );
+    let w = seg.map(|s| s.warnings).unwrap_or_default();
+    assert!(
+        w.iter()
+            .any(|w| w.contains("z = 0.030 m, not near the floor z = 0")),
+        "{w:?}"
+    );
+    // A maximum below the largest boxes' point counts drops them, named.
+    let largest = segment_with(&params).unwrap().clusters[0].points;
+    let params = SegmentParams {
+        max_cluster_size: largest - 1,
+        ..SegmentParams::default()
+    };
+    let seg = segment_with(&params).unwrap();
+    let w = seg
+        .warnings
+        .iter()
+        .find(|w| w.contains("above the maximum of"))
+        .unwrap_or_else(|| panic!("{:?}", seg.warnings));
+    assert!(w.contains(&format!("{} points", largest)), "{w}");
+    assert!(seg.clusters.iter().all(|c| c.points < largest));
+    // Twenty boxes: the planner takes the 16 largest and the rest are named.
+    let boxes: Vec<BoxObject> = (0..20)
+        .map(|i| BoxObject {
+            centre: [
+                0.07 + 0.115 * f64::from(i % 5),
+                0.06 + 0.093 * f64::from(i / 5),
+            ],
+            half: [0.025 + 0.001 * f64::from(i), 0.025],
+            height: 0.03,
+            yaw: 0.0,
+        })
+        .collect();
+    let s = render(&boxes, BIN, 516, 386, 561.0, 1.0, 0.0002, 5);
+    let seg = segment_cloud(
+        &s.cloud,
+        &s.camera_to_bin,
+        &BIN,
+        &SegmentParams::default(),
+        ClusterMethod::Auto,
+        &mut t,
+    )
+    .unwrap();
+    assert_eq!(seg.clusters.len(), 16);
+    assert!(seg.dropped.len() >= 4, "{}", seg.dropped.len());
+    assert!(
+        seg.warnings
+            .iter()
+            .any(|w| w.contains("clusters found, the planner takes the 16 largest; dropped: ")),
+        "{:?}",
+        seg.warnings
+    );
 }
