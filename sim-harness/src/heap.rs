@@ -344,9 +344,10 @@ pub fn sunk_depths(world: &World, ids: &[u32]) -> Vec<f32> {
 
 /// How far below the floor an object's lowest point may be before it counts as sunk, metres.
 ///
-/// rapier's contacts are compliant (30 Hz): under the weight of a heap a bottom object rests up
-/// to ~2 mm inside the floor (seen on 1 of 40 benchmark heaps). Stiffer contacts (60 Hz) remove
-/// that but make an object squeezed between the pusher and a wall spring back 1-2 cm.
+/// rapier's contacts are compliant (30 Hz), relative to each body's mass: under the weight of a
+/// heap a light bottom object rests up to ~2.5 mm inside the floor (a 5 g tile under a 100 g
+/// cube, `tests/push.rs`; the 1000-heap study lost two light objects at 3.05 and 3.3 mm).
+/// Stiffer contacts (120 Hz) remove that but tip a box pushed into a wall (README).
 pub const SINK_TOLERANCE: f32 = 0.003;
 
 /// Ids of objects outside the bin (centre outside the inner rectangle, or resting on or above

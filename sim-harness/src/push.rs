@@ -10,7 +10,8 @@
 //! position control and stops where the contact force on it, averaged over
 //! [`PushParams::force_window_steps`] steps as a force sensor's low-pass filter does, first
 //! exceeds [`PushParams::max_force`] (the push is then reported as stalled and the pusher is
-//! raised from there), so it cannot squeeze an object into a wall or the floor. The average
+//! raised from there), so it cannot squeeze an object into a wall or the floor. Lowering is
+//! guarded the same way, so the pusher cannot press an object under it into the floor. The average
 //! keeps the one-step impulse of meeting a resting object at 20 cm/s (m v / dt, 4.8 N for
 //! 0.1 kg) from stalling a push that would move its target freely.
 //!
@@ -136,7 +137,9 @@ pub struct PushOutcome {
     /// pusher; the core's clipped pushes should never do this).
     pub pusher_crossed_wall: bool,
     /// Where the fingertips stopped when the contact force exceeded the limit (the push
-    /// stalled), bin frame, metres; `None` when the push ran to its end.
+    /// stalled), bin frame, metres: along the segment, or at the start point above the push
+    /// height when the pusher came down on an object while lowering; `None` when the push ran
+    /// to its end.
     pub stalled_at: Option<[f32; 3]>,
     /// The first contact with each body the pusher touched, in the order they happened
     /// (bodies first touched at the same step in [`Touched`] order). Contacts are found by
@@ -274,6 +277,35 @@ impl Pusher {
     }
 }
 
+/// The controller's force threshold: the contact force on the pusher averaged over the last
+/// `force_window_steps` steps, compared with `max_force`.
+struct ForceLimit {
+    window: usize,
+    max_force: f32,
+    forces: alloc::collections::VecDeque<f32>,
+}
+
+impl ForceLimit {
+    fn new(params: &PushParams) -> Self {
+        Self {
+            window: params.force_window_steps,
+            max_force: params.max_force,
+            forces: alloc::collections::VecDeque::with_capacity(params.force_window_steps),
+        }
+    }
+
+    /// Records one step's force; true when the average is over the limit.
+    fn exceeded(&mut self, force: f32) -> bool {
+        if self.forces.len() == self.window {
+            self.forces.pop_front();
+        }
+        self.forces.push_back(force);
+        #[allow(clippy::cast_precision_loss)] // a window of a few steps
+        let mean = self.forces.iter().sum::<f32>() / self.forces.len() as f32;
+        mean > self.max_force
+    }
+}
+
 /// An object's pose as an isometry (bin frame).
 fn object_pose(o: &crate::state::ObjectState) -> Isometry<Real> {
     let [x, y, z, w] = o.rotation;
@@ -361,38 +393,40 @@ pub fn execute_push(
         contacts: Vec::new(),
     };
 
-    let mut motion_steps = p.vertical(
-        &mut world,
-        zc_push,
-        params.vertical_speed,
-        Phase::Lowering,
-        Phase::Lowering,
-    );
+    // Lowering is a guarded move too: where the pusher comes down on an object, the contact
+    // force stops it before it can press the object into the floor (the push then stalls at
+    // the start point, above the push height).
+    let mut force = ForceLimit::new(params);
+    let mut stalled_at = None;
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+    let down = (((zc_high - zc_push) / (params.vertical_speed * dt)).ceil() as usize).max(1);
+    let mut motion_steps = 0;
+    for k in 1..=down {
+        let t = k as f32 / down as f32;
+        let to = [sx, sy, zc_high + t * (zc_push - zc_high)];
+        p.step_to(&mut world, to, Phase::Lowering);
+        motion_steps += 1;
+        if force.exceeded(world.contact_force_on(p.body)) {
+            stalled_at = Some([sx, sy, to[2] - half[2]]);
+            break;
+        }
+    }
     // Along the segment under position control, stopping where the contact force on the
     // pusher first exceeds the limit. The first step's detection still sees the lowered pose.
     #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
     let n = ((length / (params.speed * dt)).ceil() as usize).max(1);
-    let mut stalled_at = None;
-    let mut forces = alloc::collections::VecDeque::with_capacity(params.force_window_steps);
+    let mut first = Phase::Lowering;
     for k in 1..=n {
+        if stalled_at.is_some() {
+            break;
+        }
         let t = k as f32 / n as f32;
         let to = [sx + t * dx, sy + t * dy, zc_push];
-        let phase = if k == 1 {
-            Phase::Lowering
-        } else {
-            Phase::Pushing
-        };
-        p.step_to(&mut world, to, phase);
+        p.step_to(&mut world, to, first);
+        first = Phase::Pushing;
         motion_steps += 1;
-        if forces.len() == params.force_window_steps {
-            forces.pop_front();
-        }
-        forces.push_back(world.contact_force_on(p.body));
-        #[allow(clippy::cast_precision_loss)] // a window of a few steps
-        let mean = forces.iter().sum::<f32>() / forces.len() as f32;
-        if mean > params.max_force {
+        if force.exceeded(world.contact_force_on(p.body)) {
             stalled_at = Some([to[0], to[1], z]);
-            break;
         }
     }
     let stop = p.centre;
@@ -401,7 +435,7 @@ pub fn execute_push(
         &mut world,
         zc_high,
         params.vertical_speed,
-        Phase::Pushing,
+        first,
         Phase::Raising,
     );
     world.remove_body(p.body);

@@ -283,3 +283,78 @@ fn lowering_onto_a_box_or_into_a_wall_is_recorded() {
     assert_eq!(w.phase, Phase::Lowering);
     assert!(out.wall_clearance < 0.0);
 }
+
+/// A light tile (4 x 4 x 0.4 cm, 5 g) under a 5 cm cube of 100 g, the cube then pushed 6 cm
+/// into the wall it stands 1.1 cm from: the lowest point of the tile, after the heap settled
+/// and after the push, metres.
+fn tile_under_pushed_cube(sim: SimParams) -> (f32, f32, Option<[f32; 3]>) {
+    let lib = Library::bundled().unwrap();
+    let bin = BinSpec::default();
+    let tile = ShapeSpec::Cuboid {
+        half_extents: [0.02, 0.02, 0.002],
+    };
+    let cube = ShapeSpec::Cuboid {
+        half_extents: [0.025; 3],
+    };
+    let x = bin.max[0] - 0.011 - 0.025;
+    let mut state = HeapState::new(bin, 1);
+    state.objects.push(ObjectState::placed(
+        0,
+        tile.clone(),
+        800.0,
+        0.5,
+        [x, 0.2, 0.0021],
+        [0.0, 0.0, 0.0, 1.0],
+    ));
+    state.objects.push(ObjectState::placed(
+        1,
+        cube.clone(),
+        800.0,
+        0.5,
+        [x, 0.2, 0.0042 + 0.0251],
+        [0.0, 0.0, 0.0, 1.0],
+    ));
+    let shapes = vec![lib.build(&tile).unwrap(), lib.build(&cube).unwrap()];
+    let mut w = World::from_state(&state, &shapes, sim).unwrap();
+    assert!(w.settle().at_rest);
+    let lowest = |w: &World| w.object_states()[0].1.mins.z;
+    let settled = lowest(&w);
+    let state = w.state();
+    let pusher = budge::Pusher::default();
+    let back = x - 0.025 - 0.5 * pusher.thickness;
+    let seg = Segment {
+        start: [back - 0.02, 0.2, 0.02],
+        end: [back + 0.06, 0.2, 0.02],
+    };
+    let params = PushParams {
+        sim,
+        ..PushParams::default()
+    };
+    let out = execute_push(&state, &shapes, seg, &pusher, &params).unwrap();
+    let w = World::from_state(&out.state, &shapes, sim).unwrap();
+    (settled, lowest(&w), out.stalled_at)
+}
+
+/// A light object under a pushed one: a 5 g tile under a 100 g cube that is pushed into a wall
+/// until the pusher stalls is not lost through the floor (within the sink tolerance, settled and
+/// after the push). rapier's contact softness is a spring relative to each body's own mass, so
+/// at the default 30 Hz the tile rests over 2 mm inside the floor under the cube alone; 120 Hz
+/// contacts hold it within 1 mm.
+#[test]
+fn a_light_object_under_a_pushed_one_is_not_driven_through_the_floor() {
+    use budge_sim::heap::SINK_TOLERANCE;
+    let (settled, pushed, stalled) = tile_under_pushed_cube(SimParams::default());
+    assert!(stalled.is_some(), "the push should stall at the wall");
+    assert!(
+        settled > -SINK_TOLERANCE && pushed > -SINK_TOLERANCE,
+        "tile's lowest point {settled} m settled, {pushed} m after the push"
+    );
+    assert!(settled < -2e-3 && pushed < -2e-3, "{settled} {pushed}");
+    let stiff = SimParams {
+        contact_frequency: 120.0,
+        ..SimParams::default()
+    };
+    let (settled, pushed, stalled) = tile_under_pushed_cube(stiff);
+    assert!(stalled.is_some(), "the push should stall at the wall");
+    assert!(settled > -1e-3 && pushed > -1e-3, "{settled} {pushed}");
+}

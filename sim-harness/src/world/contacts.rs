@@ -106,6 +106,13 @@ impl World {
         out
     }
 
+    /// What object `id` touches (as [`World::touching`] for its body), or `None` for no such
+    /// object.
+    pub fn object_touching(&self, id: u32, within: f32) -> Option<Vec<Touched>> {
+        let (_, h) = self.objects.iter().find(|(o, _)| o.id == id)?;
+        Some(self.touching(*h, within))
+    }
+
     /// The object or bin part a collider belongs to.
     fn touched_by_collider(&self, c: ColliderHandle) -> Option<Touched> {
         if let Some((_, part)) = self.bin_colliders.iter().find(|(h, _)| *h == c) {

@@ -13,6 +13,9 @@ pub struct SimParams {
     pub solver_iterations: usize,
     /// Penetration the solver leaves uncorrected, metres.
     pub allowed_linear_error: f32,
+    /// Natural frequency of the contacts' spring-like softness, Hz (rapier's
+    /// `contact_softness`; damping ratio 5 as rapier's default).
+    pub contact_frequency: f32,
     /// Gravity along -z, m/s^2.
     pub gravity: f32,
     /// Friction of floor and walls (combined with an object's by averaging).
@@ -27,9 +30,11 @@ pub struct SimParams {
     /// speeds stayed within `still_tolerance` of where it was at the window's start (then
     /// those objects are put to sleep in place). 0 turns the rule off.
     pub still_window_steps: usize,
-    /// Largest displacement of any point of an object over a still window, metres (bounded by
-    /// its centre's displacement plus its rotation angle times its bounding radius).
+    /// Largest displacement of an object's centre from where it was at a still window's start,
+    /// metres ...
     pub still_tolerance: f32,
+    /// ... and largest rotation from its orientation there, radians.
+    pub still_angle: f32,
     /// Cap on steps when settling, after which objects still moving are reported.
     pub max_settle_steps: usize,
     /// Seconds an object must stay below the rest speeds before it is put to sleep;
@@ -43,16 +48,25 @@ impl Default for SimParams {
             dt: 1.0 / 240.0,
             solver_iterations: 10,
             allowed_linear_error: 2e-4,
+            // rapier's default 30 Hz. rapier's contact softness is a spring relative to each
+            // body's own mass (stiffness m (2 pi f)^2), so a light object under a heavy one
+            // sinks in proportion to the load over its own weight: a 5 g tile under a 100 g
+            // cube rests 2.5 mm inside the floor at 30 Hz, 0.8 mm at 120 Hz (`tests/push.rs`).
+            // 120 Hz is not the default: with it a box pushed into a wall at 1 cm tips over and
+            // cylinders lying on their side roll on for the whole 6 s cap (README).
+            contact_frequency: 30.0,
             gravity: 9.81,
             bin_friction: 0.5,
             rest_linear_speed: 1e-2,
             rest_angular_speed: 1e-1,
             rest_steps: 12,
-            // 0.25 s and 1 mm: a body rocking in place in a sub-millimetre limit cycle of the
-            // soft contacts (held-out meshes, see the README) is at rest; a push, a slide or a
-            // topple moves more than 1 mm in 0.25 s.
+            // 0.25 s, 1 mm and 5 degrees: a body rocking in place in a limit cycle of the soft
+            // contacts (centre within 0.8 mm, turning back and forth by up to 4 degrees at up
+            // to 6 rad/s; held-out meshes, see the README) is at rest; a push, a slide or a
+            // roll moves the centre more than 1 mm in 0.25 s, a topple turns more than 5 degrees.
             still_window_steps: 60,
             still_tolerance: 1e-3,
+            still_angle: 5.0_f32.to_radians(),
             max_settle_steps: 240 * 6,
             // 60 steps: long enough that an object balanced on an edge starts to tip before it
             // could sleep (0.1 s changed no heap's outcome but is within 2x of a tip's onset).
@@ -69,6 +83,7 @@ impl SimParams {
             && self.dt <= 0.05
             && self.solver_iterations >= 1
             && pos(self.allowed_linear_error)
+            && pos(self.contact_frequency)
             && self.gravity.is_finite()
             && self.bin_friction.is_finite()
             && self.bin_friction >= 0.0
@@ -76,6 +91,7 @@ impl SimParams {
             && pos(self.rest_angular_speed)
             && self.sleep_time > 0.0
             && pos(self.still_tolerance)
+            && pos(self.still_angle)
         {
             Ok(())
         } else {
@@ -91,6 +107,10 @@ impl SimParams {
             num_solver_iterations: self.solver_iterations,
             normalized_allowed_linear_error: self.allowed_linear_error,
             friction_model: FrictionModel::Coulomb,
+            contact_softness: SpringCoefficients {
+                natural_frequency: self.contact_frequency,
+                ..SpringCoefficients::contact_defaults()
+            },
             ..IntegrationParameters::default()
         }
     }

@@ -19,11 +19,13 @@ pub struct Settled {
 }
 
 /// The still-window rule's bookkeeping: each object's pose at the window's start, the largest
-/// displacement since, and whether it moved above the rest speeds in the window.
+/// centre displacement and rotation since, and whether it moved above the rest speeds in the
+/// window.
 struct StillWindow {
     steps: usize,
-    anchors: Vec<(Isometry<Real>, f32)>,
+    anchors: Vec<Isometry<Real>>,
     max_shift: Vec<f32>,
+    max_turn: Vec<f32>,
     moved: Vec<bool>,
 }
 
@@ -33,6 +35,7 @@ impl StillWindow {
             steps: 0,
             anchors: Vec::new(),
             max_shift: Vec::new(),
+            max_turn: Vec::new(),
             moved: Vec::new(),
         };
         s.restart(w);
@@ -45,23 +48,13 @@ impl StillWindow {
             .objects
             .iter()
             .map(|(_, h)| {
-                w.bodies.get(*h).map_or((Isometry::identity(), 0.0), |b| {
-                    let mut aabb = Aabb::new_invalid();
-                    for c in b.colliders() {
-                        if let Some(c) = w.colliders.get(*c) {
-                            aabb.merge(&c.compute_aabb());
-                        }
-                    }
-                    let t = b.position().translation.vector;
-                    let radius = (aabb.maxs.coords - t)
-                        .abs()
-                        .sup(&(t - aabb.mins.coords).abs())
-                        .norm();
-                    (*b.position(), radius)
-                })
+                w.bodies
+                    .get(*h)
+                    .map_or(Isometry::identity(), |b| *b.position())
             })
             .collect();
         self.max_shift = vec![0.0; w.objects.len()];
+        self.max_turn = vec![0.0; w.objects.len()];
         self.moved = vec![false; w.objects.len()];
     }
 
@@ -73,13 +66,14 @@ impl StillWindow {
             return None;
         }
         for (k, (o, h)) in w.objects.iter().enumerate() {
-            let (Some(b), Some((anchor, radius))) = (w.bodies.get(*h), self.anchors.get(k)) else {
+            let (Some(b), Some(anchor)) = (w.bodies.get(*h), self.anchors.get(k)) else {
                 continue;
             };
             let p = b.position();
-            let shift = (p.translation.vector - anchor.translation.vector).norm()
-                + (anchor.rotation.inverse() * p.rotation).angle() * radius;
+            let shift = (p.translation.vector - anchor.translation.vector).norm();
+            let turn = (anchor.rotation.inverse() * p.rotation).angle();
             self.max_shift[k] = self.max_shift[k].max(shift);
+            self.max_turn[k] = self.max_turn[k].max(turn);
             if moving.contains(&o.id) {
                 self.moved[k] = true;
             }
@@ -88,8 +82,9 @@ impl StillWindow {
         if self.steps < window {
             return None;
         }
-        let tol = w.params.still_tolerance;
-        let in_place = (0..self.moved.len()).all(|k| !self.moved[k] || self.max_shift[k] <= tol);
+        let (tol, angle) = (w.params.still_tolerance, w.params.still_angle);
+        let in_place = (0..self.moved.len())
+            .all(|k| !self.moved[k] || (self.max_shift[k] <= tol && self.max_turn[k] <= angle));
         let stilled: Vec<u32> = w
             .objects
             .iter()
@@ -143,8 +138,9 @@ impl World {
     }
 
     /// Steps until every object has been at rest for `rest_steps` consecutive steps, or until
-    /// over a still window every object that moved stayed within the still tolerance (those
-    /// objects are then put to sleep where they are, velocities zeroed), or the cap.
+    /// over a still window every object that moved kept its centre within the still tolerance
+    /// and its orientation within the still angle (those objects are then put to sleep where
+    /// they are, velocities zeroed), or the cap.
     /// At the cap, `moving` names every object that was above the rest speeds in any of the
     /// last `rest_steps` steps (the window that would have had to be quiet), not only at the
     /// last step, so an object hovering around a threshold is named too.
