@@ -159,6 +159,9 @@ fn main() -> Result<(), Box<dyn core::error::Error>> {
                 };
                 let h = sample_heap(&lib, &p, seed)?;
                 lost_at_drop += h.report.escaped.len() + h.report.sunk.len();
+                if !h.report.escaped.is_empty() || !h.report.sunk.is_empty() {
+                    println!("heap {seed}: LOST at the drop {}", h.report);
+                }
                 if h.report.settled {
                     heaps_settled += 1;
                 } else {
