@@ -72,7 +72,8 @@ pub struct ScanArgs {
     /// With --bag: the first message logged at least T seconds after the bag's first message.
     #[arg(long, value_name = "T", requires = "bag")]
     pub time: Option<f64>,
-    /// With --bag: a sensor_msgs/msg/CameraInfo topic giving the intrinsics (k, d).
+    /// With --bag: a sensor_msgs/msg/CameraInfo topic giving the intrinsics (k, d): its
+    /// message logged nearest the cloud.
     #[arg(long, value_name = "TOPIC", requires = "bag", conflicts_with_all = ["intrinsics", "camera"])]
     pub camera_info: Option<String>,
     /// With --bag: the bin's frame in the bag's /tf_static; the camera-to-bin transform is
@@ -315,9 +316,9 @@ fn read_and_segment(scan: &ScanArgs, err: &mut dyn Write) -> Result<ScanScene, C
         };
         let t = Instant::now();
         let bag = Bag::open(bag_path)?;
-        let (mut cloud, frame) = bag.point_cloud(topic, selection, scan.units)?;
+        let (mut cloud, frame, logged) = bag.point_cloud(topic, selection, scan.units)?;
         let pinhole = match &scan.camera_info {
-            Some(info) => Some(bag.camera_info(info)?.0),
+            Some(info) => Some(bag.camera_info(info, Selection::Nearest(logged))?.0),
             None => pinhole(scan)?,
         };
         if let Some(k) = &pinhole {

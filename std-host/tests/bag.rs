@@ -275,25 +275,47 @@ fn camera_info(s: &SyntheticScan) -> Vec<u8> {
     })
 }
 
-/// Writes an MCAP bag of (topic, schema name, definition, messages), rosbag2's profile.
+/// Writes an MCAP bag of (topic, schema name, definition, messages), rosbag2's profile,
+/// the messages logged 0.1 s apart in the order given.
 fn write_bag(
     compression: Option<mcap::Compression>,
     topics: &[(&str, &str, &str, Vec<Vec<u8>>)],
 ) -> Vec<u8> {
+    let mut t = 0u64;
+    let timed: Vec<_> = topics
+        .iter()
+        .map(|(topic, schema, def, messages)| {
+            let messages = messages
+                .iter()
+                .map(|m| {
+                    t += 100_000_000;
+                    (t, m.clone())
+                })
+                .collect();
+            (*topic, *schema, *def, messages)
+        })
+        .collect();
+    write_bag_at(compression, &timed)
+}
+
+/// A topic's name, schema name, definition and (log time ns, message) pairs.
+type TimedTopic<'a> = (&'a str, &'a str, &'a str, Vec<(u64, Vec<u8>)>);
+
+/// Writes an MCAP bag of timed topics, rosbag2's profile.
+fn write_bag_at(compression: Option<mcap::Compression>, topics: &[TimedTopic<'_>]) -> Vec<u8> {
     let mut w = mcap::WriteOptions::new()
         .profile("ros2")
         .compression(compression)
         .chunk_size(Some(64 << 10))
         .create(Cursor::new(Vec::new()))
         .unwrap();
-    let mut t = 0u64;
     for (topic, schema, def, messages) in topics {
         let sid = w.add_schema(schema, "ros2msg", def.as_bytes()).unwrap();
         let mut meta = BTreeMap::new();
         meta.insert("offered_qos_profiles".to_owned(), String::new());
         let cid = w.add_channel(sid, topic, "cdr", &meta).unwrap();
-        for (seq, data) in messages.iter().enumerate() {
-            t += 100_000_000; // 0.1 s apart
+        for (seq, (t, data)) in messages.iter().enumerate() {
+            let t = *t;
             w.write_to_known_channel(
                 &mcap::records::MessageHeader {
                     channel_id: cid,
@@ -397,7 +419,7 @@ fn every_point_cloud_layout_reads_back_the_same_cloud() {
     ] {
         let bag = open(bag_of(&s, &layouts, compression));
         for (i, l) in layouts.iter().enumerate() {
-            let (cloud, frame) = bag
+            let (cloud, frame, _) = bag
                 .point_cloud("/phoxi_camera/pointcloud", Selection::Index(i), Units::Auto)
                 .unwrap();
             assert_eq!(frame, "phoxi_camera");
@@ -416,7 +438,7 @@ fn every_point_cloud_layout_reads_back_the_same_cloud() {
         }
         // --time: the fourth point cloud is logged 0.6 s after the bag's first message
         // (tf_static at 0.1 s, camera_info at 0.2 s, clouds from 0.3 s).
-        let (by_time, _) = bag
+        let (by_time, _, logged) = bag
             .point_cloud(
                 "/phoxi_camera/pointcloud",
                 Selection::Time(0.55),
@@ -424,7 +446,67 @@ fn every_point_cloud_layout_reads_back_the_same_cloud() {
             )
             .unwrap();
         assert_same_points(&by_time, &s.cloud, 1e-6);
+        assert_eq!(
+            logged, 700_000_000,
+            "0.6 s after the first message, at 0.1 s"
+        );
     }
+}
+
+#[test]
+fn camera_info_is_the_message_logged_nearest_the_cloud() {
+    let s = scan();
+    let info = |fx: f64| {
+        let mut t = s.clone();
+        t.cloud.intrinsics.as_mut().unwrap().fx = fx;
+        camera_info(&t)
+    };
+    let second = 1_000_000_000u64;
+    let bytes = write_bag_at(
+        None,
+        &[
+            (
+                "/phoxi_camera/pointcloud",
+                "sensor_msgs/msg/PointCloud2",
+                POINT_CLOUD2_DEF,
+                (1..=3)
+                    .map(|i| (i * second, point_cloud2(&s.cloud, PLAIN)))
+                    .collect(),
+            ),
+            (
+                "/phoxi_camera/camera_info",
+                "sensor_msgs/msg/CameraInfo",
+                CAMERA_INFO_DEF,
+                vec![
+                    (second * 9 / 10, info(270.0)),
+                    (second * 22 / 10, info(280.0)),
+                    (second * 28 / 10, info(290.0)),
+                ],
+            ),
+        ],
+    );
+    let bag = open(bytes);
+    for (cloud, fx) in [(0, 270.0), (1, 280.0), (2, 290.0)] {
+        let (_, _, logged) = bag
+            .point_cloud(
+                "/phoxi_camera/pointcloud",
+                Selection::Index(cloud),
+                Units::Auto,
+            )
+            .unwrap();
+        let (k, _, _) = bag
+            .camera_info("/phoxi_camera/camera_info", Selection::Nearest(logged))
+            .unwrap();
+        assert_eq!(k.fx, fx, "cloud {cloud} at {logged} ns");
+    }
+    // Two as near: the earlier.
+    let (k, _, _) = bag
+        .camera_info(
+            "/phoxi_camera/camera_info",
+            Selection::Nearest(second * 25 / 10),
+        )
+        .unwrap();
+    assert_eq!(k.fx, 280.0);
 }
 
 #[test]
@@ -448,7 +530,9 @@ fn tf_static_and_camera_info_give_the_extrinsics_and_intrinsics() {
         e.contains("phoxi_camera -> bin_corner -> bin") && e.contains("`world`"),
         "{e}"
     );
-    let (k, w, h) = bag.camera_info("/phoxi_camera/camera_info").unwrap();
+    let (k, w, h) = bag
+        .camera_info("/phoxi_camera/camera_info", Selection::Index(0))
+        .unwrap();
     let want = s.cloud.intrinsics.unwrap();
     assert_eq!(
         (k.fx, k.fy, k.cx, k.cy, w, h),

@@ -114,6 +114,9 @@ pub enum Selection {
     Index(usize),
     /// The first message logged at or after this many seconds from the bag's first message.
     Time(f64),
+    /// The message logged nearest this log time (ns, the bag's clock); of two as near, the
+    /// earlier.
+    Nearest(u64),
 }
 
 /// A bag's files in order, read into memory.
@@ -333,6 +336,8 @@ impl Bag {
         let mut start: Option<u64> = None;
         let index = Cell::new(0usize);
         let mut found = None;
+        // With Nearest: (distance, index, log time, bytes) of the nearest so far.
+        let mut nearest: Option<(u64, usize, u64, Vec<u8>)> = None;
         self.for_each_message(
             |m| {
                 let t0 = *start.get_or_insert(m.log_time);
@@ -343,6 +348,16 @@ impl Bag {
                     Selection::Index(n) => index.get() == n,
                     #[allow(clippy::cast_precision_loss)]
                     Selection::Time(s) => (m.log_time.saturating_sub(t0)) as f64 * 1e-9 >= s,
+                    Selection::Nearest(at) => {
+                        let d = m.log_time.abs_diff(at);
+                        if nearest
+                            .as_ref()
+                            .is_none_or(|b| d < b.0 || (d == b.0 && m.log_time < b.2))
+                        {
+                            nearest = Some((d, index.get(), m.log_time, m.data.to_vec()));
+                        }
+                        false
+                    }
                 };
                 if hit {
                     found = Some((index.get(), m.log_time, m.data.to_vec()));
@@ -353,29 +368,33 @@ impl Bag {
             },
             || format!("topic `{topic}` after message {}", index.get()),
         )?;
-        found.ok_or_else(|| BagError::NoSuchMessage {
-            path: self.path.clone(),
-            topic: topic.to_owned(),
-            count: index.get(),
-            asked: match selection {
-                Selection::Index(n) => {
-                    format!("--index {n} asks for message {n} (counting from 0)")
-                }
-                Selection::Time(s) => {
-                    format!("none is logged {s} s or later after the bag's first message")
-                }
-            },
-        })
+        found
+            .or(nearest.map(|(_, i, t, data)| (i, t, data)))
+            .ok_or_else(|| BagError::NoSuchMessage {
+                path: self.path.clone(),
+                topic: topic.to_owned(),
+                count: index.get(),
+                asked: match selection {
+                    Selection::Index(n) => {
+                        format!("--index {n} asks for message {n} (counting from 0)")
+                    }
+                    Selection::Time(s) => {
+                        format!("none is logged {s} s or later after the bag's first message")
+                    }
+                    Selection::Nearest(_) => "the topic has no message".to_owned(),
+                },
+            })
     }
 
-    /// Reads one point cloud of `topic` into a camera-frame cloud in metres, with its frame.
+    /// Reads one point cloud of `topic` into a camera-frame cloud in metres, with its frame
+    /// and its log time (ns).
     pub fn point_cloud(
         &self,
         topic: &str,
         selection: Selection,
         units: Units,
-    ) -> Result<(Cloud, String), BagError> {
-        let (index, _, data) = self.message(topic, POINT_CLOUD2, selection)?;
+    ) -> Result<(Cloud, String, u64), BagError> {
+        let (index, logged, data) = self.message(topic, POINT_CLOUD2, selection)?;
         let err = |source| BagError::Message {
             path: self.path.clone(),
             topic: topic.to_owned(),
@@ -384,13 +403,17 @@ impl Bag {
         };
         let msg = decode_point_cloud2(&data).map_err(err)?;
         let cloud = msg.to_cloud(units).map_err(err)?;
-        Ok((cloud, msg.header.frame_id))
+        Ok((cloud, msg.header.frame_id, logged))
     }
 
-    /// The pinhole of the first message of a CameraInfo topic (`k`, and `d` for the
+    /// The pinhole of the selected message of a CameraInfo topic (`k`, and `d` for the
     /// `plumb_bob` and `rational_polynomial` models).
-    pub fn camera_info(&self, topic: &str) -> Result<(Pinhole, u32, u32), BagError> {
-        let (index, _, data) = self.message(topic, CAMERA_INFO, Selection::Index(0))?;
+    pub fn camera_info(
+        &self,
+        topic: &str,
+        selection: Selection,
+    ) -> Result<(Pinhole, u32, u32), BagError> {
+        let (index, _, data) = self.message(topic, CAMERA_INFO, selection)?;
         let err = |source| BagError::Message {
             path: self.path.clone(),
             topic: topic.to_owned(),
@@ -560,6 +583,6 @@ pub fn read_point_cloud_bytes(bytes: &[u8], topic: &str, index: usize) -> Result
     )
     .map_err(|e| ReadError::Invalid(e.to_string()))?;
     bag.point_cloud(topic, Selection::Index(index), Units::Auto)
-        .map(|(c, _)| c)
+        .map(|(c, _, _)| c)
         .map_err(|e| ReadError::Invalid(e.to_string()))
 }
