@@ -198,13 +198,160 @@ fn corrupt(path: &Path, line: usize, message: &str) -> SimError {
 
 /// Writes `path` whole or not at all: a temporary file beside it, fsynced, then renamed.
 pub fn publish(path: &Path, bytes: &[u8]) -> Result<(), SimError> {
+    publish_with(path, &mut |w| w.write_all(bytes))
+}
+
+/// [`publish`] of what `write` writes, as it writes it (buffered), so a large output is
+/// never held in memory whole.
+pub fn publish_with(
+    path: &Path,
+    write: &mut dyn FnMut(&mut dyn Write) -> std::io::Result<()>,
+) -> Result<(), SimError> {
     let mut tmp = path.as_os_str().to_owned();
     tmp.push(".tmp");
     let tmp = PathBuf::from(tmp);
-    let mut f = File::create(&tmp).map_err(io_err(&tmp))?;
-    f.write_all(bytes).map_err(io_err(&tmp))?;
+    let f = File::create(&tmp).map_err(io_err(&tmp))?;
+    let mut w = std::io::BufWriter::new(f);
+    write(&mut w).map_err(io_err(&tmp))?;
+    let f = w.into_inner().map_err(|e| io_err(&tmp)(e.into_error()))?;
     f.sync_all().map_err(io_err(&tmp))?;
     std::fs::rename(&tmp, path).map_err(io_err(path))
+}
+
+/// Where one unit's line is: which file of a [`Lines`], which line of it, at which byte.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct LineAt {
+    unit: usize,
+    file: usize,
+    line: usize,
+    offset: u64,
+    len: usize,
+}
+
+/// The unit lines of one or more journal files, each checked once when the files were read,
+/// then read back one at a time in unit order: what stays in memory is where each line is
+/// (a few numbers per unit), never the lines, so a run's outputs are written in memory flat
+/// in the number of units.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Lines<L> {
+    files: Vec<PathBuf>,
+    at: Vec<LineAt>,
+    line: PhantomData<fn() -> L>,
+}
+
+impl<L: Line> Lines<L> {
+    /// Lines of several journals as one (a merge of shards), sorted by unit index.
+    fn concat(parts: Vec<Self>) -> Self {
+        let mut files = Vec::new();
+        let mut at = Vec::new();
+        for part in parts {
+            let base = files.len();
+            files.extend(part.files);
+            at.extend(part.at.into_iter().map(|a| LineAt {
+                file: a.file + base,
+                ..a
+            }));
+        }
+        at.sort_by_key(|a| a.unit);
+        Self {
+            files,
+            at,
+            line: PhantomData,
+        }
+    }
+
+    /// How many units.
+    pub fn len(&self) -> usize {
+        self.at.len()
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.at.is_empty()
+    }
+
+    /// The unit indices, in the order [`Lines::iter`] gives them.
+    pub fn units(&self) -> impl Iterator<Item = usize> + '_ {
+        self.at.iter().map(|a| a.unit)
+    }
+
+    /// Every line, read back from its file one at a time: in unit order after a run or a
+    /// merge, in file order as [`read`] found them.
+    pub fn iter(&self) -> LineReader<'_, L> {
+        LineReader {
+            lines: self,
+            next: 0,
+            open: Vec::new(),
+            buf: Vec::new(),
+        }
+    }
+
+    /// The line of unit `unit`, if it is among these.
+    pub fn get(&self, unit: usize) -> Result<Option<L>, SimError> {
+        let Some(i) = self.at.iter().position(|a| a.unit == unit) else {
+            return Ok(None);
+        };
+        let mut reader = LineReader {
+            lines: self,
+            next: i,
+            open: Vec::new(),
+            buf: Vec::new(),
+        };
+        reader.next().transpose()
+    }
+
+    /// Every line in memory at once, in the order of [`Lines::iter`] (for runs whose
+    /// analysis needs them all).
+    pub fn read_all(&self) -> Result<Vec<L>, SimError> {
+        self.iter().collect()
+    }
+
+    fn sort(&mut self) {
+        self.at.sort_by_key(|a| a.unit);
+    }
+}
+
+/// Reads the lines of a [`Lines`] back one at a time ([`Lines::iter`]).
+#[derive(Debug)]
+pub struct LineReader<'a, L> {
+    lines: &'a Lines<L>,
+    next: usize,
+    open: Vec<Option<File>>,
+    buf: Vec<u8>,
+}
+
+impl<L: Line> LineReader<'_, L> {
+    fn read(&mut self, at: LineAt) -> Result<L, SimError> {
+        use std::io::{Read, Seek, SeekFrom};
+        let path = &self.lines.files[at.file];
+        if self.open.len() <= at.file {
+            self.open.resize_with(at.file + 1, || None);
+        }
+        let file = match &mut self.open[at.file] {
+            Some(f) => f,
+            slot => slot.insert(File::open(path).map_err(io_err(path))?),
+        };
+        self.buf.resize(at.len, 0);
+        file.seek(SeekFrom::Start(at.offset))
+            .and_then(|_| file.read_exact(&mut self.buf))
+            .map_err(io_err(path))?;
+        let line: L = serde_json::from_slice(&self.buf)
+            .map_err(|e| corrupt(path, at.line, &format!("changed since it was read: {e}")))?;
+        if line.index() != at.unit {
+            return Err(corrupt(path, at.line, "changed since it was read"));
+        }
+        Ok(line)
+    }
+}
+
+impl<L: Line> Iterator for LineReader<'_, L> {
+    type Item = Result<L, SimError>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        let at = *self.lines.at.get(self.next)?;
+        self.next += 1;
+        Some(self.read(at))
+    }
 }
 
 /// What a journal file holds.
@@ -213,25 +360,39 @@ pub struct Contents<S, L> {
     /// The header.
     pub header: Header<S>,
     /// Every complete unit line, in file order.
-    pub lines: Vec<L>,
+    pub lines: Lines<L>,
     /// Bytes of the file up to the end of the last complete line.
     pub complete_len: u64,
     /// Whether a torn last line follows them.
     pub torn: bool,
 }
 
-/// Reads the journal `path`: a torn last line (no newline) is reported, not an error; any
-/// other unreadable line, a journal of another kind or version, or a unit journaled twice, is.
+/// Reads the journal `path` line by line, checking every line and keeping where it is: a
+/// torn last line (no newline) is reported, not an error; any other unreadable line, a
+/// journal of another kind or version, or a unit journaled twice, is.
 pub fn read<S: Settings, L: Line>(path: &Path) -> Result<Contents<S, L>, SimError> {
-    let bytes = std::fs::read(path).map_err(io_err(path))?;
+    use std::io::BufRead;
+    let file = File::open(path).map_err(io_err(path))?;
+    let mut reader = std::io::BufReader::new(file);
     let mut header: Option<Header<S>> = None;
-    let mut lines = Vec::new();
+    let mut at = Vec::new();
     let mut seen = alloc::collections::BTreeSet::new();
-    let mut at = 0usize;
+    let mut offset = 0u64;
     let mut n = 0usize;
-    while let Some(end) = bytes[at..].iter().position(|b| *b == b'\n') {
+    let mut torn = false;
+    let mut buf = Vec::new();
+    loop {
+        buf.clear();
+        let read = reader.read_until(b'\n', &mut buf).map_err(io_err(path))?;
+        if read == 0 {
+            break;
+        }
+        if buf.last() != Some(&b'\n') {
+            torn = true;
+            break;
+        }
         n += 1;
-        let text = core::str::from_utf8(&bytes[at..at + end])
+        let text = core::str::from_utf8(&buf[..buf.len() - 1])
             .map_err(|e| corrupt(path, n, &format!("not UTF-8: {e}")))?;
         if header.is_none() {
             let not_header =
@@ -261,9 +422,15 @@ pub fn read<S: Settings, L: Line>(path: &Path) -> Result<Contents<S, L>, SimErro
                     &format!("{} {} is journaled twice", S::UNIT, line.index()),
                 ));
             }
-            lines.push(line);
+            at.push(LineAt {
+                unit: line.index(),
+                file: 0,
+                line: n,
+                offset,
+                len: buf.len() - 1,
+            });
         }
-        at += end + 1;
+        offset += read as u64;
     }
     let Some(header) = header else {
         return Err(SimError::BadFile {
@@ -277,9 +444,13 @@ pub fn read<S: Settings, L: Line>(path: &Path) -> Result<Contents<S, L>, SimErro
     };
     Ok(Contents {
         header,
-        lines,
-        complete_len: at as u64,
-        torn: at < bytes.len(),
+        lines: Lines {
+            files: vec![path.to_path_buf()],
+            at,
+            line: PhantomData,
+        },
+        complete_len: offset,
+        torn,
     })
 }
 
@@ -313,7 +484,7 @@ impl<L: Line> Journal<L> {
     /// Opens the journal in `dir` to continue the run `header` describes: refuses a journal
     /// of other arguments (naming each that differs), cuts off a torn last line, and returns
     /// the unit lines already done.
-    pub fn open<S: Settings>(dir: &Path, header: &Header<S>) -> Result<(Self, Vec<L>), SimError> {
+    pub fn open<S: Settings>(dir: &Path, header: &Header<S>) -> Result<(Self, Lines<L>), SimError> {
         let path = dir.join(JOURNAL_FILE);
         let contents = read::<S, L>(&path)?;
         let diff = contents.header.differences(header);
@@ -365,15 +536,15 @@ impl<L: Line> Journal<L> {
 /// finishes: `run_unit(i)` computes unit i's line (publishing any side files itself first),
 /// `progress` sees each line run now, in any order. With `resume`, continues the journal
 /// already in `dir` (refused if it was started with other arguments), else refuses a folder
-/// that holds one. Returns every line of the shard read back from the journal, sorted by
-/// index, so the result depends neither on the thread count nor on interruptions.
+/// that holds one. Returns every line of the shard as in the journal, sorted by index, so
+/// what is read from it depends neither on the thread count nor on interruptions.
 pub fn run_units<S, L, F>(
     dir: &Path,
     header: &Header<S>,
     resume: bool,
     run_unit: F,
     progress: &(dyn Fn(&L) + Sync),
-) -> Result<Vec<L>, SimError>
+) -> Result<Lines<L>, SimError>
 where
     S: Settings,
     L: Line + Send,
@@ -389,9 +560,12 @@ where
     let (journal, done) = if resume && dir.join(JOURNAL_FILE).exists() {
         Journal::open(dir, header)?
     } else {
-        (Journal::<L>::create(dir, header)?, Vec::new())
+        (
+            Journal::<L>::create(dir, header)?,
+            Lines::concat(Vec::new()),
+        )
     };
-    let done: alloc::collections::BTreeSet<usize> = done.iter().map(Line::index).collect();
+    let done: alloc::collections::BTreeSet<usize> = done.units().collect();
     let pending: Vec<usize> = (0..header.settings.units())
         .filter(|i| header.shard.contains(*i) && !done.contains(i))
         .collect();
@@ -403,14 +577,14 @@ where
     })?;
     drop(journal);
     let mut lines = read::<S, L>(&dir.join(JOURNAL_FILE))?.lines;
-    lines.sort_by_key(Line::index);
+    lines.sort();
     Ok(lines)
 }
 
 /// Merges the journals of `dirs` (one whole run, or every shard of one exactly once): refuses
 /// journals of different runs, a shard given twice or missing, and an unfinished journal, each
 /// by folder name. Returns the first header and every line, sorted by index.
-pub fn merge<S: Settings, L: Line>(dirs: &[PathBuf]) -> Result<(Header<S>, Vec<L>), SimError> {
+pub fn merge<S: Settings, L: Line>(dirs: &[PathBuf]) -> Result<(Header<S>, Lines<L>), SimError> {
     merge_shards(dirs, false).map(|m| (m.header, m.lines))
 }
 
@@ -420,7 +594,7 @@ pub struct Merged<S, L> {
     /// The first folder's header.
     pub header: Header<S>,
     /// Every line, sorted by index.
-    pub lines: Vec<L>,
+    pub lines: Lines<L>,
     /// The shard indices given, ascending.
     pub shards: Vec<usize>,
 }
@@ -437,7 +611,7 @@ pub fn merge_shards<S: Settings, L: Line>(
     };
     let mut first: Option<Header<S>> = None;
     let mut by_shard: alloc::collections::BTreeMap<usize, &Path> = Default::default();
-    let mut lines = Vec::new();
+    let mut parts = Vec::new();
     for dir in dirs {
         let contents = read::<S, L>(&dir.join(JOURNAL_FILE))?;
         let h = &contents.header;
@@ -477,8 +651,8 @@ pub fn merge_shards<S: Settings, L: Line>(
         if contents.lines.len() != want
             || contents
                 .lines
-                .iter()
-                .any(|l| !h.shard.contains(l.index()) || l.index() >= units)
+                .units()
+                .any(|i| !h.shard.contains(i) || i >= units)
         {
             return refuse(format!(
                 "{} (shard {}) holds {} of its {want} {}s: finish it with --resume",
@@ -488,7 +662,7 @@ pub fn merge_shards<S: Settings, L: Line>(
                 S::UNIT
             ));
         }
-        lines.extend(contents.lines);
+        parts.push(contents.lines);
     }
     let Some(header) = first else {
         return refuse(format!("analyse needs at least one {} folder", S::KIND));
@@ -507,10 +681,9 @@ pub fn merge_shards<S: Settings, L: Line>(
                 .join(", ")
         ));
     }
-    lines.sort_by_key(Line::index);
     Ok(Merged {
         header,
-        lines,
+        lines: Lines::concat(parts),
         shards: by_shard.into_keys().collect(),
     })
 }
@@ -568,7 +741,10 @@ mod tests {
     fn runs_resumes_cuts_torn_lines_and_merges_shards() {
         let tmp = tempfile::tempdir().unwrap();
         let whole = tmp.path().join("whole");
-        let lines = run_units(&whole, &header(7, Shard::WHOLE), false, square, &|_| {}).unwrap();
+        let lines = run_units(&whole, &header(7, Shard::WHOLE), false, square, &|_| {})
+            .unwrap()
+            .read_all()
+            .unwrap();
         assert_eq!(
             lines,
             (0..7).map(|i| square(i).unwrap()).collect::<Vec<_>>()
@@ -589,7 +765,9 @@ mod tests {
         assert!(contents.torn);
         assert_eq!(contents.lines.len(), 6);
         let again = run_units(&whole, &header(7, Shard::WHOLE), true, square, &|_| {}).unwrap();
-        assert_eq!(again, lines);
+        assert_eq!(again.read_all().unwrap(), lines);
+        assert_eq!(again.get(3).unwrap(), Some(square(3).unwrap()));
+        assert_eq!(again.get(7).unwrap(), None);
 
         // A doubled line and a journal of another kind are named by file and line.
         let doubled = tmp.path().join("doubled.jsonl");
@@ -615,7 +793,7 @@ mod tests {
         let (_, merged) =
             merge::<Count, Square>(&[shards[2].clone(), shards[0].clone(), shards[1].clone()])
                 .unwrap();
-        assert_eq!(merged, lines);
+        assert_eq!(merged.read_all().unwrap(), lines);
         let e = merge::<Count, Square>(&shards[..2])
             .unwrap_err()
             .to_string();

@@ -10,14 +10,14 @@ use budge_sim::grasp::GraspConfig;
 use budge_sim::heap::{HeapParams, ObjectSet};
 use budge_sim::objects::{Library, ObjectShape, ShapeSpec};
 use budge_sim::state::{BinSpec, HeapState, ObjectState};
-use budge_sim::study::analysis::{improvable_heaps, observations, Metric};
+use budge_sim::study::analysis::{improvable_heaps, observations, Metric, RecordStats};
 use budge_sim::study::dataset::{
     grasp_until_stuck, DatasetEntry, DatasetParams, Outcome, RecordReason, ENTRY_FORMAT,
     ENTRY_FORMAT_VERSION,
 };
 use budge_sim::study::grids::{choose_heap, render_heap_grid, GridChoice};
 use budge_sim::study::rollout::{rollout, Perception, PolicyRecord, ProximityModel, RolloutParams};
-use budge_sim::study::run::{run, StudyConfig};
+use budge_sim::study::run::{run, write_outputs, StudyConfig};
 use budge_sim::study::tables::records_csv;
 use budge_sim::study::{assess, Qualities};
 use budge_sim::world::{SimParams, World};
@@ -279,6 +279,7 @@ fn fig4_and_fig5_show_the_heaps_with_the_widest_margin() {
         .iter()
         .flat_map(|(h, g)| g.iter().enumerate().map(|(p, v)| record(*h, p, *v)))
         .collect();
+    let records: Vec<RecordStats> = records.iter().map(RecordStats::of).collect();
     assert_eq!(
         choose_heap(&records, GridChoice::PoliciesBeatBaseline),
         Some(11)
@@ -305,6 +306,7 @@ fn improvable_heaps_are_those_some_policy_improved() {
         .iter()
         .flat_map(|(h, g)| g.iter().enumerate().map(|(p, v)| record(*h, p, *v)))
         .collect();
+    let records: Vec<RecordStats> = records.iter().map(RecordStats::of).collect();
     let kept = improvable_heaps(&records);
     assert_eq!(kept, vec![11, 13]);
     let obs = observations(&records, &kept, Metric::OverallGain);
@@ -349,21 +351,29 @@ fn the_same_study_twice_gives_identical_records_and_report() {
         .build()
         .unwrap();
     let b = pool.install(|| run(&lib, &config, &dir.path().join("b"), false, &|_| {}).unwrap());
+    let (a_records, b_records) = (a.records().unwrap(), b.records().unwrap());
     assert!(
-        !a.records.is_empty(),
+        !a_records.is_empty(),
         "no heap recorded: {:?}",
         a.report.counts
     );
-    assert_eq!(records_csv(&a.records), records_csv(&b.records));
+    assert_eq!(records_csv(&a_records), records_csv(&b_records));
+    // The records.csv streamed from the journal is the one built in memory.
+    let out = dir.path().join("a");
+    write_outputs(&a, &out).unwrap();
+    assert_eq!(
+        std::fs::read_to_string(out.join("records.csv")).unwrap(),
+        records_csv(&a_records)
+    );
     assert_eq!(
         serde_json::to_string(&a.report).unwrap(),
         serde_json::to_string(&b.report).unwrap()
     );
     // Fig. 4/5 grid of a recorded heap: its pushes replayed from the dataset file start where
     // the records say (else refused), 5 columns of before over after.
-    let seed = a.records[0].heap_seed;
+    let seed = a_records[0].heap_seed;
     let grid = dir.path().join("grid.png");
-    render_heap_grid(&a.report, &a.records, seed, &dir.path().join("a"), &grid).unwrap();
+    render_heap_grid(&a.report, &a_records, seed, &dir.path().join("a"), &grid).unwrap();
     let png = tiny_skia::Pixmap::load_png(&grid).unwrap();
     // Five panels side by side, two rows.
     assert!(
@@ -372,7 +382,7 @@ fn the_same_study_twice_gives_identical_records_and_report() {
         png.width(),
         png.height()
     );
-    let mut tampered = a.records.clone();
+    let mut tampered = a_records.clone();
     let pushed = tampered
         .iter_mut()
         .find(|r| r.heap_seed == seed && r.pushed)
@@ -386,15 +396,15 @@ fn the_same_study_twice_gives_identical_records_and_report() {
     );
     // A different seed is a different study.
     let c = run(&lib, &small_study(5), &dir.path().join("c"), false, &|_| {}).unwrap();
-    assert_ne!(records_csv(&a.records), records_csv(&c.records));
+    assert_ne!(records_csv(&a_records), records_csv(&c.records().unwrap()));
     // Floats in the CSV read back to the same bits.
-    let csv = records_csv(&a.records);
+    let csv = records_csv(&a_records);
     let mut reader = csv::Reader::from_reader(csv.as_bytes());
     let header = reader.headers().unwrap().clone();
     let col = header.iter().position(|h| h == "separation_gain").unwrap();
     let rows: Vec<csv::StringRecord> = reader.records().map(Result::unwrap).collect();
-    assert_eq!(rows.len(), a.records.len());
-    for (fields, r) in rows.iter().zip(&a.records) {
+    assert_eq!(rows.len(), a_records.len());
+    for (fields, r) in rows.iter().zip(&a_records) {
         assert_eq!(fields.len(), header.len(), "{fields:?}");
         let v: f64 = fields[col].parse().unwrap();
         assert_eq!(v.to_bits(), r.separation_gain.to_bits());
@@ -534,7 +544,8 @@ fn a_study_without_improvable_heaps_reports_why_instead_of_failing() {
         .iter()
         .flat_map(|(h, v)| (0..5).map(move |p| record(*h, p, *v)))
         .collect();
-    let report = analyse(settings, &[], &records);
+    let stats: Vec<RecordStats> = records.iter().map(RecordStats::of).collect();
+    let report = analyse(settings, &[], &stats);
     assert!(report.improvable_heaps.is_empty());
     for m in &report.metrics {
         assert!(

@@ -249,7 +249,7 @@ pub fn run_analyse(args: &AnalyseArgs, out: &mut dyn Write) -> Result<(), SimErr
         let contents = crate::journal::read::<EpisodeSettings, crate::episodes::HeapEpisodes>(
             &dir.join(crate::journal::JOURNAL_FILE),
         )?;
-        let mut heaps = contents.lines;
+        let mut heaps = contents.lines.read_all()?;
         heaps.sort_by_key(|h| h.heap_index);
         (contents.header.settings, heaps)
     } else {

@@ -155,13 +155,9 @@ fn print_summary(
     dir: &std::path::Path,
 ) -> Result<(), SimError> {
     let err = io_err(dir);
-    let per_policy = budge::Policy::ALL.len();
-    let mut at = 0;
-    for h in &result.heaps {
-        let n = if h.recorded.is_some() { per_policy } else { 0 };
-        let mine = result.records.get(at..at + n).unwrap_or(&[]);
-        at += n;
-        writeln!(out, "{}", heap_line(h, mine)).map_err(&err)?;
+    for line in result.lines.iter() {
+        let line = line?;
+        writeln!(out, "{}", heap_line(&line.heap, &line.records)).map_err(&err)?;
     }
     let c = &result.report.counts;
     writeln!(

@@ -223,10 +223,10 @@ pub fn run_analyse(args: &ValidateAnalyseArgs, out: &mut dyn Write) -> Result<()
         let c = crate::journal::read::<ValidateSettings, HeapChecks>(
             &dir.join(crate::journal::JOURNAL_FILE),
         )?;
-        (c.header.settings, c.lines)
+        (c.header.settings, c.lines.read_all()?)
     } else {
         let (header, lines) = merge::<ValidateSettings, HeapChecks>(&args.dirs)?;
-        (header.settings, lines)
+        (header.settings, lines.read_all()?)
     };
     let report = analyse(settings, &lines);
     finish(&report, &args.dirs, args.assets.as_deref(), &target, out)

@@ -225,7 +225,8 @@ pub fn run(
         resume,
         |i| run_heap(lib, config, i),
         progress,
-    )
+    )?
+    .read_all()
 }
 
 /// Merges the journals of `dirs` (a whole run, or each shard once).
@@ -233,7 +234,7 @@ pub fn merge(
     dirs: &[std::path::PathBuf],
 ) -> Result<(EpisodeSettings, Vec<HeapEpisodes>), SimError> {
     let (header, lines) = crate::journal::merge::<EpisodeSettings, HeapEpisodes>(dirs)?;
-    Ok((header.settings, lines))
+    Ok((header.settings, lines.read_all()?))
 }
 
 /// Writes `episodes.csv`, `report.json`, `report.md` and the two charts into `dir` from the

@@ -18,6 +18,7 @@ use super::stats::{
     paired_against_baseline, repeated_measures_anova, robust_fixed_effects, summaries, Anova,
     Observation, PairedComparison, Regression, Summary,
 };
+use super::Qualities;
 
 /// Name written in `report.json`.
 pub const REPORT_FORMAT: &str = "budge-sim-study-report";
@@ -58,12 +59,62 @@ impl Metric {
     }
 
     /// The metric's value in a record.
-    pub fn value(self, r: &PolicyRecord) -> f64 {
+    pub fn value(self, r: &RecordStats) -> f64 {
         match self {
             Self::SeparationGain => r.separation_gain,
             Self::OverallGain => r.gain.overall,
             Self::JawGain => r.gain.jaw,
             Self::SuctionGain => r.gain.suction,
+        }
+    }
+}
+
+/// The numbers of one rollout record the analysis uses: what a study keeps per heap and
+/// policy while the records themselves stream from the journal to `records.csv`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RecordStats {
+    /// Index of the heap in the study.
+    pub heap_index: usize,
+    /// The heap's seed.
+    pub heap_seed: u64,
+    /// Index of the policy in `budge::Policy::ALL` (0 = quasi-random baseline).
+    pub policy_index: usize,
+    /// Whether the planner found a push (and it was executed).
+    pub pushed: bool,
+    /// Objects that left the bin during the push.
+    pub escaped: usize,
+    /// Objects that sank below the floor.
+    pub sunk: usize,
+    /// The pusher's path crossed a wall.
+    pub pusher_crossed_wall: bool,
+    /// The heap came to rest after the push.
+    pub settled: bool,
+    /// Objects before the push.
+    pub objects_before: usize,
+    /// ΔD.
+    pub separation_gain: f64,
+    /// Q*_o before (mean over the measurement seeds).
+    pub quality_before: f64,
+    /// ΔQ*_j, ΔQ*_s, ΔQ*_o.
+    pub gain: Qualities,
+}
+
+impl RecordStats {
+    /// The numbers of `r`.
+    pub fn of(r: &PolicyRecord) -> Self {
+        Self {
+            heap_index: r.heap_index,
+            heap_seed: r.heap_seed,
+            policy_index: r.policy_index,
+            pushed: r.pushed,
+            escaped: r.escaped.len(),
+            sunk: r.sunk.len(),
+            pusher_crossed_wall: r.pusher_crossed_wall,
+            settled: r.settled,
+            objects_before: r.objects_before,
+            separation_gain: r.separation_gain,
+            quality_before: r.quality_before.overall,
+            gain: r.gain,
         }
     }
 }
@@ -287,7 +338,7 @@ pub struct StudyReport {
 
 /// Seeds of the heaps on which at least one policy (the baseline included) had ΔQ*_o > 0, in
 /// the order they first appear in `records` (heap order for a study's records).
-pub fn improvable_heaps(records: &[PolicyRecord]) -> Vec<u64> {
+pub fn improvable_heaps(records: &[RecordStats]) -> Vec<u64> {
     let mut seen = BTreeSet::new();
     let mut out = Vec::new();
     for r in records {
@@ -299,7 +350,7 @@ pub fn improvable_heaps(records: &[PolicyRecord]) -> Vec<u64> {
 }
 
 /// The observations of `metric` on the heaps in `heaps` (policy = index in `Policy::ALL`).
-pub fn observations(records: &[PolicyRecord], heaps: &[u64], metric: Metric) -> Vec<Observation> {
+pub fn observations(records: &[RecordStats], heaps: &[u64], metric: Metric) -> Vec<Observation> {
     let heaps: BTreeSet<u64> = heaps.iter().copied().collect();
     records
         .iter()
@@ -320,7 +371,7 @@ fn split<T, E: core::fmt::Display>(r: Result<T, E>) -> (Option<T>, Option<String
 }
 
 /// The statistics of one metric on `heaps`.
-pub fn metric_report(records: &[PolicyRecord], heaps: &[u64], metric: Metric) -> MetricReport {
+pub fn metric_report(records: &[RecordStats], heaps: &[u64], metric: Metric) -> MetricReport {
     let k = budge::Policy::ALL.len();
     let obs = observations(records, heaps, metric);
     let (summaries, summaries_error) = split(summaries(&obs, k));
@@ -342,7 +393,7 @@ pub fn metric_report(records: &[PolicyRecord], heaps: &[u64], metric: Metric) ->
 }
 
 /// The improvable heaps split by [`SIZE_GROUPS`] (objects before the push), with ΔQ*_o and ΔD.
-pub fn size_groups(records: &[PolicyRecord], improvable: &[u64]) -> Vec<SizeGroup> {
+pub fn size_groups(records: &[RecordStats], improvable: &[u64]) -> Vec<SizeGroup> {
     let objects: alloc::collections::BTreeMap<u64, usize> = records
         .iter()
         .filter(|r| r.policy_index == 0)
@@ -374,7 +425,7 @@ pub fn size_groups(records: &[PolicyRecord], improvable: &[u64]) -> Vec<SizeGrou
 pub fn analyse(
     settings: StudySettings,
     heaps: &[HeapSummary],
-    records: &[PolicyRecord],
+    records: &[RecordStats],
 ) -> StudyReport {
     let entries: Vec<_> = heaps.iter().filter_map(|h| h.recorded.as_ref()).collect();
     let improvable = improvable_heaps(records);
@@ -387,13 +438,13 @@ pub fn analyse(
         .iter()
         .enumerate()
         .map(|(i, p)| {
-            let mine: Vec<&PolicyRecord> = records.iter().filter(|r| r.policy_index == i).collect();
+            let mine: Vec<&RecordStats> = records.iter().filter(|r| r.policy_index == i).collect();
             PolicyCounts {
                 policy: p.name().into(),
                 pushes: mine.iter().filter(|r| r.pushed).count(),
                 no_push: mine.iter().filter(|r| !r.pushed).count(),
-                escaped: mine.iter().map(|r| r.escaped.len()).sum(),
-                sunk: mine.iter().map(|r| r.sunk.len()).sum(),
+                escaped: mine.iter().map(|r| r.escaped).sum(),
+                sunk: mine.iter().map(|r| r.sunk).sum(),
                 crossed_wall: mine.iter().filter(|r| r.pusher_crossed_wall).count(),
                 unsettled: mine.iter().filter(|r| !r.settled).count(),
                 improved: mine.iter().filter(|r| r.gain.overall > 0.0).count(),
@@ -429,7 +480,7 @@ pub fn analyse(
     let measured: Vec<f64> = records
         .iter()
         .filter(|r| r.policy_index == 0)
-        .map(|r| r.quality_before.overall)
+        .map(|r| r.quality_before)
         .collect();
     let (recorded_quality, measured_quality) =
         (Distribution::of(&before), Distribution::of(&measured));

@@ -10,14 +10,17 @@
 
 use std::path::Path;
 
+use super::analysis::RecordStats;
 use super::analysis::StudyReport;
 use super::figures::policy_display_name;
+use super::journal::HeapLine;
 use super::rollout::{perceive, PolicyRecord};
 use super::tables::signed;
 use super::{seed_for, Stream};
 use crate::episode::plan_and_push_on;
 use crate::error::SimError;
 use crate::heap::build_shapes;
+use crate::journal::Lines;
 use crate::objects::Library;
 use crate::picture::{render_policy_grid, Arrow};
 use crate::push::PushParams;
@@ -55,7 +58,7 @@ impl GridChoice {
 /// whose worst policy gained most; Fig. 5: among heaps where the baseline's exceeds every
 /// policy's, the one where the baseline gained most. `records` are a study's, in heap order,
 /// one per policy.
-pub fn choose_heap(records: &[PolicyRecord], choice: GridChoice) -> Option<u64> {
+pub fn choose_heap(records: &[RecordStats], choice: GridChoice) -> Option<u64> {
     let per_heap = budge::Policy::ALL.len();
     let mut best: Option<(f64, u64)> = None;
     for heap in records.chunk_by(|a, b| a.heap_index == b.heap_index) {
@@ -148,11 +151,13 @@ pub fn render_heap_grid(
     render_policy_grid(&lib, &state, &panels, out)
 }
 
-/// Writes `fig4.png` and `fig5.png` into `dir` (which holds the study's `dataset/`); a grid no
-/// heap qualifies for is skipped and said so in the returned messages.
+/// Writes `fig4.png` and `fig5.png` into `dir` (which holds the study's `dataset/`), choosing
+/// each heap by `stats` and reading its records back from the journal `lines`; a grid no heap
+/// qualifies for is skipped and said so in the returned messages.
 pub fn write_grids(
     report: &StudyReport,
-    records: &[PolicyRecord],
+    stats: &[RecordStats],
+    lines: &Lines<HeapLine>,
     dir: &Path,
 ) -> Result<Vec<String>, SimError> {
     let mut skipped = Vec::new();
@@ -160,8 +165,19 @@ pub fn write_grids(
         GridChoice::PoliciesBeatBaseline,
         GridChoice::BaselineBeatsPolicies,
     ] {
-        match choose_heap(records, choice) {
-            Some(seed) => render_heap_grid(report, records, seed, dir, &dir.join(choice.file()))?,
+        match choose_heap(stats, choice) {
+            Some(seed) => {
+                let line = stats
+                    .iter()
+                    .find(|r| r.heap_seed == seed)
+                    .map(|r| lines.get(r.heap_index))
+                    .transpose()?
+                    .flatten()
+                    .ok_or_else(|| {
+                        SimError::Internal(format!("heap {seed} is not in the journal"))
+                    })?;
+                render_heap_grid(report, &line.records, seed, dir, &dir.join(choice.file()))?;
+            }
             None => skipped.push(format!(
                 "{} not drawn: no recorded heap where {}",
                 choice.file(),

@@ -3,21 +3,24 @@
 //! files.
 //!
 //! Every output is built from journal lines read back from disk, sorted by heap index, so an
-//! uninterrupted run, a resumed one and a merge of shards give the same bytes; and a finished
-//! heap's state, shapes and grasps leave memory once it is journaled (what stays is its
-//! summary and five records, which the statistics need).
+//! uninterrupted run, a resumed one and a merge of shards give the same bytes. Memory stays
+//! flat in the number of heaps: a finished heap's state, shapes and grasps leave memory once it
+//! is journaled, and the outputs stream the lines back one at a time (`records.csv` is written
+//! row by row); what stays per heap is its summary and the few numbers per policy the
+//! statistics need ([`RecordStats`]).
 
 use std::path::{Path, PathBuf};
 
-use super::analysis::{analyse, Coverage, StudyReport, StudySettings};
+use super::analysis::{analyse, Coverage, RecordStats, StudyReport, StudySettings};
 use super::dataset::{generate, DatasetParams, Outcome};
 use super::figures::write_figures;
 use super::grids::write_grids;
 use super::heap_seed;
 use super::journal::{publish, publish_entry, HeapLine, HeapSummary, JournalHeader, Shard};
 use super::rollout::{rollout, PolicyRecord, RolloutParams};
-use super::tables::{records_csv, report_markdown, signed};
+use super::tables::{csv_row, report_markdown, signed, CSV_HEADER};
 use crate::error::{io_err, SimError};
+use crate::journal::{publish_with, Lines};
 use crate::objects::Library;
 
 /// Everything a study needs besides the mesh library.
@@ -71,33 +74,46 @@ impl StudyConfig {
     }
 }
 
-/// A study's heaps and records in heap order, and the analysis.
+/// A study's heaps in heap order, where their records are, and the analysis.
 #[derive(Clone, Debug)]
 pub struct StudyResult {
+    /// The journal lines (every heap's summary and records), read back one at a time.
+    pub lines: Lines<HeapLine>,
     /// One per heap sampled.
     pub heaps: Vec<HeapSummary>,
-    /// One per recorded heap and policy.
-    pub records: Vec<PolicyRecord>,
+    /// The statistics' numbers of each record, one per recorded heap and policy.
+    pub stats: Vec<RecordStats>,
     /// Counts and statistics.
     pub report: StudyReport,
 }
 
 impl StudyResult {
-    /// The result of journal lines (any order) of a study with `settings`.
-    pub fn of_lines(settings: StudySettings, mut lines: Vec<HeapLine>) -> Self {
-        lines.sort_by_key(|l| l.heap.heap_index);
+    /// The result of the journal lines (sorted by heap index) of a study with `settings`.
+    pub fn of_lines(settings: StudySettings, lines: Lines<HeapLine>) -> Result<Self, SimError> {
         let mut heaps = Vec::with_capacity(lines.len());
-        let mut records = Vec::with_capacity(lines.len() * budge::Policy::ALL.len());
-        for l in lines {
+        let mut stats = Vec::with_capacity(lines.len() * budge::Policy::ALL.len());
+        for l in lines.iter() {
+            let l = l?;
+            stats.extend(l.records.iter().map(RecordStats::of));
             heaps.push(l.heap);
-            records.extend(l.records);
         }
-        let report = analyse(settings, &heaps, &records);
-        Self {
+        let report = analyse(settings, &heaps, &stats);
+        Ok(Self {
+            lines,
             heaps,
-            records,
+            stats,
             report,
+        })
+    }
+
+    /// Every record in heap order, all in memory at once (for small studies and tests; the
+    /// outputs stream them).
+    pub fn records(&self) -> Result<Vec<PolicyRecord>, SimError> {
+        let mut out = Vec::with_capacity(self.stats.len());
+        for l in self.lines.iter() {
+            out.extend(l?.records);
         }
+        Ok(out)
     }
 }
 
@@ -148,7 +164,7 @@ pub fn run(
         |i| run_heap(lib, config, i, &dataset),
         progress,
     )?;
-    Ok(StudyResult::of_lines(config.settings.clone(), lines))
+    StudyResult::of_lines(config.settings.clone(), lines)
 }
 
 /// Merges the journals of `dirs` (one whole study, or every shard of one exactly once):
@@ -164,7 +180,7 @@ pub fn merge(dirs: &[PathBuf], partial: bool) -> Result<(JournalHeader, StudyRes
         shards,
     } = crate::journal::merge_shards::<StudySettings, HeapLine>(dirs, partial)?;
     let heaps = lines.len();
-    let mut result = StudyResult::of_lines(header.settings.clone(), lines);
+    let mut result = StudyResult::of_lines(header.settings.clone(), lines)?;
     if partial {
         result.report.partial = Some(Coverage {
             shards,
@@ -237,10 +253,28 @@ pub fn heap_line(heap: &HeapSummary, records: &[PolicyRecord]) -> String {
 /// figure skipped (statistics missing, or no heap to show).
 pub fn write_outputs(result: &StudyResult, dir: &Path) -> Result<Vec<String>, SimError> {
     std::fs::create_dir_all(dir).map_err(io_err(dir))?;
-    publish(
-        &dir.join("records.csv"),
-        records_csv(&result.records).as_bytes(),
-    )?;
+    // The CSV streams from the journal; a journal read error is kept to be returned as
+    // itself, not as the write error that stops the file.
+    let lines = &result.lines;
+    let mut failed = None;
+    let written = publish_with(&dir.join("records.csv"), &mut |w| {
+        writeln!(w, "{CSV_HEADER}")?;
+        for line in lines.iter() {
+            match line {
+                Ok(l) => {
+                    for r in &l.records {
+                        w.write_all(csv_row(r).as_bytes())?;
+                    }
+                }
+                Err(e) => {
+                    failed = Some(e);
+                    return Err(std::io::Error::other("reading the journal"));
+                }
+            }
+        }
+        Ok(())
+    });
+    written.map_err(|e| failed.take().unwrap_or(e))?;
     let text = serde_json::to_string_pretty(&result.report)
         .map_err(|e| SimError::Internal(format!("report to JSON: {e}")))?;
     publish(&dir.join("report.json"), text.as_bytes())?;
@@ -252,7 +286,12 @@ pub fn write_outputs(result: &StudyResult, dir: &Path) -> Result<Vec<String>, Si
         .into_iter()
         .map(|f| format!("{f} not drawn: too few improvable heaps for its statistics"))
         .collect();
-    skipped.extend(write_grids(&result.report, &result.records, dir)?);
+    skipped.extend(write_grids(
+        &result.report,
+        &result.stats,
+        &result.lines,
+        dir,
+    )?);
     Ok(skipped)
 }
 

@@ -31,57 +31,64 @@ fn ids(v: &[u32]) -> String {
 pub fn records_csv(records: &[PolicyRecord]) -> String {
     let mut out = String::from(CSV_HEADER);
     out.push('\n');
+    for r in records {
+        out.push_str(&csv_row(r));
+    }
+    out
+}
+
+/// One row of [`records_csv`] (ending in a newline), so the file can be written as records
+/// are read, never whole in memory.
+pub fn csv_row(r: &PolicyRecord) -> String {
     let opt3 = |p: Option<[f32; 3]>| {
         p.map_or([String::new(), String::new(), String::new()], |p| {
             p.map(|v| v.to_string())
         })
     };
-    for r in records {
-        let [sx, sy, sz] = opt3(r.start);
-        let [ex, ey, ez] = opt3(r.end);
-        let fields = [
-            r.heap_index.to_string(),
-            r.heap_seed.to_string(),
-            r.policy_index.to_string(),
-            r.policy.clone(),
-            r.pushed.to_string(),
-            csv_text(r.no_push_reason.as_deref().unwrap_or("")),
-            r.target_id.map_or(String::new(), |t| t.to_string()),
-            sx,
-            sy,
-            sz,
-            ex,
-            ey,
-            ez,
-            r.score.map_or(String::new(), |s| s.to_string()),
-            r.pusher_crossed_wall.to_string(),
-            r.settled.to_string(),
-            ids(&r.escaped),
-            ids(&r.sunk),
-            r.objects_before.to_string(),
-            r.objects_after.to_string(),
-            r.separation_before.to_string(),
-            r.separation_after.to_string(),
-            r.separation_gain.to_string(),
-            r.oracle_seed.to_string(),
-            r.oracle_repeats.to_string(),
-            r.quality_recording.jaw.to_string(),
-            r.quality_recording.suction.to_string(),
-            r.quality_recording.overall.to_string(),
-            r.quality_before.jaw.to_string(),
-            r.quality_before.suction.to_string(),
-            r.quality_before.overall.to_string(),
-            r.quality_after.jaw.to_string(),
-            r.quality_after.suction.to_string(),
-            r.quality_after.overall.to_string(),
-            r.gain.jaw.to_string(),
-            r.gain.suction.to_string(),
-            r.gain.overall.to_string(),
-        ];
-        out.push_str(&fields.join(","));
-        out.push('\n');
-    }
-    out
+    let [sx, sy, sz] = opt3(r.start);
+    let [ex, ey, ez] = opt3(r.end);
+    let fields = [
+        r.heap_index.to_string(),
+        r.heap_seed.to_string(),
+        r.policy_index.to_string(),
+        r.policy.clone(),
+        r.pushed.to_string(),
+        csv_text(r.no_push_reason.as_deref().unwrap_or("")),
+        r.target_id.map_or(String::new(), |t| t.to_string()),
+        sx,
+        sy,
+        sz,
+        ex,
+        ey,
+        ez,
+        r.score.map_or(String::new(), |s| s.to_string()),
+        r.pusher_crossed_wall.to_string(),
+        r.settled.to_string(),
+        ids(&r.escaped),
+        ids(&r.sunk),
+        r.objects_before.to_string(),
+        r.objects_after.to_string(),
+        r.separation_before.to_string(),
+        r.separation_after.to_string(),
+        r.separation_gain.to_string(),
+        r.oracle_seed.to_string(),
+        r.oracle_repeats.to_string(),
+        r.quality_recording.jaw.to_string(),
+        r.quality_recording.suction.to_string(),
+        r.quality_recording.overall.to_string(),
+        r.quality_before.jaw.to_string(),
+        r.quality_before.suction.to_string(),
+        r.quality_before.overall.to_string(),
+        r.quality_after.jaw.to_string(),
+        r.quality_after.suction.to_string(),
+        r.quality_after.overall.to_string(),
+        r.gain.jaw.to_string(),
+        r.gain.suction.to_string(),
+        r.gain.overall.to_string(),
+    ];
+    let mut row = fields.join(",");
+    row.push('\n');
+    row
 }
 
 /// `v` with a sign and `decimals` decimals; a value that rounds to zero reads `+0.000`, never

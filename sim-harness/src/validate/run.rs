@@ -319,7 +319,8 @@ pub fn run(
             Ok(line)
         },
         progress,
-    )
+    )?
+    .read_all()
 }
 
 /// Saves each push of `checked` that broke a promise into `dir` as `heap-SEED.heap.json` and
