@@ -147,7 +147,21 @@ impl Canvas {
 
     /// The picture as PNG bytes.
     pub fn encode_png(&self) -> Result<Vec<u8>, String> {
-        self.pix.encode_png().map_err(|e| e.to_string())
+        let data = self.pix.data();
+        if !data.chunks_exact(4).all(|p| p[3] == u8::MAX) {
+            return self.pix.encode_png().map_err(|e| e.to_string());
+        }
+        // Opaque (every canvas drawn on an opaque background): premultiplied is demultiplied,
+        // so the pixels are encoded as they are, with tiny-skia's own encoder settings (the
+        // same bytes), without the full copy tiny-skia's `encode_png` makes to demultiply.
+        let mut png = Vec::new();
+        let mut encoder = png::Encoder::new(&mut png, self.pix.width(), self.pix.height());
+        encoder.set_color(png::ColorType::Rgba);
+        encoder.set_depth(png::BitDepth::Eight);
+        let mut writer = encoder.write_header().map_err(|e| e.to_string())?;
+        writer.write_image_data(data).map_err(|e| e.to_string())?;
+        writer.finish().map_err(|e| e.to_string())?;
+        Ok(png)
     }
 
     /// Writes the picture as a PNG file.
@@ -172,6 +186,16 @@ mod tests {
             .encode_png()
             .unwrap();
         assert_ne!(png, blank);
+    }
+
+    #[test]
+    fn png_bytes_are_tiny_skias_opaque_or_not() {
+        let mut cv = Canvas::new(40, 30, Color::WHITE).unwrap();
+        cv.text(2.0, 2.0, "ok", 1.0, Color::BLACK);
+        assert_eq!(cv.encode_png().unwrap(), cv.pix.encode_png().unwrap());
+        let see_through = Color::from_rgba8(10, 20, 30, 100);
+        let cv = Canvas::new(40, 30, see_through).unwrap();
+        assert_eq!(cv.encode_png().unwrap(), cv.pix.encode_png().unwrap());
     }
 
     #[test]
