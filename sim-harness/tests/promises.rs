@@ -73,7 +73,7 @@ fn every_case_of_the_corpus_replays_as_its_status_says() {
         let state = HeapState::load(&heap).unwrap();
         let lib = Library::for_state(None, &state).unwrap();
         let shapes = build_shapes(&lib, &state).unwrap();
-        let clusters = clusters_seen(&state, &shapes, case.perception, state.seed).unwrap();
+        let (clusters, _) = clusters_seen(&state, &shapes, case.perception, state.seed).unwrap();
         let policy = budge::Policy::from_name(&case.policy).unwrap();
         let config = ValidateConfig::new(ValidateSettings {
             seed: 0,

@@ -52,7 +52,7 @@ fn scan_segment_plan_push(
     // so the centroid's height is above the box's centre; x and y within 1 cm).
     assert_eq!(seg.clusters.len(), 4, "camera {seed}: {:?}", seg.clusters);
     let mut target_object = Vec::new();
-    for (c, &id) in seg.clusters.iter().zip(&scan.nearest_object) {
+    for (c, &id) in seg.clusters.iter().zip(&scan.majority_objects()) {
         let t = state
             .objects
             .iter()

@@ -125,7 +125,8 @@ pub struct PolicyRecord {
     pub pushed: bool,
     /// The planner's reason when it found no push.
     pub no_push_reason: Option<String>,
-    /// Id of the pushed object (with scan perception: the object nearest the cluster).
+    /// Id of the pushed object (with scan perception: the object with most of the cluster's
+    /// points).
     pub target_id: Option<u32>,
     /// Fingertips lowered here, bin frame, metres.
     pub start: Option<[f32; 3]>,
@@ -196,28 +197,49 @@ pub fn perceive(
     perception: Perception,
     heap_seed: u64,
 ) -> Result<Vec<TruthCluster>, SimError> {
+    perceive_with_objects(state, shapes, perception, heap_seed).map(|(clusters, _)| clusters)
+}
+
+/// [`perceive`], with each cluster's objects and their point counts, most first (a scan's
+/// clusters may show several objects; with ground truth each shows its own).
+#[allow(clippy::type_complexity)]
+pub fn perceive_with_objects(
+    state: &HeapState,
+    shapes: &[ObjectShape],
+    perception: Perception,
+    heap_seed: u64,
+) -> Result<(Vec<TruthCluster>, Vec<Vec<(u32, usize)>>), SimError> {
     match perception {
-        Perception::Truth => Ok(vertex_clusters(state, shapes)),
+        Perception::Truth => {
+            let clusters = vertex_clusters(state, shapes);
+            let objects = clusters
+                .iter()
+                .map(|c| vec![(c.id, c.points.len())])
+                .collect();
+            Ok((clusters, objects))
+        }
         Perception::Scan => scan_clusters(state, shapes, heap_seed),
     }
 }
 
 /// Renders `state` with a sampled camera and segments the scan with the host's pipeline; each
-/// cluster is named by the object whose centre is nearest its centroid (horizontally), which
-/// only labels the push's target in the records.
+/// cluster is named by the object with most of its points (the render's labels), which only
+/// labels the push's target in the records.
+#[allow(clippy::type_complexity)]
 fn scan_clusters(
     state: &HeapState,
     shapes: &[ObjectShape],
     heap_seed: u64,
-) -> Result<Vec<TruthCluster>, SimError> {
+) -> Result<(Vec<TruthCluster>, Vec<Vec<(u32, usize)>>), SimError> {
     let camera = Camera::sample(&state.bin, seed_for(heap_seed, Stream::Camera, 0));
     let scan = scan_and_segment(state, shapes, &camera, &SegmentParams::default())?;
-    Ok(scan
-        .nearest_object
+    let clusters = scan
+        .majority_objects()
         .into_iter()
         .zip(scan.segmented.seg.reduced)
         .map(|(id, points)| TruthCluster { id, points })
-        .collect())
+        .collect();
+    Ok((clusters, scan.cluster_objects))
 }
 
 /// Rolls every policy out on one dataset heap (`shapes`: its built shapes, in state order).

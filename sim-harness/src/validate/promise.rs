@@ -96,6 +96,9 @@ pub enum Verdict {
         detail: String,
         /// Where the fingertips were at the breaking contact, if a contact broke it.
         at: Option<[f32; 3]>,
+        /// The object whose contact broke it (lowered onto, or met before the target).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        object: Option<u32>,
     },
     /// The checker does not make this promise for this policy.
     NotPromised,
@@ -157,6 +160,13 @@ fn body_name(t: Touched) -> String {
     }
 }
 
+fn object_id(t: Touched) -> Option<u32> {
+    match t {
+        Touched::Object(id) => Some(id),
+        Touched::Bin(_) => None,
+    }
+}
+
 /// Checks `run` (planned with push height `run.push.start[2]`) against every promise, with the
 /// margins of `promised` (the configuration whose promises are checked; the planner's own may
 /// differ, as in the tests that break a promise on purpose).
@@ -177,6 +187,7 @@ pub fn classify(run: &PolicyRun, promised: &budge::Config) -> Verdicts {
                 mm(c.fingertips[2] - z)
             ),
             at: Some(c.fingertips),
+            object: object_id(c.body),
         },
     };
 
@@ -209,6 +220,7 @@ pub fn classify(run: &PolicyRun, promised: &budge::Config) -> Verdicts {
                     ))
                 ),
                 at: Some(f.fingertips),
+                object: object_id(f.body),
             },
         }
     };
@@ -228,6 +240,7 @@ pub fn classify(run: &PolicyRun, promised: &budge::Config) -> Verdicts {
                 mm(out.wall_clearance)
             ),
             at: Some(c.fingertips),
+            object: None,
         }
     } else if out.wall_clearance < margin - MARGIN_TOLERANCE {
         Verdict::Broken {
@@ -238,6 +251,7 @@ pub fn classify(run: &PolicyRun, promised: &budge::Config) -> Verdicts {
                 mm(margin)
             ),
             at: None,
+            object: None,
         }
     } else {
         Verdict::Held
@@ -256,6 +270,7 @@ pub fn classify(run: &PolicyRun, promised: &budge::Config) -> Verdicts {
             shortfall: promised.min_push_travel,
             detail: format!("target left the bin{}", stalled("; ")),
             at: None,
+            object: None,
         },
         Some(m) if m.along.max(m.touched_point_along.unwrap_or(m.along)) >= want => Verdict::Held,
         Some(m) => Verdict::Broken {
@@ -275,6 +290,7 @@ pub fn classify(run: &PolicyRun, promised: &budge::Config) -> Verdicts {
                 stalled("; ")
             ),
             at: None,
+            object: None,
         },
     };
 

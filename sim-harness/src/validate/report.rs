@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use super::promise::{Promise, Verdict};
-use super::run::{HeapChecks, ValidateSettings};
+use super::run::{HeapChecks, PushCheck, ValidateSettings};
 use crate::episode::PushFile;
 use crate::error::SimError;
 use crate::heap::build_shapes;
@@ -88,6 +88,125 @@ pub struct ValidateReport {
     pub policies: Vec<PolicyTally>,
     /// Up to [`WORST_PER_PROMISE`] per promise, largest shortfall first.
     pub worst: Vec<WorstCase>,
+    /// With scan perception, the pushes that broke a promise counted by cause, in
+    /// [`ScanCause::ALL`] order; empty on ground truth.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub scan_causes: Vec<CauseTally>,
+}
+
+/// Why a push planned on a scan broke a promise, as far as the scan's labels tell. Each broken
+/// push gets one cause: the first that applies, in [`ScanCause::ALL`] order, looking at the
+/// object whose contact broke it (lowered onto, or met before the target), if any.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ScanCause {
+    /// The pushed cluster shows no object (its points all lie on the bin).
+    NoObject,
+    /// The object touched has no point in any cluster: hidden from the camera (under
+    /// another, or an overhang), or its cluster too small to keep.
+    HiddenObject,
+    /// The object touched holds at least [`MERGED_SHARE`] of the pushed cluster's points, or
+    /// (with no object touched) a second object does: two objects planned as one.
+    MergedCluster,
+    /// The object touched (the target itself, or a neighbour seen in a cluster) was met
+    /// where no footprint had it: a thin part lost in segmentation, a partial view.
+    PartLost,
+    /// No object broke it and the pushed cluster is one object's: the target's own motion or
+    /// contact, as on ground truth.
+    AsOnTruth,
+}
+
+/// Share of a cluster's points on a second object that makes it a merged cluster.
+pub const MERGED_SHARE: f64 = 0.1;
+
+impl ScanCause {
+    /// Every cause, in the order they are tried.
+    pub const ALL: [Self; 5] = [
+        Self::NoObject,
+        Self::HiddenObject,
+        Self::MergedCluster,
+        Self::PartLost,
+        Self::AsOnTruth,
+    ];
+
+    /// The name used in reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::NoObject => "cluster on no object",
+            Self::HiddenObject => "hidden object",
+            Self::MergedCluster => "merged cluster",
+            Self::PartLost => "part lost from a footprint",
+            Self::AsOnTruth => "as on ground truth",
+        }
+    }
+
+    /// The cause of `check`'s broken promises, on a heap whose clusters show `objects`.
+    pub fn of(check: &PushCheck, objects: &[Vec<(u32, usize)>]) -> Option<Self> {
+        let v = check.verdicts.as_ref()?;
+        if v.all_held() {
+            return None;
+        }
+        let target = check.target_id?;
+        if target == u32::MAX {
+            return Some(Self::NoObject);
+        }
+        let touched = Promise::ALL.iter().find_map(|p| match v.get(*p) {
+            Verdict::Broken { object, .. } => *object,
+            _ => None,
+        });
+        let pushed: Vec<&Vec<(u32, usize)>> = objects
+            .iter()
+            .filter(|c| c.first().is_some_and(|&(id, _)| id == target))
+            .collect();
+        // Whether `id` holds at least MERGED_SHARE of a pushed cluster's points (a few points
+        // of a neighbour at a cluster's edge are labelling, not merging).
+        let merged_in = |id: Option<u32>| {
+            pushed.iter().any(|c| {
+                let total: usize = c.iter().map(|&(_, n)| n).sum();
+                c.iter()
+                    .skip(1)
+                    .any(|&(o, n)| id.is_none_or(|id| id == o) && rate(n, total) >= MERGED_SHARE)
+            })
+        };
+        Some(match touched {
+            Some(j) if !objects.iter().any(|c| c.iter().any(|&(o, _)| o == j)) => {
+                Self::HiddenObject
+            }
+            Some(j) if j != target && merged_in(Some(j)) => Self::MergedCluster,
+            Some(_) => Self::PartLost,
+            None if merged_in(None) => Self::MergedCluster,
+            None => Self::AsOnTruth,
+        })
+    }
+}
+
+/// Broken pushes of one cause.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CauseTally {
+    /// The cause's name.
+    pub cause: String,
+    /// Pushes that broke a promise for it.
+    pub pushes: usize,
+}
+
+fn scan_causes(lines: &[HeapChecks]) -> Vec<CauseTally> {
+    if lines.iter().all(|l| l.cluster_objects.is_empty()) {
+        return Vec::new();
+    }
+    ScanCause::ALL
+        .iter()
+        .map(|&cause| CauseTally {
+            cause: cause.name().into(),
+            pushes: lines
+                .iter()
+                .flat_map(|l| {
+                    l.pushes
+                        .iter()
+                        .filter(|c| ScanCause::of(c, &l.cluster_objects) == Some(cause))
+                })
+                .count(),
+        })
+        .collect()
 }
 
 fn rate(n: usize, d: usize) -> f64 {
@@ -165,6 +284,7 @@ pub fn analyse(settings: ValidateSettings, lines: &[HeapChecks]) -> ValidateRepo
                     shortfall,
                     detail,
                     at,
+                    ..
                 } => Some(WorstCase {
                     promise: promise.name().into(),
                     heap_index: l.heap_index,
@@ -188,6 +308,7 @@ pub fn analyse(settings: ValidateSettings, lines: &[HeapChecks]) -> ValidateRepo
         total,
         policies,
         worst,
+        scan_causes: scan_causes(&lines),
     }
 }
 
@@ -240,6 +361,17 @@ pub fn report_markdown(r: &ValidateReport) -> String {
             }
         }
         let _ = writeln!(m);
+    }
+    if !r.scan_causes.is_empty() {
+        let _ = writeln!(
+            m,
+            "\n## Causes of the broken pushes (scan)\n\nBy the render's labels: the first that \
+             applies, for the object whose contact broke the promise, if any.\n"
+        );
+        let _ = writeln!(m, "| cause | pushes |\n|---|---|");
+        for c in &r.scan_causes {
+            let _ = writeln!(m, "| {} | {} |", c.cause, c.pushes);
+        }
     }
     let _ = writeln!(m, "\n## Worst cases\n");
     if r.worst.is_empty() {

@@ -18,7 +18,7 @@ use crate::journal::Differences;
 use crate::objects::{Library, ObjectShape};
 use crate::push::PushParams;
 use crate::state::HeapState;
-use crate::study::rollout::{perceive, Perception};
+use crate::study::rollout::{perceive_with_objects, Perception};
 use crate::study::{heap_seed, seed_for, Stream};
 use crate::truth::TruthCluster;
 
@@ -131,7 +131,8 @@ pub struct PushCheck {
     pub policy: String,
     /// The planner's reason when it found no push (then nothing was executed or checked).
     pub no_push_reason: Option<String>,
-    /// Id of the pushed object (with scan perception: the object nearest the cluster).
+    /// Id of the pushed object (with scan perception: the object with most of the cluster's
+    /// points).
     pub target_id: Option<u32>,
     /// Fingertips lowered here, bin frame, metres.
     pub start: Option<[f32; 3]>,
@@ -163,6 +164,10 @@ pub struct HeapChecks {
     pub settled: bool,
     /// Clusters the planner saw.
     pub clusters: usize,
+    /// With scan perception, per cluster the objects its points show and how many points
+    /// each, most first (what names the causes of broken promises); empty on ground truth.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub cluster_objects: Vec<Vec<(u32, usize)>>,
     /// One per policy, in `budge::Policy::ALL` order.
     pub pushes: Vec<PushCheck>,
 }
@@ -253,17 +258,19 @@ impl ValidateConfig {
     }
 }
 
-/// The clusters the planner sees on a heap with seed `seed` (a scan that segments into
-/// nothing usable gives none: every policy then finds no push).
+/// The clusters the planner sees on a heap with seed `seed`, with each cluster's objects
+/// (see [`perceive_with_objects`]); a scan that segments into nothing usable gives none:
+/// every policy then finds no push.
+#[allow(clippy::type_complexity)]
 pub fn clusters_seen(
     state: &HeapState,
     shapes: &[ObjectShape],
     perception: Perception,
     seed: u64,
-) -> Result<Vec<TruthCluster>, SimError> {
-    match perceive(state, shapes, perception, seed) {
+) -> Result<(Vec<TruthCluster>, Vec<Vec<(u32, usize)>>), SimError> {
+    match perceive_with_objects(state, shapes, perception, seed) {
         Ok(c) => Ok(c),
-        Err(SimError::Plan(_)) => Ok(Vec::new()),
+        Err(SimError::Plan(_)) => Ok((Vec::new(), Vec::new())),
         Err(e) => Err(e),
     }
 }
@@ -277,7 +284,8 @@ pub fn check_heap(
 ) -> Result<(HeapChecks, HeapState, Vec<CheckedPush>), SimError> {
     let seed = heap_seed(config.settings.seed, heap_index);
     let heap = sample_heap(lib, &config.heap, seed)?;
-    let clusters = clusters_seen(&heap.state, &heap.shapes, config.settings.perception, seed)?;
+    let (clusters, cluster_objects) =
+        clusters_seen(&heap.state, &heap.shapes, config.settings.perception, seed)?;
     let baseline = seed_for(seed, Stream::Baseline, 0);
     let checked = check_pushes(&heap.state, &heap.shapes, &clusters, config, baseline)?;
     let line = HeapChecks {
@@ -286,6 +294,10 @@ pub fn check_heap(
         objects: heap.state.objects.len(),
         settled: heap.report.settled,
         clusters: clusters.len(),
+        cluster_objects: match config.settings.perception {
+            Perception::Scan => cluster_objects,
+            Perception::Truth => Vec::new(),
+        },
         pushes: checked.iter().map(|c| c.check.clone()).collect(),
     };
     Ok((line, heap.state, checked))
