@@ -158,11 +158,7 @@ fn cluster_size_limits_drop_not_split() {
 #[test]
 fn segmentation_is_deterministic_and_search_independent() {
     let s = scan();
-    let params = SegmentParams::default();
-    let run = |method| {
-        let mut t = Timings::default();
-        segment_cloud(&s.cloud, &s.camera_to_bin, &BIN, &params, method, &mut t).unwrap()
-    };
+    let run = |method| segmentation(&s, method);
     let a = run(ClusterMethod::Auto);
     let b = run(ClusterMethod::Auto);
     assert_eq!(a, b);
@@ -335,6 +331,20 @@ fn outliers_off_their_pixel_keep_the_organised_search_and_its_clusters_exact() {
     }
 }
 
+/// The whole pipeline's segmentation of `s` with the default parameters.
+fn segmentation(s: &SyntheticScan, method: ClusterMethod) -> Segmentation {
+    let mut timings = Timings::default();
+    segment_cloud(
+        &s.cloud,
+        &s.camera_to_bin,
+        &BIN,
+        &SegmentParams::default(),
+        method,
+        &mut timings,
+    )
+    .unwrap()
+}
+
 /// The scan's points above the floor in the bin, as the pipeline clusters them.
 fn objects(s: &SyntheticScan) -> budge_host::frame::BinPoints {
     let params = SegmentParams::default();
@@ -401,18 +411,7 @@ fn tilted_and_distorted_scans_keep_the_organised_clusters_exact() {
             assert_eq!(a, b, "tilt {tilt}, k1 {k1}, tolerance {t}");
         }
         // The pipeline takes the image windows and gives what the kd-tree gives.
-        let run = |method| {
-            let mut timings = Timings::default();
-            segment_cloud(
-                &s.cloud,
-                &s.camera_to_bin,
-                &BIN,
-                &SegmentParams::default(),
-                method,
-                &mut timings,
-            )
-            .unwrap()
-        };
+        let run = |method| segmentation(&s, method);
         let auto = run(ClusterMethod::Auto);
         assert_eq!(auto.method, "organised");
         let kd = run(ClusterMethod::Kdtree);
@@ -436,18 +435,7 @@ fn a_lens_the_intrinsics_do_not_describe_falls_back_to_the_same_clusters() {
     let pts = objects(&s);
     assert!(off_their_pixel(&s, &pts, 2.0) * 4 > pts.len());
     assert!(organised_clusters(&pts, &s.cloud, 0.004, 2, usize::MAX).is_none());
-    let run = |method| {
-        let mut t = Timings::default();
-        segment_cloud(
-            &s.cloud,
-            &s.camera_to_bin,
-            &BIN,
-            &SegmentParams::default(),
-            method,
-            &mut t,
-        )
-        .unwrap()
-    };
+    let run = |method| segmentation(&s, method);
     let auto = run(ClusterMethod::Auto);
     assert_eq!(auto.method, "kdtree");
     assert_eq!(auto, run(ClusterMethod::Kdtree));
