@@ -3,12 +3,8 @@
 # render. Bounded: one 5-object heap, well under a minute on 2 cores after the release
 # build the test step already made.
 set -euo pipefail
-cd "$(dirname "$0")/../.."
-out="$(mktemp -d)"
-trap 'rm -rf "$out"' EXIT
-# The binary the release test step built (same features as the tests, so nothing rebuilds).
-cargo test -q --release -p budge-sim --no-run
-bin="${CARGO_TARGET_DIR:-target}/release/budge-sim"
+# shellcheck source=../lib/sim-bin.sh
+source "$(dirname "$0")/../lib/sim-bin.sh"
 sim() { "$bin" "$@"; }
 sim heap --seed 11 --objects 5 --out "$out/heap.json"
 sim push --heap "$out/heap.json" --policy all --out-dir "$out/push"

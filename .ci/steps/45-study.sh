@@ -3,12 +3,8 @@
 # rollout, the statistics, the CSV, the reports and both charts; run twice, the records and
 # the JSON report must be byte-identical, and so must two shards merged. Seconds on 2 cores after the release test build.
 set -euo pipefail
-cd "$(dirname "$0")/../.."
-out="$(mktemp -d)"
-trap 'rm -rf "$out"' EXIT
-# The binary the release test step built (same features as the tests, so nothing rebuilds).
-cargo test -q --release -p budge-sim --no-run
-bin="${CARGO_TARGET_DIR:-target}/release/budge-sim"
+# shellcheck source=../lib/sim-bin.sh
+source "$(dirname "$0")/../lib/sim-bin.sh"
 study() { "$bin" study --heaps 4 --seed 0 --objects procedural "$@"; }
 study --out "$out/a" > "$out/a.log" 2>/dev/null
 study --out "$out/b" > /dev/null 2>&1

@@ -4,11 +4,8 @@
 # must be byte-identical, and so must two shards merged. The broken-on-purpose checks and the
 # promise corpus are tests of the release test step. Under a minute on 2 cores after it.
 set -euo pipefail
-cd "$(dirname "$0")/../.."
-out="$(mktemp -d)"
-trap 'rm -rf "$out"' EXIT
-cargo test -q --release -p budge-sim --no-run
-bin="${CARGO_TARGET_DIR:-target}/release/budge-sim"
+# shellcheck source=../lib/sim-bin.sh
+source "$(dirname "$0")/../lib/sim-bin.sh"
 v() { "$bin" validate --heaps 8 --seed 3 "$@"; }
 v --out "$out/a" > "$out/a.log" 2>/dev/null
 v --out "$out/b" > /dev/null 2>&1

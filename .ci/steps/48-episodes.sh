@@ -4,11 +4,8 @@
 # same bytes, so do two shards merged, and a run killed mid-way and resumed. Under a minute on
 # 2 cores after the release test build.
 set -euo pipefail
-cd "$(dirname "$0")/../.."
-out="$(mktemp -d)"
-trap 'rm -rf "$out"' EXIT
-cargo test -q --release -p budge-sim --no-run
-bin="${CARGO_TARGET_DIR:-target}/release/budge-sim"
+# shellcheck source=../lib/sim-bin.sh
+source "$(dirname "$0")/../lib/sim-bin.sh"
 args=(episodes --heaps 4 --seed 1 --objects procedural --count 4 --policy boundary_shear)
 ep() { "$bin" "${args[@]}" "$@"; }
 RAYON_NUM_THREADS=1 ep --out "$out/a" > "$out/a.log" 2>/dev/null

@@ -13,13 +13,9 @@ set -euo pipefail
 threshold_heaps="${1:-200}"
 psi_heaps="${2:-50}"
 out="${3:-episodes-scale}"
-cd "$(dirname "$0")/../.."
-# BIN: a budge-sim binary to use instead of building one (e.g. a copy that a rebuild during
-# a long run cannot replace).
-if [ -z "${BIN:-}" ]; then
-  cargo build --release -p budge-sim
-fi
-bin="${BIN:-${CARGO_TARGET_DIR:-target}/release/budge-sim}"
+# BIN: a budge-sim binary to use instead of building one.
+# shellcheck source=lib/sim-bin.sh
+source "$(dirname "$0")/lib/sim-bin.sh"
 mkdir -p "$out"
 uptime | tee -a "$out/uptime.txt"
 for rule in threshold psi psi-core; do

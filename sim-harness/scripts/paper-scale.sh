@@ -20,13 +20,9 @@ shards="${SHARDS:-10}"
 # ARMS: which arms this process runs, e.g. ARMS=scan (several processes, one arm each, run
 # side by side on a machine with idle cores).
 read -r -a arms <<< "${ARMS:-truth centroid scan}"
-cd "$(dirname "$0")/../.."
-# BIN: a budge-sim binary to use instead of building one (e.g. a copy that a rebuild during
-# a long run cannot replace).
-if [ -z "${BIN:-}" ]; then
-  cargo build --release -p budge-sim
-fi
-bin="${BIN:-${CARGO_TARGET_DIR:-target}/release/budge-sim}"
+# BIN: a budge-sim binary to use instead of building one.
+# shellcheck source=lib/sim-bin.sh
+source "$(dirname "$0")/lib/sim-bin.sh"
 mkdir -p "$out"
 uptime | tee -a "$out/uptime-start.txt"
 [ -e "$out/times.tsv" ] || printf 'arm\tshard\twall_s\tuser_s\tsys_s\tmax_rss_kb\n' > "$out/times.tsv"
