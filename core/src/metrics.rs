@@ -187,6 +187,36 @@ mod tests {
     }
 
     #[test]
+    fn separation_in_a_bin_off_the_origin_by_hand() {
+        // Each object nearest a different wall; the second 1 cm past the +x wall (a centroid
+        // of points within the tolerance), so its wall distance is |−0.01|.
+        let bin = Bin {
+            min: [-0.3, 0.2],
+            max: [0.4, 0.7],
+            wall_height: 0.12,
+        };
+        let centroids = [
+            [0.0, 0.3, 0.05],   // 0.1 from the -y wall
+            [0.41, 0.5, 0.0],   // 0.01 past the +x wall
+            [-0.25, 0.45, 0.1], // 0.05 from the -x wall
+            [0.1, 0.66, 0.02],  // 0.04 from the +y wall
+        ];
+        // The six pair distances in 3D, worked out in f64.
+        let pairs = [
+            0.458_911_756, // 0-1
+            0.295_803_989, // 0-2
+            0.374_833_296, // 0-3
+            0.669_402_719, // 1-2
+            0.349_428_104, // 1-3
+            0.415_932_687, // 2-3
+        ];
+        let walls = 0.1 + 0.01 + 0.05 + 0.04;
+        let expected = (pairs.iter().sum::<f64>() + walls) / (6.0 + 4.0);
+        let d = mean_separation(&centroids, &bin).unwrap();
+        assert!((f64::from(d) - expected).abs() < 2e-6, "{d} {expected}");
+    }
+
+    #[test]
     fn gains_and_rule() {
         assert_eq!(separation_gain(0.1, 0.2), Ok(0.5));
         assert_eq!(separation_gain(0.2, 0.1), Ok(-0.5));

@@ -95,3 +95,80 @@ fn clearance<const K: usize, const P: usize>(
 
 /// Slack (m) on the bounding-circle tests, wide enough for their rounding and GJK's.
 const PRUNE_SLACK: f32 = 1.0e-5;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Bin, Config, Pusher, Scene};
+
+    /// A square's top face as a 5 x 5 grid, turned by `yaw` about its centre.
+    fn square(c: [f32; 2], half: f32, yaw: f32) -> [[f32; 3]; 25] {
+        let (s, co) = (libm::sinf(yaw), libm::cosf(yaw));
+        core::array::from_fn(|k| {
+            let a = half * ((k % 5) as f32 / 2.0 - 1.0);
+            let b = half * ((k / 5) as f32 / 2.0 - 1.0);
+            [c[0] + co * a - s * b, c[1] + s * a + co * b, 0.04]
+        })
+    }
+
+    /// The clearance of cluster 0 along `dir` among `squares`, in the 50 x 40 cm tote.
+    fn clearance_of_first(squares: &[[[f32; 3]; 25]], dir: V2) -> f32 {
+        let mut s: Scene<4, 32> = Scene::new(Bin::TOTE, Pusher::default()).unwrap();
+        for q in squares {
+            s.add_cluster(q).unwrap();
+        }
+        let config = Config::default();
+        let ctx = Context {
+            scene: &s,
+            config: &config,
+        };
+        clearance(&ctx, 0, dir, 0.0, |_| false).unwrap()
+    }
+
+    #[test]
+    fn every_footprint_in_the_swept_band_bounds_the_clearance() {
+        let x = V2::x();
+        let alone = clearance_of_first(&[square([0.2, 0.2], 0.02, 0.0)], x);
+        assert!((alone - 0.28).abs() < 1e-5, "{alone}");
+        // A neighbour 1 cm ahead, its centre nearer than the two bounding radii.
+        let near = [
+            square([0.2, 0.2], 0.02, 0.0),
+            square([0.25, 0.2], 0.02, 0.0),
+        ];
+        let c = clearance_of_first(&near, x);
+        assert!((c - 0.01).abs() < 1e-5, "{c}");
+        // A neighbour 20 cm ahead, within its bounding radii of the wall room (28 cm).
+        let by_the_wall = [
+            square([0.2, 0.2], 0.02, 0.0),
+            square([0.44, 0.2], 0.02, 0.0),
+        ];
+        let c = clearance_of_first(&by_the_wall, x);
+        assert!((c - 0.2).abs() < 1e-5, "{c}");
+        // Along (0.6, 0.8), a neighbour straight ahead 10 cm off: the squares meet when the
+        // y gap (8 cm between centres) closes to 4 cm, after 5 cm; the wall room is 22.5 cm.
+        let diagonal = V2::new(0.6, 0.8);
+        let ahead = [
+            square([0.2, 0.2], 0.02, 0.0),
+            square([0.26, 0.28], 0.02, 0.0),
+        ];
+        let c = clearance_of_first(&ahead, diagonal);
+        assert!((c - 0.05).abs() < 1e-5, "{c}");
+    }
+
+    #[test]
+    fn a_footprint_grazing_the_swept_band_by_five_micrometres_is_met() {
+        // Two squares turned 45°: their corners lie on their bounding circles (2.83 cm), and
+        // the second sits 10 cm ahead and 5 µm less than the two radii to the side, so the
+        // first's top corner passes under the second's bottom corner with 5 µm to spare
+        // laterally: they meet after about 10 cm, well before the wall room.
+        let half = 0.02;
+        let r = half * core::f32::consts::SQRT_2;
+        let turn = core::f32::consts::FRAC_PI_4;
+        let graze = [
+            square([0.2, 0.2], half, turn),
+            square([0.3, 0.2 + 2.0 * r - 5.0e-6], half, turn),
+        ];
+        let c = clearance_of_first(&graze, V2::x());
+        assert!(c < 0.1 + 1e-4, "{c}");
+    }
+}

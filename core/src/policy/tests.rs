@@ -2,7 +2,7 @@
 
 use super::*;
 use crate::clearance::{check, Inadmissible, Strictness};
-use crate::geometry::unit;
+use crate::geometry::{rotate, unit};
 use crate::scene::{Bin, Pusher};
 
 const BIN: Bin = Bin::TOTE;
@@ -742,4 +742,130 @@ fn max_clearance_scores_the_forward_to_backward_ratio() {
     assert!((p.score - 3.5).abs() < 1e-3, "{p:?}");
     assert!(on_a_direction(&p), "{p:?}");
     assert_eq!((p.target, p.candidates), (0, 32), "{p:?}");
+}
+
+/// Like [`scene`], in another bin.
+fn scene_in(bin: Bin, boxes: &[[[f32; 3]; 25]]) -> Scene<8, 32> {
+    let mut s = Scene::new(bin, Pusher::default()).unwrap();
+    for b in boxes {
+        s.add_cluster(b).unwrap();
+    }
+    s
+}
+
+#[test]
+fn an_object_on_its_free_space_point_is_pushed_away_from_its_neighbour_and_preferred() {
+    // A 60 x 30 cm bin. The box at the middle (cluster 1) has 13 cm to the long walls and
+    // 16 cm to its neighbour: no point scores better than where it stands, so free space
+    // pushes it straight away from the neighbour, and step 5 prefers it (0 from its
+    // free-space point) to the neighbour, which has room to gain toward the middle.
+    let bin = Bin {
+        min: [0.0, 0.0],
+        max: [0.6, 0.3],
+        wall_height: 0.12,
+    };
+    let s = scene_in(
+        bin,
+        &[
+            box_points(0.1, 0.15, 0.02, 0.02, 0.04),
+            box_points(0.3, 0.15, 0.02, 0.02, 0.04),
+        ],
+    );
+    let config = Config::default();
+    let ctx = Context {
+        scene: &s,
+        config: &config,
+    };
+    assert_eq!(ctx.free_space_direction(1), None);
+    assert!(ctx.free_space_direction(0).is_some());
+    let p = planner().plan(&s, Policy::FreeSpace, 0).unwrap();
+    assert_eq!((p.target, p.score), (1, 0.0), "{p:?}");
+    assert!(dir(&p).x > 0.999, "{p:?}");
+    assert_admissible(&s, &p, Strictness::Full);
+}
+
+#[test]
+fn of_two_objects_as_near_their_free_space_points_free_space_pushes_the_first() {
+    // Both boxes of an 80 x 30 cm bin stand on their free-space points (13 cm to the long
+    // walls, 18 cm to the short ones, 36 cm apart): both are 0 from them, a tie, and the
+    // first of the closest pair is pushed, away from the other.
+    let bin = Bin {
+        min: [0.0, 0.0],
+        max: [0.8, 0.3],
+        wall_height: 0.12,
+    };
+    let s = scene_in(
+        bin,
+        &[
+            box_points(0.2, 0.15, 0.02, 0.02, 0.04),
+            box_points(0.6, 0.15, 0.02, 0.02, 0.04),
+        ],
+    );
+    let config = Config::default();
+    let ctx = Context {
+        scene: &s,
+        config: &config,
+    };
+    assert_eq!(ctx.free_space_direction(0), None);
+    assert_eq!(ctx.free_space_direction(1), None);
+    let p = planner().plan(&s, Policy::FreeSpace, 0).unwrap();
+    assert_eq!((p.target, p.score), (0, 0.0), "{p:?}");
+    assert!(dir(&p).x < -0.999, "{p:?}");
+}
+
+#[test]
+fn free_space_tries_the_counter_clockwise_neighbour_of_a_blocked_ideal_first() {
+    // A box with a low one 1 cm to its left: too low to push itself, but tall enough to be
+    // in the fingers' way, so the ideal push (away from it, the pusher lowered into the
+    // 1 cm gap) is blocked. With four search directions the next are ±90°, both
+    // admissible: the search takes +90° (offsets 0, +1, -1, ...).
+    let s = scene(&[
+        box_points(0.25, 0.2, 0.02, 0.02, 0.02),
+        box_points(0.20, 0.2, 0.02, 0.02, 0.011),
+    ]);
+    let config = Config {
+        search_directions: 4,
+        ..Config::default()
+    };
+    let ctx = Context {
+        scene: &s,
+        config: &config,
+    };
+    let (ideal, _) = ctx.free_space_direction(0).unwrap();
+    assert!(ideal.x > 0.9, "{ideal:?}");
+    let admissible = |d: V2| {
+        ctx.candidate(0, d, 0.05)
+            .is_some_and(|c| check(&s, &config, 0, c.start, c.end, Strictness::Full).is_ok())
+    };
+    let quarter = core::f32::consts::FRAC_PI_2;
+    assert!(!admissible(ideal));
+    assert!(admissible(rotate(ideal, quarter)) && admissible(rotate(ideal, -quarter)));
+    assert!(
+        ctx.candidate(1, -ideal, 0.05).is_none(),
+        "the low box cannot be pushed"
+    );
+    let p = Planner::new(config)
+        .unwrap()
+        .plan(&s, Policy::FreeSpace, 0)
+        .unwrap();
+    assert_eq!(p.target, 0);
+    assert!(
+        dir(&p).dot(&rotate(ideal, quarter)) > 0.999,
+        "{p:?} {ideal:?}"
+    );
+}
+
+#[test]
+fn boundary_shear_takes_the_negative_boundary_direction_when_only_it_is_admissible() {
+    // A touching pair along x, and a wide box 8 mm below both: every push along +y (the
+    // perpendicular of the pair's line) lowers the pusher onto it, so only -y is left.
+    let s = scene(&[
+        box_points(0.23, 0.2, 0.02, 0.02, 0.04),
+        box_points(0.27, 0.2, 0.02, 0.02, 0.04),
+        box_points(0.25, 0.152, 0.06, 0.02, 0.04),
+    ]);
+    let p = planner().plan(&s, Policy::BoundaryShear, 0).unwrap();
+    assert!(p.target < 2, "{p:?}");
+    assert!(dir(&p).y < -0.999, "{p:?}");
+    assert_admissible(&s, &p, Strictness::Full);
 }
