@@ -270,6 +270,7 @@ def main():
     ap.add_argument("--json", help="also write every measurement here")
     a = ap.parse_args()
     exe = example_binary()
+    load_start = os.getloadavg()
     p.connect(p.DIRECT)
     with tempfile.TemporaryDirectory() as tmp:
         folder = os.path.join(tmp, "cases")
@@ -314,8 +315,10 @@ def main():
     n_cube = sum(GROUPS["cube"](c["name"]) for c in cases)
     print("# budge-sim vs pybullet at matched accuracy\n")
     print(f"{len(cases)} pushes ({n_cube} cube, {len(cases) - n_cube} heap), {a.repeats} repeats, "
-          f"{SETTLE_SECONDS:g} s simulated after each push, pybullet {p.getAPIVersion()}; load average at "
-          f"the end {load[0]:.1f} / {load[1]:.1f} / {load[2]:.1f}.\n")
+          f"{SETTLE_SECONDS:g} s simulated after each push, pybullet {p.getAPIVersion()} (3.2.7); "
+          f"{os.cpu_count()} cores; load average (1 / 5 / 15 min) at the start {load_start[0]:.1f} / "
+          f"{load_start[1]:.1f} / {load_start[2]:.1f}, at the end {load[0]:.1f} / {load[1]:.1f} / "
+          f"{load[2]:.1f}.\n")
     print("Error against the engine's own reference (budge-sim dt 1/960 s, 50 substeps; pybullet dt "
           "1/960 s, 200 iterations): cube pushes, the largest over them; heap pushes, the median over "
           "heaps of the largest object error. CPU: the group's pushes in one repeat, median of the "
@@ -350,6 +353,26 @@ def main():
             bs = f"dt {fmt_dt(b[1][0])}, {b[1][1]} iterations" if b else "none in the grid"
             ratio = f"{b[0] / r[0]:.2f}x" if r and b and r[0] > 0 else "-"
             print(f"| {name} | {rs} | {f'{r[0]:.3f}' if r else '-'} | {bs} | {f'{b[0]:.3f}' if b else '-'} | {ratio} |")
+        print()
+        # The whole trade-off: at the error of each pybullet setting that no cheaper pybullet
+        # setting beats, budge-sim's cheapest setting within it.
+        front, best = [], (math.inf, math.inf)
+        for cpu, s in sorted((r["cpu"], s) for (gg, en, s), r in table.items()
+                             if gg == g and en == "pybullet" and s != REFERENCE["pybullet"]
+                             and r["lost"] == 0):
+            r = table[(g, "pybullet", s)]
+            if r["pos_mm"] < best[0] or r["rot_deg"] < best[1]:
+                front.append((cpu, s, r))
+                best = (min(best[0], r["pos_mm"]), min(best[1], r["rot_deg"]))
+        print(f"At the error of each pybullet setting no cheaper one beats ({g} pushes):\n")
+        print("| pybullet setting | pybullet CPU (s) | its error (mm, °) | budge-sim setting within it | budge-sim CPU (s) | pybullet / budge-sim |")
+        print("| --- | --- | --- | --- | --- | --- |")
+        for cpu, s, r in front:
+            b = cheapest(g, "budge-sim", r["pos_mm"], r["rot_deg"])
+            bs = f"dt {fmt_dt(b[1][0])}, {b[1][1]} substeps" if b else "none in the grid"
+            ratio = f"{cpu / b[0]:.2f}x" if b and b[0] > 0 else "-"
+            print(f"| dt {fmt_dt(s[0])}, {s[1]} iterations | {cpu:.3f} | {r['pos_mm']:.2f}, {r['rot_deg']:.2f} | "
+                  f"{bs} | {f'{b[0]:.3f}' if b else '-'} | {ratio} |")
         print()
 
     print("## The cube pushes, engine against engine\n")

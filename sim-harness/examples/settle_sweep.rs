@@ -2,24 +2,41 @@
 //! heap (push and settle), counted; or single meshes dropped alone on the bare floor.
 //!
 //! ```sh
-//! cargo run --release -p budge-sim --example settle_sweep -- heaps [--assets DIR] [--heaps N] [--objects K]
+//! cargo run --release -p budge-sim --example settle_sweep -- heaps [--assets DIR] [--heaps N] [--from SEED] [--objects K]
 //! cargo run --release -p budge-sim --example settle_sweep -- drops [--assets DIR] [--drops N]
+//! cargo run --release -p budge-sim --example settle_sweep -- contacts [--contact-hz HZ] [--contact-damping RATIO]
 //! ```
+//! `contacts` measures what the contacts' softness trades: how far a 5 g tile under a 100 g
+//! cube rests inside the floor (settled, and after the cube is pushed into the wall it stands
+//! 1.1 cm from), whether a 4 cm box pushed into a wall at 1 cm height stops upright at the wall
+//! and whether pushes 6 cm into a wall at 0.5, 1 and 3 cm stall without tipping or sinking it,
+//! and how many drops of the bundled cylinder alone (seeds 0-5) and procedural 8-object heaps
+//! of boxes and cylinders (seeds 0-9) settle before the cap.
 //! `--still-tolerance M`, `--still-angle DEGREES` and `--still-window STEPS` change the still-window rest rule
-//! (`--still-window 0` turns it off); `--contact-hz HZ` the contacts' natural frequency.
+//! (`--still-window 0` turns it off); `--contact-hz HZ` the contacts' natural frequency and
+//! `--contact-damping RATIO` their damping ratio; `--substeps N` the solver's substeps per step
+//! and `--pgs N` its Gauss-Seidel passes in each.
 //! Prints one line per unsettled heap or push and a summary with the process CPU seconds.
 //! `--diagnose` also prints, for each object named as still moving, what it is (mesh, convex
 //! pieces), what it touches, and its speeds and displacement over one more rest window
 //! stepped on from the state at the cap (a fresh world, so without the contacts' warm start).
+//! `--stalls` prints one line per stalled push: while lowering or while pushing, how far above
+//! the push height or how far along the push it stopped, what the pusher touched, and for a
+//! stall while lowering the objects of the heap before the push that lay in the box the pusher
+//! still had to sweep down to the push height (an object there stops a robot's guarded move as
+//! well); for a stall while pushing, whether an object the pusher touched ends against a wall.
 
 use std::path::PathBuf;
 
-use budge_sim::episode::{run_policies, PolicyResult};
+use budge_sim::episode::{run_policies, PolicyResult, PolicyRun};
+use budge_sim::error::SimError;
 use budge_sim::heap::{sample_heap, HeapParams, ObjectSet};
 use budge_sim::objects::{Library, ObjectShape};
 use budge_sim::push::PushParams;
 use budge_sim::state::HeapState;
-use budge_sim::world::{SimParams, World};
+use budge_sim::world::{SimParams, Touched, World};
+use parry3d::math::{Isometry, Vector};
+use parry3d::shape::Cuboid;
 
 fn cpu_seconds() -> f64 {
     // utime + stime of this process, from /proc (Linux), in clock ticks of 1/100 s.
@@ -88,6 +105,288 @@ fn diagnose(state: &HeapState, shapes: &[ObjectShape], ids: &[u32], sim: SimPara
     }
 }
 
+/// An object's pose (bin frame) as an isometry.
+fn pose_of(o: &budge_sim::state::ObjectState) -> Isometry<f32> {
+    let [x, y, z, w] = o.rotation;
+    let q = parry3d::na::UnitQuaternion::new_normalize(parry3d::na::Quaternion::new(w, x, y, z));
+    Isometry::from_parts(o.translation.into(), q)
+}
+
+/// Names a touched body (`#3`, `wall x max`).
+fn touched_name(t: &Touched) -> String {
+    match t {
+        Touched::Object(i) => format!("#{i}"),
+        Touched::Bin(p) => p.name().to_string(),
+    }
+}
+
+/// Where a stalled push stopped and why (see the module doc's `--stalls`); `None` for a push
+/// that ran to its end.
+fn stall_line(
+    state: &HeapState,
+    shapes: &[ObjectShape],
+    run: &PolicyRun,
+    sim: SimParams,
+) -> Option<String> {
+    let stop = run.outcome.stalled_at?;
+    let out = &run.outcome;
+    let [sx, sy, z] = run.push.start;
+    let [ex, ey, _] = run.push.end;
+    let length = ((ex - sx).powi(2) + (ey - sy).powi(2)).sqrt();
+    let touched: Vec<String> = out
+        .contacts
+        .iter()
+        .map(|c| {
+            format!(
+                "{}{}",
+                touched_name(&c.body),
+                match c.phase {
+                    budge_sim::push::Phase::Lowering => " (lowering)",
+                    budge_sim::push::Phase::Pushing => "",
+                    budge_sim::push::Phase::Raising => " (raising)",
+                }
+            )
+        })
+        .collect();
+    let pusher = budge::Pusher::default();
+    if stop[2] > z + 1e-6 {
+        // The box the fingertips still had to sweep: from the push height up to where they stopped.
+        let above = stop[2] - z;
+        let yaw = (ey - sy).atan2(ex - sx);
+        let half = Vector::new(0.5 * pusher.thickness, 0.5 * pusher.width, 0.5 * above);
+        let pose = Isometry::new(
+            Vector::new(sx, sy, z + 0.5 * above),
+            Vector::new(0.0, 0.0, yaw),
+        );
+        let in_way: Vec<String> = state
+            .objects
+            .iter()
+            .zip(shapes)
+            .filter(|(o, s)| {
+                parry3d::query::intersection_test(
+                    &pose,
+                    &Cuboid::new(half),
+                    &pose_of(o),
+                    s.shape.as_ref(),
+                )
+                .unwrap_or(false)
+            })
+            .map(|(o, _)| format!("#{}", o.id))
+            .collect();
+        return Some(format!(
+            "lowering, {:.1} mm above the push height; touched [{}]; in the way before the push [{}]{}",
+            above * 1e3,
+            touched.join(", "),
+            in_way.join(", "),
+            if in_way.is_empty() { " ARTEFACT?" } else { "" }
+        ));
+    }
+    let travel = ((stop[0] - sx).powi(2) + (stop[1] - sy).powi(2)).sqrt();
+    let kept = budge_sim::heap::kept_shapes(state, shapes, &out.state);
+    let at_wall = World::from_state(&out.state, &kept, sim)
+        .ok()
+        .is_some_and(|w| {
+            out.contacts.iter().any(|c| {
+                let Touched::Object(id) = c.body else {
+                    return false;
+                };
+                w.object_touching(id, 0.0)
+                    .unwrap_or_default()
+                    .iter()
+                    .any(|t| matches!(t, Touched::Bin(p) if *p != budge_sim::world::BinPart::Floor))
+            })
+        });
+    Some(format!(
+        "pushing, {:.1} of {:.1} cm along; touched [{}]; {}",
+        travel * 1e2,
+        length * 1e2,
+        touched.join(", "),
+        if at_wall {
+            "a touched object ends against a wall"
+        } else {
+            "no touched object against a wall (wedged in the heap)"
+        }
+    ))
+}
+
+/// A settled box of half extents `half` and density `density` at (x, 0.2) in the default bin,
+/// optionally on a 5 g tile (4 x 4 x 0.4 cm) that is then object 0.
+fn box_at(
+    lib: &Library,
+    x: f32,
+    half: f32,
+    density: f32,
+    on_tile: bool,
+    sim: SimParams,
+) -> Result<(HeapState, Vec<ObjectShape>), Box<dyn core::error::Error>> {
+    use budge_sim::objects::ShapeSpec;
+    use budge_sim::state::{BinSpec, ObjectState};
+    let mut state = HeapState::new(BinSpec::default(), 1);
+    let mut shapes = Vec::new();
+    let mut z = 0.0;
+    if on_tile {
+        let tile = ShapeSpec::Cuboid {
+            half_extents: [0.02, 0.02, 0.002],
+        };
+        shapes.push(lib.build(&tile)?);
+        state.objects.push(ObjectState::placed(
+            0,
+            tile,
+            800.0,
+            0.5,
+            [x, 0.2, 0.0021],
+            [0.0, 0.0, 0.0, 1.0],
+        ));
+        z = 0.0042;
+    }
+    let cube = ShapeSpec::Cuboid {
+        half_extents: [half; 3],
+    };
+    shapes.push(lib.build(&cube)?);
+    let id = u32::try_from(state.objects.len())?;
+    state.objects.push(ObjectState::placed(
+        id,
+        cube,
+        density,
+        0.5,
+        [x, 0.2, z + half + 0.001],
+        [0.0, 0.0, 0.0, 1.0],
+    ));
+    let mut w = World::from_state(&state, &shapes, sim)?;
+    if !w.settle().at_rest {
+        return Err("the box did not settle".into());
+    }
+    Ok((w.state(), shapes))
+}
+
+/// The box's tilt from upright, degrees (the angle of its local z axis from the vertical).
+fn tilt_deg(o: &budge_sim::state::ObjectState) -> f32 {
+    let up = pose_of(o).rotation * Vector::z();
+    up.z.clamp(-1.0, 1.0).acos().to_degrees()
+}
+
+/// The `contacts` subcommand (see the module doc).
+fn contacts(lib: &Library, sim: SimParams) -> Result<(), Box<dyn core::error::Error>> {
+    use budge_sim::heap::SINK_TOLERANCE;
+    use budge_sim::push::{execute_push, Segment};
+    use budge_sim::state::BinSpec;
+    let bin = BinSpec::default();
+    let pusher = budge::Pusher::default();
+    let params = PushParams {
+        sim,
+        ..PushParams::default()
+    };
+    let lowest = |state: &HeapState, shapes: &[ObjectShape]| -> Result<f32, SimError> {
+        let w = World::from_state(state, shapes, sim)?;
+        Ok(w.object_states()[0].1.mins.z)
+    };
+    println!(
+        "contacts {} Hz, damping ratio {}, dt {:.5} s, {} substeps of {} PGS passes",
+        sim.contact_frequency,
+        sim.contact_damping_ratio,
+        sim.dt,
+        sim.solver_iterations,
+        sim.pgs_iterations
+    );
+    // A 5 g tile under a 100 g cube 1.1 cm from the wall, the cube pushed 6 cm into it.
+    let x = bin.max[0] - 0.011 - 0.025;
+    let (state, shapes) = box_at(lib, x, 0.025, 800.0, true, sim)?;
+    let settled = lowest(&state, &shapes)?;
+    let back = x - 0.025 - 0.5 * pusher.thickness;
+    let seg = Segment {
+        start: [back - 0.02, 0.2, 0.02],
+        end: [back + 0.06, 0.2, 0.02],
+    };
+    let out = execute_push(&state, &shapes, seg, &pusher, &params)?;
+    let kept = budge_sim::heap::kept_shapes(&state, &shapes, &out.state);
+    let pushed = if out.state.objects.iter().any(|o| o.id == 0) {
+        format!("{:.2} mm", lowest(&out.state, &kept)? * 1e3)
+    } else {
+        "LOST".into()
+    };
+    let tile = &state.objects[0];
+    println!(
+        "  tile under cube: centre {:.2} mm (2 mm resting on the floor), tilt {:.2} deg, lowest point {:.2} mm settled, {pushed} after the push{} (sunk below {:.0} mm)",
+        tile.translation[2] * 1e3,
+        tilt_deg(tile),
+        settled * 1e3,
+        if out.stalled_at.is_some() { " (stalled)" } else { " (NOT stalled)" },
+        -SINK_TOLERANCE * 1e3
+    );
+    // A 4 cm box pushed into a wall at 1 cm, to 1 mm past where it would meet the wall.
+    let (state, shapes) = box_at(lib, 0.35, 0.02, 500.0, false, sim)?;
+    let end = bin.max[0] - 0.04 - 0.5 * pusher.thickness + 0.001;
+    let seg = Segment {
+        start: [0.25, 0.2, 0.01],
+        end: [end, 0.2, 0.01],
+    };
+    let out = execute_push(&state, &shapes, seg, &pusher, &params)?;
+    match out.state.objects.first() {
+        Some(o) => println!(
+            "  box into a wall at 1 cm: front {:+.2} mm from the wall, tilt {:.1} deg, {}",
+            (o.translation[0] + 0.02 - bin.max[0]) * 1e3,
+            tilt_deg(o),
+            out.report
+        ),
+        None => println!("  box into a wall at 1 cm: LOST, {}", out.report),
+    }
+    // Pushes planned 6 cm into a wall the box stands 1.1 cm from.
+    let (state, shapes) = box_at(lib, bin.max[0] - 0.011 - 0.02, 0.02, 500.0, false, sim)?;
+    let back = state.objects[0].translation[0] - 0.02 - 0.5 * pusher.thickness;
+    for z in [0.005, 0.01, 0.03] {
+        let seg = Segment {
+            start: [back - 0.02, 0.2, z],
+            end: [back + 0.06, 0.2, z],
+        };
+        let out = execute_push(&state, &shapes, seg, &pusher, &params)?;
+        match out.state.objects.first() {
+            Some(o) => println!(
+                "  box 6 cm into a wall at {:.1} cm: {}, front {:+.2} mm, tilt {:.1} deg, centre height {:.2} mm",
+                z * 1e2,
+                if out.stalled_at.is_some() { "stalled" } else { "NOT stalled" },
+                (o.translation[0] + 0.02 - bin.max[0]) * 1e3,
+                tilt_deg(o),
+                o.translation[2] * 1e3
+            ),
+            None => println!("  box 6 cm into a wall at {:.1} cm: LOST", z * 1e2),
+        }
+    }
+    let mut settled = 0;
+    for seed in 0..6 {
+        let p = HeapParams {
+            count: Some(1),
+            objects: ObjectSet::Named(vec!["named/cylinder".into()]),
+            drop_height: 0.05,
+            sim,
+            ..HeapParams::default()
+        };
+        let h = sample_heap(lib, &p, seed)?;
+        if h.report.settled {
+            settled += 1;
+        } else {
+            println!("  cylinder seed {seed}: {}", h.report);
+        }
+    }
+    println!("  the bundled cylinder dropped alone: {settled} of 6 settled");
+    let mut settled = 0;
+    for seed in 0..10 {
+        let p = HeapParams {
+            count: Some(8),
+            objects: ObjectSet::Procedural,
+            sim,
+            ..HeapParams::default()
+        };
+        let h = sample_heap(lib, &p, seed)?;
+        if h.report.settled {
+            settled += 1;
+        } else {
+            println!("  procedural heap seed {seed}: {}", h.report);
+        }
+    }
+    println!("  procedural 8-object heaps: {settled} of 10 settled");
+    Ok(())
+}
+
 fn main() -> Result<(), Box<dyn core::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let value = |flag: &str| {
@@ -98,11 +397,21 @@ fn main() -> Result<(), Box<dyn core::error::Error>> {
     };
     let mut sim = SimParams::default();
     let diagnosing = args.iter().any(|a| a == "--diagnose");
+    let stalls = args.iter().any(|a| a == "--stalls");
     if let Some(t) = value("--still-tolerance") {
         sim.still_tolerance = t.parse()?;
     }
     if let Some(hz) = value("--contact-hz") {
         sim.contact_frequency = hz.parse()?;
+    }
+    if let Some(n) = value("--substeps") {
+        sim.solver_iterations = n.parse()?;
+    }
+    if let Some(n) = value("--pgs") {
+        sim.pgs_iterations = n.parse()?;
+    }
+    if let Some(z) = value("--contact-damping") {
+        sim.contact_damping_ratio = z.parse()?;
     }
     if let Some(deg) = value("--still-angle") {
         sim.still_angle = deg.parse::<f32>()?.to_radians();
@@ -115,6 +424,7 @@ fn main() -> Result<(), Box<dyn core::error::Error>> {
         None => Library::bundled()?,
     };
     match args.first().map(String::as_str) {
+        Some("contacts") => contacts(&lib, sim)?,
         Some("drops") => {
             let drops: u64 = value("--drops").map_or(Ok(3), |v| v.parse())?;
             let (mut total, mut unsettled, mut stilled) = (0, 0, 0);
@@ -151,7 +461,8 @@ fn main() -> Result<(), Box<dyn core::error::Error>> {
             let (mut heaps_settled, mut heaps_stilled, mut lost_at_drop) = (0, 0, 0);
             let (mut pushes, mut pushes_settled, mut lost_in_push, mut crossed) = (0, 0, 0, 0);
             let (mut stalled, mut no_push) = (0, 0);
-            for seed in 0..heaps {
+            let from: u64 = value("--from").map_or(Ok(0), |v| v.parse())?;
+            for seed in from..from + heaps {
                 let p = HeapParams {
                     count: Some(objects),
                     sim,
@@ -194,6 +505,11 @@ fn main() -> Result<(), Box<dyn core::error::Error>> {
                     }
                     if run.outcome.stalled_at.is_some() {
                         stalled += 1;
+                        if stalls {
+                            if let Some(line) = stall_line(&h.state, &h.shapes, &run, sim) {
+                                println!("heap {seed} {} STALLED {line}", policy.name());
+                            }
+                        }
                     }
                     if rep.settled {
                         pushes_settled += 1;
@@ -221,7 +537,7 @@ fn main() -> Result<(), Box<dyn core::error::Error>> {
                 cpu_seconds()
             );
         }
-        _ => return Err("usage: settle_sweep heaps|drops [--assets DIR] ...".into()),
+        _ => return Err("usage: settle_sweep heaps|drops|contacts [--assets DIR] ...".into()),
     }
     Ok(())
 }

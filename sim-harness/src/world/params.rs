@@ -11,11 +11,15 @@ pub struct SimParams {
     pub dt: f32,
     /// Solver iterations per step.
     pub solver_iterations: usize,
+    /// Projected Gauss-Seidel passes in each of them (rapier's `num_internal_pgs_iterations`).
+    pub pgs_iterations: usize,
     /// Penetration the solver leaves uncorrected, metres.
     pub allowed_linear_error: f32,
     /// Natural frequency of the contacts' spring-like softness, Hz (rapier's
-    /// `contact_softness`; damping ratio 5 as rapier's default).
+    /// `contact_softness`).
     pub contact_frequency: f32,
+    /// Damping ratio of the contacts' softness (rapier's default 5).
+    pub contact_damping_ratio: f32,
     /// Gravity along -z, m/s^2.
     pub gravity: f32,
     /// Friction of floor and walls (combined with an object's by averaging).
@@ -47,6 +51,7 @@ impl Default for SimParams {
         Self {
             dt: 1.0 / 240.0,
             solver_iterations: 10,
+            pgs_iterations: 1,
             allowed_linear_error: 2e-4,
             // rapier's default 30 Hz. rapier's contact softness is a spring relative to each
             // body's own mass (stiffness m (2 pi f)^2), so a light object under a heavy one
@@ -55,6 +60,7 @@ impl Default for SimParams {
             // 120 Hz is not the default: with it a box pushed into a wall at 1 cm tips over and
             // cylinders lying on their side roll on for the whole 6 s cap (README).
             contact_frequency: 30.0,
+            contact_damping_ratio: 5.0,
             gravity: 9.81,
             bin_friction: 0.5,
             rest_linear_speed: 1e-2,
@@ -82,8 +88,10 @@ impl SimParams {
         if pos(self.dt)
             && self.dt <= 0.05
             && self.solver_iterations >= 1
+            && self.pgs_iterations >= 1
             && pos(self.allowed_linear_error)
             && pos(self.contact_frequency)
+            && pos(self.contact_damping_ratio)
             && self.gravity.is_finite()
             && self.bin_friction.is_finite()
             && self.bin_friction >= 0.0
@@ -105,11 +113,12 @@ impl SimParams {
         IntegrationParameters {
             dt: self.dt,
             num_solver_iterations: self.solver_iterations,
+            num_internal_pgs_iterations: self.pgs_iterations,
             normalized_allowed_linear_error: self.allowed_linear_error,
             friction_model: FrictionModel::Coulomb,
             contact_softness: SpringCoefficients {
                 natural_frequency: self.contact_frequency,
-                ..SpringCoefficients::contact_defaults()
+                damping_ratio: self.contact_damping_ratio,
             },
             ..IntegrationParameters::default()
         }
