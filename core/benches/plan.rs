@@ -1,7 +1,10 @@
-//! Planning time per policy on a cluttered 10-object tote and on full-capacity heaps (16
-//! clusters of exactly 256 points), host build. Run: `cargo bench -p budge --bench plan`.
+//! Planning time per policy on a cluttered 10-object tote, on full-capacity heaps (16
+//! clusters of exactly 256 points) and on each full-capacity scene of the firmware corpus
+//! (its adversarial cases and its random full heaps), host build. Run:
+//! `cargo bench -p budge --bench plan`; figures in the root README's "Measured".
 
 use budge::{Bin, Config, Planner, Policy, Pusher, Scene};
+use budge_corpus::{Corpus, Kind, SCENES_BIN};
 
 fn main() {
     divan::main();
@@ -110,4 +113,71 @@ fn plan_full_capacity(bencher: divan::Bencher, name: &str) {
 fn build_full_capacity_scene(bencher: divan::Bencher) {
     let points = full_heap_points(1);
     bencher.bench(|| full_heap(divan::black_box(&points)));
+}
+
+/// The firmware corpus' full-capacity scenes in generator order (`firmware/corpus/src/generate.rs`,
+/// `full_capacity`): five adversarial cases, then random full heaps.
+const CORPUS_FULL: [&str; 12] = [
+    "stacked_boxes",
+    "stacked_discs",
+    "packed_grid",
+    "one_cluster",
+    "walled_in",
+    "random_5",
+    "random_6",
+    "random_7",
+    "random_8",
+    "random_9",
+    "random_10",
+    "random_11",
+];
+
+/// Bin, pusher, seed and decoded clusters of corpus full-capacity scene `name`.
+fn corpus_full(name: &str) -> (Bin, Pusher, u64, Vec<Vec<[f32; 3]>>) {
+    let at = CORPUS_FULL.iter().position(|n| *n == name).unwrap();
+    let corpus = Corpus::parse(SCENES_BIN).unwrap();
+    let record = corpus
+        .scenes()
+        .map(Result::unwrap)
+        .filter(|r| r.kind == Kind::FullCapacity)
+        .nth(at)
+        .unwrap();
+    let mut buf = [[0.0f32; 3]; budge_corpus::MAX_POINTS];
+    let clusters = record
+        .clusters()
+        .map(|c| c.decode(&mut buf).to_vec())
+        .collect();
+    (record.bin, record.pusher, record.seed, clusters)
+}
+
+fn corpus_scene(bin: Bin, pusher: Pusher, clusters: &[Vec<[f32; 3]>]) -> Scene<16, 256> {
+    let mut scene = Scene::new(bin, pusher).unwrap();
+    for c in clusters {
+        scene.add_cluster(c).unwrap();
+    }
+    scene
+}
+
+/// Every policy on every corpus full-capacity scene, one bench each: `policy/scene`.
+fn corpus_cases() -> Vec<String> {
+    Policy::ALL
+        .iter()
+        .flat_map(|p| CORPUS_FULL.map(|s| format!("{}/{s}", p.name())))
+        .collect()
+}
+
+#[divan::bench(args = corpus_cases())]
+fn plan_corpus_full_capacity(bencher: divan::Bencher, case: &str) {
+    let (policy, name) = case.split_once('/').unwrap();
+    let (bin, pusher, seed, clusters) = corpus_full(name);
+    let scene = corpus_scene(bin, pusher, &clusters);
+    let planner = Planner::new(Config::default()).unwrap();
+    let policy = Policy::from_name(policy).unwrap();
+    bencher.bench(|| planner.plan(divan::black_box(&scene), policy, seed));
+}
+
+#[divan::bench(args = CORPUS_FULL)]
+fn build_corpus_full_capacity_scene(bencher: divan::Bencher, name: &str) {
+    let (bin, pusher, _, clusters) = corpus_full(name);
+    bencher.bench(|| corpus_scene(bin, pusher, divan::black_box(&clusters)));
 }
