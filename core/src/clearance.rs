@@ -33,7 +33,7 @@ use parry2d::shape::{Cuboid, SupportMap};
 
 use crate::config::{Config, TargetAtWall};
 use crate::footprint::Footprint;
-use crate::geometry::{norm, pose, unit, xy, LENGTH_EPS, V2};
+use crate::geometry::{norm, perp, pose, unit, xy, LENGTH_EPS, V2};
 use crate::scene::{Bin, Pusher, Scene};
 
 /// Why a push is not admissible.
@@ -131,6 +131,12 @@ pub fn push_height(footprint: &Footprint, config: &Config) -> Option<f32> {
 /// and GJK results, so a skipped GJK could not have changed the answer.
 const PRUNE_SLACK: f32 = 1.0e-5;
 
+/// Slack (m) on the tests by exact extents that skip a GJK. GJK's answers are within a
+/// relative 1.1e-3 and, far from the origin, off by tens of micrometres (a time of impact
+/// 55 µm short of its exact 1 cm was seen 1.7 m out): a GJK is skipped only when the
+/// extents keep its answer a millimetre clear of mattering.
+const EXTENT_SLACK: f32 = 1.0e-3;
+
 /// The fingers must overlap the target vertically by at least this much (m).
 const MIN_FINGER_OVERLAP: f32 = 0.002;
 
@@ -170,9 +176,20 @@ pub fn check<const K: usize, const P: usize>(
     // Bounding circles skip the GJKs that cannot matter: a footprint whose circle is farther
     // than the margin from the pusher's, or that the sweep cannot reach by first contact.
     let pusher_radius = 0.5 * norm(V2::new(pusher.width, pusher.thickness));
+    let side = perp(dir);
+    // The pusher's extent along the push and across it, [min, max] (m).
+    let along_pusher = span(s.dot(&dir), 0.5 * pusher.thickness);
+    let across_pusher = span(s.dot(&side), 0.5 * pusher.width);
     for (j, f) in footprints.iter().enumerate() {
         let apart = norm(f.centre() - s) - f.radius - pusher_radius - PRUNE_SLACK;
-        if is_obstacle(f, z, margin) && apart < margin && gap(&to_local, &shape, &f.hull) < margin {
+        // A gap is at least the separation of the two shapes' extents along any axis: along
+        // the pusher's own two axes this is exact for its rectangle and tighter than circles.
+        if is_obstacle(f, z, margin)
+            && apart < margin
+            && separation(along_pusher, extent(f, dir)) - EXTENT_SLACK < margin
+            && separation(across_pusher, extent(f, side)) - EXTENT_SLACK < margin
+            && gap(&to_local, &shape, &f.hull) < margin
+        {
             return Err(Inadmissible::StartOverlaps { cluster: j });
         }
     }
@@ -201,6 +218,12 @@ pub fn check<const K: usize, const P: usize>(
                 // Outside the swept band, or met only after the target.
                 continue;
             }
+            // The same two tests on the exact extents across and along the push.
+            if separation(across_pusher, extent(f, side)) > EXTENT_SLACK
+                || extent(f, dir)[0] - along_pusher[1] - EXTENT_SLACK > contact
+            {
+                continue;
+            }
             if let Some(t) = time_of_impact(&to_local, &shape, &f.hull, forward) {
                 if t <= contact {
                     return Err(Inadmissible::FirstContact { cluster: j });
@@ -212,6 +235,22 @@ pub fn check<const K: usize, const P: usize>(
         travel_to_contact: contact,
         travel_past_contact: length - contact,
     })
+}
+
+/// `[centre - half, centre + half]`.
+fn span(centre: f32, half: f32) -> [f32; 2] {
+    [centre - half, centre + half]
+}
+
+/// The footprint's extent `[min, max]` along unit `axis` (m).
+fn extent(f: &Footprint, axis: V2) -> [f32; 2] {
+    [-f.hull.support(-axis), f.hull.support(axis)]
+}
+
+/// How far apart two extents on one axis are (m); negative when they overlap. Two convex
+/// shapes are at least this far apart.
+fn separation(a: [f32; 2], b: [f32; 2]) -> f32 {
+    (b[0] - a[1]).max(a[0] - b[1])
 }
 
 /// Whether a footprint blocks fingers whose tips are at height `z`: its top is not at least
