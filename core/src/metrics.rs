@@ -242,6 +242,25 @@ mod tests {
     }
 
     #[test]
+    fn errors_read_as_text() {
+        extern crate alloc;
+        use alloc::string::ToString;
+        assert_eq!(MetricError::NoObjects.to_string(), "no objects to measure");
+        assert_eq!(
+            MetricError::NonFinite { index: 3 }.to_string(),
+            "value 3 is not finite"
+        );
+        assert_eq!(
+            MetricError::NegativeSeparation.to_string(),
+            "a mean separation is negative"
+        );
+        assert_eq!(
+            MetricError::QualityOutOfRange.to_string(),
+            "a grasp quality lies outside [0, 1]"
+        );
+    }
+
+    #[test]
     fn every_error_value() {
         assert_eq!(mean_separation(&[], &BIN), Err(MetricError::NoObjects));
         assert_eq!(
