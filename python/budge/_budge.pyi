@@ -279,7 +279,7 @@ class Segmentation:
         """Clusters past ``MAX_CLUSTERS``, dropped, as in ``summaries``."""
     @property
     def method(self) -> str:
-        """``organised`` or ``kdtree``."""
+        """``grid``, ``organised`` or ``kdtree``."""
     @property
     def counts(self) -> dict[str, int]:
         """Points after each stage, in order."""

@@ -302,7 +302,7 @@ impl Segmentation {
         summary_dicts(py, &self.seg.dropped)
     }
 
-    /// Neighbour search used: `organised` or `kdtree`.
+    /// Neighbour search used: `grid`, `organised` or `kdtree`.
     #[getter]
     fn method(&self) -> &'static str {
         self.seg.method
@@ -394,10 +394,11 @@ fn segment_params(kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<(SegmentParams
             "method" => {
                 method = match value.extract::<String>()?.as_str() {
                     "auto" => ClusterMethod::Auto,
+                    "organised" => ClusterMethod::Organised,
                     "kdtree" => ClusterMethod::Kdtree,
                     other => {
                         return Err(PyValueError::new_err(format!(
-                            "unknown method `{other}` (expected auto or kdtree)"
+                            "unknown method `{other}` (expected auto, organised or kdtree)"
                         )))
                     }
                 }
@@ -449,7 +450,7 @@ fn run_segment(
 /// Keywords (defaults in `budge.Segmentation.defaults()`): `wall_margin`, `floor_tolerance`,
 /// `above_walls`, `voxel`, `cluster_tolerance` (m), `min_cluster_area` (m², seen from
 /// above), `min_cluster_size` (points, replaces the area when given), `max_cluster_size`
-/// (points), `method` (`"auto"` or `"kdtree"`). Raises `budge.SegmentError` when nothing
+/// (points), `method` (`"auto"`, `"organised"` or `"kdtree"`). Raises `budge.SegmentError` when nothing
 /// usable is found. Runs without the GIL.
 #[pyfunction]
 #[pyo3(signature = (scan, **params))]

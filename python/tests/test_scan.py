@@ -36,7 +36,7 @@ def test_read_segment_plan(scan_file):
     assert not scan.is_organised and scan.points.dtype == np.float32
     assert np.array_equal(scan.camera_to_bin, np.eye(4))
     seg = budge.segment(scan, min_cluster_size=20, cluster_tolerance=0.006)
-    assert len(seg) == 2 and seg.method == "kdtree"
+    assert len(seg) == 2 and seg.method == "grid"
     assert seg.summaries[0]["points"] >= seg.summaries[1]["points"]
     push = budge.plan(seg.scene(), "free_space")
     assert isinstance(push, budge.Push)

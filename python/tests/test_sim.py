@@ -68,7 +68,7 @@ def test_scan_segment_plan(heap):
     assert scan.camera_to_bin.shape == (4, 4)
     assert scan.valid_count == int(np.isfinite(scan.points[:, 0]).sum())
     seg = budge.segment(scan, min_cluster_size=100)
-    assert len(seg) >= 1 and seg.method == "organised"
+    assert len(seg) >= 1 and seg.method == "grid"
     assert list(seg.counts)[:3] == ["valid", "in_bin", "above_floor"]
     assert "cluster" in seg.timings_ms
     assert all(c.shape[1] == 3 and len(c) <= budge.MAX_POINTS for c in seg.clusters)

@@ -4,12 +4,16 @@
 # points of a synthetic frame, against the `budge` process from the PLY file to printed pushes.
 # Frames (the `synthetic_scan` example): ten boxes, 0.2 mm depth noise plus 0.3 mm isotropic
 # noise, 1 % dropouts, at 1032 x 772 and 2064 x 1544.
+# The same frame from its ROS 2 bag (`scan.mcap`, the example writes it: one uncompressed
+# PointCloud2 as the Photoneo driver publishes it) through `budge plan --bag`, alternating too.
 # For budge: median wall time, median user+sys CPU time (getrusage of the child, so load on
 # the machine inflates wall but not CPU), and peak RSS against the file's size. For PCL: the
 # clustering's wall time as PCL prints it, and the whole PCL process's user+sys CPU (load,
 # clustering and writing the clusters). Prints `uptime` before and after: read wall figures
 # with the load in mind; CPU times are the ones that compare.
 # Usage: std-host/benches/pcl_compare.sh [RUNS]   (needs `apt-get install pcl-tools`)
+# On a shared machine, run it in its own session with a raised autogroup priority:
+#   setsid bash -c 'echo -10 > /proc/$$/autogroup; exec std-host/benches/pcl_compare.sh 5'
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 runs="${1:-5}"
@@ -48,19 +52,27 @@ def peak_rss(cmd):
             "print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)")
     return int(subprocess.run([sys.executable, "-c", code, *cmd], capture_output=True, text=True, check=True).stdout)
 
-rows = []
+rows, bag_rows = [], []
 for scale in (1, 2):
     d = f"{work}/s{scale}"
     ply = f"{d}/scan.ply"
-    plan = [budge, "plan", "--cloud", ply, "--bin", f"{d}/bin.toml",
-            "--extrinsics", f"{d}/extrinsics.toml", "--min-cluster-size", "100", "--json"]
+    bag = f"{d}/scan.mcap"
+    common = ["--bin", f"{d}/bin.toml", "--extrinsics", f"{d}/extrinsics.toml",
+              "--min-cluster-size", "100", "--json"]
+    plan = [budge, "plan", "--cloud", ply, *common]
+    plan_bag = [budge, "plan", "--bag", bag, "--topic", "/phoxi/pointcloud", *common]
     pcl = ["pcl_cluster_extraction", f"{d}/objects.pcd", f"{d}/out.pcd",
            "-tolerance", "0.004", "-min", "100", "-max", "10000000"]
-    b_wall, b_cpu, p_ms, p_cpu = [], [], [], []
+    b_wall, b_cpu, p_ms, p_cpu, g_wall, g_cpu = [], [], [], [], [], []
     for _ in range(runs):
         w, c, out = run(plan)
         b_wall.append(w); b_cpu.append(c)
-        clusters = len(json.loads(out)["clusters"])
+        clusters = json.loads(out)["clusters"]
+        w, c, out = run(plan_bag)
+        g_wall.append(w); g_cpu.append(c)
+        if json.loads(out)["clusters"] != clusters:
+            sys.exit("the bag and the PLY gave different clusters")
+        clusters = len(clusters)
         w, c, out = run(pcl)
         m = re.search(r"\[done, ([0-9.]+) ms : ([0-9]+) clusters\]", out)
         p_ms.append(float(m.group(1)) / 1e3); p_cpu.append(c)
@@ -72,6 +84,8 @@ for scale in (1, 2):
     med = statistics.median
     rows.append((scale, med(b_wall), med(b_cpu), rss, os.path.getsize(ply), clusters,
                  med(p_ms), med(p_cpu), pcl_clusters))
+    bag_rows.append((scale, med(g_wall), med(g_cpu), peak_rss(plan_bag), os.path.getsize(bag),
+                     med(b_wall), med(b_cpu)))
 
 print(f"medians of {runs} alternating runs")
 print("| frame | budge wall | budge user+sys | budge peak RSS / PLY size | PCL clustering alone (wall) | PCL process user+sys | budge wall / PCL clustering | clusters budge, PCL |")
@@ -80,5 +94,12 @@ for scale, bw, bc, rss, size, n, pw, pc, pn in rows:
     frame = "1032 x 772" if scale == 1 else "2064 x 1544"
     print(f"| {frame} | {bw*1e3:.0f} ms | {bc*1e3:.0f} ms | {rss/1024:.0f} MiB / {size/2**20:.1f} MiB = {rss*1024/size:.1f}x "
           f"| {pw*1e3:.0f} ms | {pc*1e3:.0f} ms | {bw/pw:.2f} | {n}, {pn} |")
+print()
+print("| frame, from the bag | budge wall | budge user+sys | budge peak RSS / bag size | wall, CPU against the PLY |")
+print("| --- | --- | --- | --- | --- |")
+for scale, gw, gc, rss, size, bw, bc in bag_rows:
+    frame = "1032 x 772" if scale == 1 else "2064 x 1544"
+    print(f"| {frame} | {gw*1e3:.0f} ms | {gc*1e3:.0f} ms | {rss/1024:.0f} MiB / {size/2**20:.1f} MiB = {rss*1024/size:.1f}x "
+          f"| {gw/bw:.2f}, {gc/bc:.2f} |")
 EOF
 echo "load after: $(uptime)"

@@ -7,13 +7,20 @@
 /// which hull crates do not return, and the core's footprint must see exactly those points.
 pub fn hull_indices<P>(points: &[P], xy: impl Fn(&P) -> [f32; 2]) -> Vec<usize> {
     let flat: Vec<[f32; 2]> = points.iter().map(xy).collect();
-    let mut order: Vec<usize> = (0..flat.len()).collect();
-    order.sort_by(|&a, &b| {
-        flat[a][0]
-            .total_cmp(&flat[b][0])
-            .then(flat[a][1].total_cmp(&flat[b][1]))
-            .then(a.cmp(&b))
-    });
+    // Sorted by (x, y, index) in `f32::total_cmp` order, as integer keys: the same order as
+    // comparing the floats, without a comparison closure per step (a cluster has thousands).
+    let mut keyed: Vec<(u64, usize)> = flat
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            (
+                (u64::from(total_order_key(p[0])) << 32) | u64::from(total_order_key(p[1])),
+                i,
+            )
+        })
+        .collect();
+    keyed.sort_unstable();
+    let mut order: Vec<usize> = keyed.into_iter().map(|(_, i)| i).collect();
     order.dedup_by(|a, b| flat[*a] == flat[*b]);
     if order.len() < 3 {
         return order;
@@ -42,6 +49,14 @@ pub fn hull_indices<P>(points: &[P], xy: impl Fn(&P) -> [f32; 2]) -> Vec<usize> 
         hull.pop();
     }
     hull
+}
+
+/// An unsigned key whose order is `f32::total_cmp`'s: that function's own mapping (negative
+/// values' magnitude bits flipped) with the sign bit flipped so the keys compare unsigned.
+#[allow(clippy::cast_possible_wrap, clippy::cast_sign_loss)]
+fn total_order_key(v: f32) -> u32 {
+    let b = v.to_bits();
+    (b ^ ((((b as i32) >> 31) as u32) >> 1)) ^ 0x8000_0000
 }
 
 /// Indices of the hull of 3D points seen from above (their x, y).
@@ -77,6 +92,36 @@ mod tests {
             hull_points(&pts),
             vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]
         );
+    }
+
+    #[test]
+    fn keys_order_floats_as_total_cmp_does() {
+        let v = [
+            f32::NEG_INFINITY,
+            -1.0e30,
+            -1.5,
+            -f32::MIN_POSITIVE,
+            -1.0e-45,
+            -0.0,
+            0.0,
+            1.0e-45,
+            f32::MIN_POSITIVE,
+            0.3,
+            f32::from_bits(0.3f32.to_bits() + 1),
+            2.0,
+            f32::INFINITY,
+            f32::NAN,
+            -f32::NAN,
+        ];
+        for a in v {
+            for b in v {
+                assert_eq!(
+                    total_order_key(a).cmp(&total_order_key(b)),
+                    a.total_cmp(&b),
+                    "{a} vs {b}"
+                );
+            }
+        }
     }
 
     #[test]

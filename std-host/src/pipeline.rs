@@ -7,21 +7,27 @@ use serde::Serialize;
 
 use crate::capacity::{HostScene, MAX_CLUSTERS, MAX_POINTS};
 use crate::cloud::{CameraToBin, Cloud};
-use crate::cluster::{kdtree_clusters, organised_clusters, ClusterList};
-use crate::frame::to_bin_frame;
+use crate::cluster::{grid_clusters, kdtree_clusters, organised_clusters, ClusterList};
+use crate::frame::BinPoints;
 use crate::reduce::reduce_cluster;
 use crate::scene_file::{
     BinSpec, ClusterSpec, PusherSpec, SceneFile, SceneFileError, SCENE_FORMAT_VERSION,
 };
-use crate::segment::{crop, floor_offset, remove_floor, voxel_downsample, SegmentParams};
+use crate::segment::{
+    bin_frame_extent, floor_offset, frame_and_crop, remove_floor, voxel_downsample, SegmentParams,
+};
 
 /// Which neighbour search finds the clusters.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, clap::ValueEnum, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ClusterMethod {
-    /// Image windows for organised scans with intrinsics, kd-tree otherwise.
+    /// The grid of tolerance-sized cells (`cluster::grid_clusters`) for every cloud, the
+    /// kd-tree for a cloud spread too wide for the grid.
     #[default]
     Auto,
+    /// Image windows for organised scans with intrinsics (`cluster::organised_clusters`),
+    /// kd-tree otherwise.
+    Organised,
     /// Always the kd-tree (kiddo), as PCL.
     Kdtree,
 }
@@ -75,7 +81,7 @@ pub struct Segmentation {
     /// The reduced points of each kept cluster, bin frame, m.
     #[serde(skip)]
     pub reduced: Vec<Vec<[f32; 3]>>,
-    /// Neighbour search used: `organised` or `kdtree`.
+    /// Neighbour search used: `grid`, `organised` or `kdtree`.
     pub method: &'static str,
     /// Human-readable warnings (dropped clusters, floor offset).
     pub warnings: Vec<String>,
@@ -143,15 +149,7 @@ pub enum SegmentError {
     Scene(SceneFileError),
 }
 
-fn extent(points: &[[f32; 3]]) -> String {
-    let mut lo = [f32::INFINITY; 3];
-    let mut hi = [f32::NEG_INFINITY; 3];
-    for p in points {
-        for a in 0..3 {
-            lo[a] = lo[a].min(p[a]);
-            hi[a] = hi[a].max(p[a]);
-        }
-    }
+fn extent([lo, hi]: [[f32; 3]; 2]) -> String {
     format!(
         "x {:.3}..{:.3}, y {:.3}..{:.3}, z {:.3}..{:.3} m",
         lo[0], hi[0], lo[1], hi[1], lo[2], hi[2]
@@ -226,6 +224,32 @@ fn summarise_indices(indices: &[u32], points: &[[f32; 3]]) -> ClusterSummary {
     summarise(&p, 0)
 }
 
+/// Every component of `points` (no size limits) by the search `method` asks for, and the
+/// name of the search that found them: `cloud` is the raster the points came from, if they
+/// still follow it (not after voxels).
+fn cluster(
+    points: &BinPoints,
+    cloud: Option<&Cloud>,
+    tolerance: f32,
+    method: ClusterMethod,
+) -> (ClusterList, &'static str) {
+    let found = match method {
+        ClusterMethod::Auto => {
+            grid_clusters(&points.points_bin, tolerance, 1, usize::MAX).map(|c| (c, "grid"))
+        }
+        ClusterMethod::Organised => cloud
+            .and_then(|cloud| organised_clusters(points, cloud, tolerance, 1, usize::MAX))
+            .map(|c| (c, "organised")),
+        ClusterMethod::Kdtree => None,
+    };
+    found.unwrap_or_else(|| {
+        (
+            kdtree_clusters(&points.points_bin, tolerance, 1, usize::MAX),
+            "kdtree",
+        )
+    })
+}
+
 /// Floor offsets beyond this (m) get a warning: the extrinsics probably do not put the floor
 /// at z = 0.
 pub const FLOOR_WARNING: f32 = 0.01;
@@ -244,18 +268,14 @@ pub fn segment_cloud(
     let mut counts = Vec::new();
     let mut warnings = Vec::new();
     let t = Instant::now();
-    let mut pts = to_bin_frame(cloud, camera_to_bin);
-    counts.push(("valid", pts.len()));
-    let t = timings.lap("frame", t);
-
-    let valid = pts.len();
-    let all_extent = extent(&pts.points_bin);
-    crop(&mut pts, bin, params);
+    let framed = frame_and_crop(cloud, camera_to_bin, bin, params);
+    let mut pts = framed.points;
+    counts.push(("valid", framed.valid));
     counts.push(("in_bin", pts.len()));
     if pts.is_empty() {
         return Err(SegmentError::NothingInBin {
-            valid,
-            extent: all_extent,
+            valid: framed.valid,
+            extent: extent(bin_frame_extent(cloud, camera_to_bin)),
         });
     }
     // Seen from above, the cropped bin (floor and objects) covers its area about once.
@@ -264,7 +284,7 @@ pub fn segment_cloud(
         * f64::from((bin.max[1] - bin.min[1] - 2.0 * m).max(1e-6));
     #[allow(clippy::cast_precision_loss)]
     let mut density = pts.len() as f64 / crop_area;
-    let t = timings.lap("crop", t);
+    let t = timings.lap("frame", t);
 
     if let Some(z) = floor_offset(&pts) {
         if z.abs() > FLOOR_WARNING {
@@ -295,23 +315,11 @@ pub fn segment_cloud(
             warnings.push(w);
         }
         let t = timings.lap("voxel", t);
-        let c = kdtree_clusters(&down.points_bin, params.cluster_tolerance, 1, usize::MAX);
+        let (c, m) = cluster(&down, None, params.cluster_tolerance, method);
         timings.lap("cluster", t);
-        (c, "kdtree", down)
+        (c, m, down)
     } else {
-        let organised = match method {
-            ClusterMethod::Auto => {
-                organised_clusters(&pts, cloud, params.cluster_tolerance, 1, usize::MAX)
-            }
-            ClusterMethod::Kdtree => None,
-        };
-        let (c, m) = match organised {
-            Some(c) => (c, "organised"),
-            None => (
-                kdtree_clusters(&pts.points_bin, params.cluster_tolerance, 1, usize::MAX),
-                "kdtree",
-            ),
-        };
+        let (c, m) = cluster(&pts, Some(cloud), params.cluster_tolerance, method);
         timings.lap("cluster", t);
         (c, m, pts)
     };

@@ -6,6 +6,7 @@
 //! would also misplace every push. Instead [`floor_offset`] estimates where the floor
 //! actually is and the pipeline warns when it is more than a tolerance away from z = 0.
 
+use crate::cloud::{CameraToBin, Cloud};
 use crate::frame::BinPoints;
 use crate::scene_file::BinSpec;
 
@@ -101,21 +102,110 @@ impl SegmentParams {
     }
 }
 
+/// The crop box: the bin interior shrunk by the wall margin, from 5 cm below the floor up to
+/// `above_walls` over the wall top, m.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CropBox {
+    lo: [f32; 3],
+    hi: [f32; 3],
+}
+
+impl CropBox {
+    /// The crop box of a bin under the given parameters.
+    pub fn new(bin: &BinSpec, params: &SegmentParams) -> Self {
+        let m = params.wall_margin;
+        // Points well below the floor are sensor artefacts (multipath); a band of 5 cm keeps a
+        // slightly low calibration visible to `floor_offset` instead of cutting it away.
+        Self {
+            lo: [bin.min[0] + m, bin.min[1] + m, -0.05],
+            hi: [
+                bin.max[0] - m,
+                bin.max[1] - m,
+                bin.wall_height + params.above_walls,
+            ],
+        }
+    }
+
+    /// True for a bin-frame point inside the box (faces included).
+    pub fn contains(&self, p: &[f32; 3]) -> bool {
+        p[0] >= self.lo[0]
+            && p[0] <= self.hi[0]
+            && p[1] >= self.lo[1]
+            && p[1] <= self.hi[1]
+            && p[2] >= self.lo[2]
+            && p[2] <= self.hi[2]
+    }
+}
+
 /// Keeps the points inside the bin interior shrunk by the wall margin, from below the floor
 /// tolerance band up to `above_walls` over the wall top. Returns how many were dropped.
 pub fn crop(points: &mut BinPoints, bin: &BinSpec, params: &SegmentParams) -> usize {
     let before = points.len();
-    let m = params.wall_margin;
-    let (x0, x1) = (bin.min[0] + m, bin.max[0] - m);
-    let (y0, y1) = (bin.min[1] + m, bin.max[1] - m);
-    let z1 = bin.wall_height + params.above_walls;
-    // Points well below the floor are sensor artefacts (multipath); a band of 5 cm keeps a
-    // slightly low calibration visible to `floor_offset` instead of cutting it away.
-    let z0 = -0.05;
-    points.retain(|p| {
-        p[0] >= x0 && p[0] <= x1 && p[1] >= y0 && p[1] <= y1 && p[2] >= z0 && p[2] <= z1
-    });
+    let b = CropBox::new(bin, params);
+    points.retain(|p| b.contains(p));
     before - points.len()
+}
+
+/// A scan's points in the crop box, bin frame, and how many valid points the scan has.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Framed {
+    /// The valid points inside the crop box, with their raster indices.
+    pub points: BinPoints,
+    /// Valid points in the scan.
+    pub valid: usize,
+}
+
+/// [`to_bin_frame`](crate::frame::to_bin_frame) and then [`crop`], in one pass that keeps
+/// only the points in the crop box: the same points, bits and order, without the frame-sized
+/// copy of every valid point in between (a PhoXi frame is mostly outside the bin).
+#[allow(clippy::cast_possible_truncation)]
+pub fn frame_and_crop(
+    cloud: &Cloud,
+    camera_to_bin: &CameraToBin,
+    bin: &BinSpec,
+    params: &SegmentParams,
+) -> Framed {
+    let b = CropBox::new(bin, params);
+    // Raster indices fit u32, as in `to_bin_frame`: larger clouds are cut short.
+    let cap = usize::try_from(1u64 << 32).unwrap_or(usize::MAX);
+    let raster = &cloud.points_cam[..cloud.points_cam.len().min(cap)];
+    // Capacity for every point: untouched pages cost no memory, and nothing is moved.
+    let mut points = BinPoints {
+        width: cloud.width,
+        height: cloud.height,
+        points_bin: Vec::with_capacity(raster.len()),
+        pixel: Vec::with_capacity(raster.len()),
+    };
+    let mut valid = 0;
+    for (i, p) in raster.iter().enumerate() {
+        let Some(p) = p else {
+            continue;
+        };
+        valid += 1;
+        let q = camera_to_bin.apply([f64::from(p[0]), f64::from(p[1]), f64::from(p[2])]);
+        let q = [q[0] as f32, q[1] as f32, q[2] as f32];
+        if b.contains(&q) {
+            points.points_bin.push(q);
+            points.pixel.push(i as u32);
+        }
+    }
+    Framed { points, valid }
+}
+
+/// Bounding box (lowest, highest corner) of every valid point of `cloud` in the bin frame,
+/// m, for the message when none is in the bin.
+#[allow(clippy::cast_possible_truncation)]
+pub fn bin_frame_extent(cloud: &Cloud, camera_to_bin: &CameraToBin) -> [[f32; 3]; 2] {
+    let mut lo = [f32::INFINITY; 3];
+    let mut hi = [f32::NEG_INFINITY; 3];
+    for p in cloud.points_cam.iter().flatten() {
+        let q = camera_to_bin.apply([f64::from(p[0]), f64::from(p[1]), f64::from(p[2])]);
+        for a in 0..3 {
+            lo[a] = lo[a].min(q[a] as f32);
+            hi[a] = hi[a].max(q[a] as f32);
+        }
+    }
+    [lo, hi]
 }
 
 /// Where the floor seems to be: the 5th percentile of heights, m. Bin floors are mostly

@@ -624,6 +624,9 @@ fn plan_from_a_bag_finds_the_clusters_the_ply_gives() {
         "bin",
         "--camera-info",
         "/phoxi_camera/camera_info",
+        // The image windows run only with intrinsics: the CameraInfo's reached the cloud.
+        "--method",
+        "organised",
     ])
     .unwrap();
     assert!(err.contains("organised neighbour search"), "{err}");

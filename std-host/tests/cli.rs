@@ -84,7 +84,7 @@ fn plan_on_a_phoxi_ply_prints_pushes_clusters_and_stage_times() {
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["clusters"].as_array().unwrap().len(), 10, "{out}");
     assert_eq!(v["pushes"].as_array().unwrap().len(), 5);
-    assert_eq!(v["method"], "organised");
+    assert_eq!(v["method"], "grid");
     let stages: Vec<&str> = v["timings_ms"]
         .as_array()
         .unwrap()
@@ -93,7 +93,7 @@ fn plan_on_a_phoxi_ply_prints_pushes_clusters_and_stage_times() {
         .collect();
     assert_eq!(
         stages,
-        ["read", "frame", "crop", "floor", "cluster", "reduce", "scene", "plan", "overlay"]
+        ["read", "frame", "floor", "cluster", "reduce", "scene", "plan", "overlay"]
     );
     let png = std::fs::read(&png).unwrap();
     assert_eq!(&png[1..4], b"PNG");

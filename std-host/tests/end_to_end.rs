@@ -1,8 +1,8 @@
 //! A synthetic organised scan of ten known boxes, rendered from the geometry, goes through
 //! the whole host path: it must segment into ten clusters with the right centroids, the
-//! organised and kd-tree searches must agree, and the core must plan admissible pushes.
+//! grid, organised and kd-tree searches must agree, and the core must plan admissible pushes.
 
-use budge_host::cluster::{kdtree_clusters, organised_clusters};
+use budge_host::cluster::{grid_clusters, kdtree_clusters, organised_clusters};
 use budge_host::frame::to_bin_frame;
 use budge_host::pipeline::{segment_cloud, ClusterMethod, Segmentation, Timings};
 use budge_host::plan::{plan_scene, PolicyChoice};
@@ -28,11 +28,11 @@ fn ten_boxes_give_ten_clusters_at_the_right_centroids() {
         &mut timings,
     )
     .unwrap();
-    assert_eq!(seg.method, "organised");
+    assert_eq!(seg.method, "grid");
     assert_eq!(seg.clusters.len(), 10, "{:?}", seg.clusters);
     assert!(seg.dropped.is_empty());
     let stages: Vec<&str> = timings.0.iter().map(|t| t.stage).collect();
-    assert_eq!(stages, ["frame", "crop", "floor", "cluster", "reduce"]);
+    assert_eq!(stages, ["frame", "floor", "cluster", "reduce"]);
 
     let boxes = ten_boxes();
     let mut matched = vec![false; boxes.len()];
@@ -112,7 +112,7 @@ fn ten_boxes_give_ten_clusters_at_the_right_centroids() {
 }
 
 #[test]
-fn organised_and_kdtree_searches_find_identical_clusters() {
+fn grid_organised_and_kdtree_searches_find_identical_clusters() {
     let s = scan();
     let params = SegmentParams::default();
     let mut pts = to_bin_frame(&s.cloud, &s.camera_to_bin);
@@ -122,6 +122,7 @@ fn organised_and_kdtree_searches_find_identical_clusters() {
     let a = organised_clusters(&pts, &s.cloud, t, 2, usize::MAX).unwrap();
     let b = kdtree_clusters(&pts.points_bin, t, 2, usize::MAX);
     assert_eq!(a, b);
+    assert_eq!(grid_clusters(&pts.points_bin, t, 2, usize::MAX).unwrap(), b);
     // Every cluster is pure: all its pixels saw the same box (steep box sides break into
     // fragments at this pixel spacing, as they do for PCL, but never mix boxes).
     for c in &a {
@@ -135,6 +136,10 @@ fn organised_and_kdtree_searches_find_identical_clusters() {
     let a = organised_clusters(&pts, &s.cloud, 0.06, 100, usize::MAX).unwrap();
     let b = kdtree_clusters(&pts.points_bin, 0.06, 100, usize::MAX);
     assert_eq!(a, b);
+    assert_eq!(
+        grid_clusters(&pts.points_bin, 0.06, 100, usize::MAX).unwrap(),
+        b
+    );
     assert!(a.len() < 10, "{}", a.len());
 }
 
@@ -162,13 +167,19 @@ fn segmentation_is_deterministic_and_search_independent() {
     let a = run(ClusterMethod::Auto);
     let b = run(ClusterMethod::Auto);
     assert_eq!(a, b);
-    let mut k = run(ClusterMethod::Kdtree);
-    assert_eq!(k.method, "kdtree");
-    k.method = a.method;
-    assert_eq!(
-        a, k,
-        "organised and kd-tree searches must give the same scene"
-    );
+    assert_eq!(a.method, "grid");
+    for (method, name) in [
+        (ClusterMethod::Kdtree, "kdtree"),
+        (ClusterMethod::Organised, "organised"),
+    ] {
+        let mut other = run(method);
+        assert_eq!(other.method, name);
+        other.method = a.method;
+        assert_eq!(
+            a, other,
+            "the grid and the {name} search must give the same scene"
+        );
+    }
 }
 
 /// How many of the ten boxes have a cluster among the ten largest whose centroid is within
@@ -212,7 +223,7 @@ fn voxel_downsampling_keeps_the_ten_boxes() {
             ..SegmentParams::default()
         };
         let seg = segment_with(&params).unwrap();
-        assert_eq!(seg.method, "kdtree");
+        assert_eq!(seg.method, "grid");
         assert_eq!(
             boxes_among_the_ten_largest(&seg),
             10,
@@ -306,6 +317,11 @@ fn outliers_off_their_pixel_keep_the_organised_search_and_its_clusters_exact() {
             .expect("outliers are searched exactly, not a reason to fall back");
         let b = kdtree_clusters(&pts.points_bin, t, 2, usize::MAX);
         assert_eq!(a, b, "tolerance {t}");
+        assert_eq!(
+            grid_clusters(&pts.points_bin, t, 2, usize::MAX).unwrap(),
+            b,
+            "tolerance {t}"
+        );
     }
     // Most points off their pixel: the intrinsics do not describe the raster.
     let mut bad = s.cloud.clone();
@@ -323,7 +339,7 @@ fn outliers_off_their_pixel_keep_the_organised_search_and_its_clusters_exact() {
         &s.camera_to_bin,
         &BIN,
         &params,
-        ClusterMethod::Auto,
+        ClusterMethod::Organised,
         &mut t,
     );
     if let Ok(seg) = seg {
@@ -409,22 +425,29 @@ fn tilted_and_distorted_scans_keep_the_organised_clusters_exact() {
                 .unwrap_or_else(|| panic!("tilt {tilt}, k1 {k1}: fell back"));
             let b = kdtree_clusters(&pts.points_bin, t, 2, usize::MAX);
             assert_eq!(a, b, "tilt {tilt}, k1 {k1}, tolerance {t}");
+            let g = grid_clusters(&pts.points_bin, t, 2, usize::MAX).unwrap();
+            assert_eq!(g, b, "grid: tilt {tilt}, k1 {k1}, tolerance {t}");
         }
-        // The pipeline takes the image windows and gives what the kd-tree gives.
+        // The pipeline's grid and image windows give what the kd-tree gives.
         let run = |method| segmentation(&s, method);
-        let auto = run(ClusterMethod::Auto);
-        assert_eq!(auto.method, "organised");
         let kd = run(ClusterMethod::Kdtree);
         assert_eq!(kd.method, "kdtree");
-        assert_eq!(
-            auto,
-            Segmentation {
-                method: "organised",
-                ..kd
-            },
-            "tilt {tilt}, k1 {k1}"
-        );
-        assert!(auto.clusters.len() >= 10, "{}", auto.clusters.len());
+        for (method, name) in [
+            (ClusterMethod::Auto, "grid"),
+            (ClusterMethod::Organised, "organised"),
+        ] {
+            let seg = run(method);
+            assert_eq!(seg.method, name);
+            assert_eq!(
+                seg,
+                Segmentation {
+                    method: name,
+                    ..kd.clone()
+                },
+                "{name}: tilt {tilt}, k1 {k1}"
+            );
+            assert!(seg.clusters.len() >= 10, "{}", seg.clusters.len());
+        }
     }
 }
 
@@ -436,10 +459,24 @@ fn a_lens_the_intrinsics_do_not_describe_falls_back_to_the_same_clusters() {
     assert!(off_their_pixel(&s, &pts, 2.0) * 4 > pts.len());
     assert!(organised_clusters(&pts, &s.cloud, 0.004, 2, usize::MAX).is_none());
     let run = |method| segmentation(&s, method);
-    let auto = run(ClusterMethod::Auto);
-    assert_eq!(auto.method, "kdtree");
-    assert_eq!(auto, run(ClusterMethod::Kdtree));
-    assert!(auto.clusters.len() >= 10, "{}", auto.clusters.len());
+    let organised = run(ClusterMethod::Organised);
+    assert_eq!(organised.method, "kdtree");
+    let kd = run(ClusterMethod::Kdtree);
+    assert_eq!(organised, kd);
+    assert!(
+        organised.clusters.len() >= 10,
+        "{}",
+        organised.clusters.len()
+    );
+    // The grid needs no intrinsics: the same clusters without falling back.
+    let grid = run(ClusterMethod::Auto);
+    assert_eq!(
+        grid,
+        Segmentation {
+            method: "grid",
+            ..kd
+        }
+    );
 }
 
 #[test]

@@ -27,7 +27,7 @@ fn sim_render_segments_into_its_true_objects() {
     let params = SegmentParams::default();
     let scan = scan_and_segment(&state, &shapes, &cam, &params).unwrap();
     let (r, seg) = (&scan.render, &scan.segmented.seg);
-    assert_eq!(seg.method, "organised");
+    assert_eq!(seg.method, "grid");
     assert_eq!(seg.clusters.len(), 3, "{:?}", seg.clusters);
     for o in &state.objects {
         // Truth: the object's own pixels above the floor band, bin frame.

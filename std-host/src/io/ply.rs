@@ -247,49 +247,155 @@ fn scalar_f32(t: &ScalarType, b: &[u8], big_endian: bool) -> f32 {
     }
 }
 
+/// The vertex element as the cloud's channels, in the file's units: one point per vertex
+/// (`None` for PhoXi's (0, 0, 0) and for non-finite ones), normals and confidence when the
+/// file has them. Decoded straight into these, with no per-vertex record in between.
+struct Vertices {
+    points: Vec<Option<[f32; 3]>>,
+    normals: Option<Vec<[f32; 3]>>,
+    conf: Option<Vec<f32>>,
+    /// Metres per file unit already applied to `points` (1 while the units are unknown).
+    scale: f32,
+}
+
+/// A point from its coordinates' bits, scaled: missing when one is not finite or all three
+/// are zero (PhoXi's no-return), as [`to_metres`] decides.
+fn point_from_bits(bits: [u32; 3], scale: f32) -> Option<[f32; 3]> {
+    const EXPONENT: u32 = 0x7f80_0000;
+    let [x, y, z] = bits;
+    let not_finite =
+        x & EXPONENT == EXPONENT || y & EXPONENT == EXPONENT || z & EXPONENT == EXPONENT;
+    let zero = (x | y | z) & !0x8000_0000 == 0;
+    if not_finite || zero {
+        None
+    } else {
+        Some([
+            f32::from_bits(x) * scale,
+            f32::from_bits(y) * scale,
+            f32::from_bits(z) * scale,
+        ])
+    }
+}
+
+impl Vertices {
+    fn with_capacity(n: usize, normals: bool, conf: bool) -> Self {
+        Self {
+            points: Vec::with_capacity(n),
+            normals: normals.then(|| Vec::with_capacity(n)),
+            conf: conf.then(|| Vec::with_capacity(n)),
+            scale: 1.0,
+        }
+    }
+
+    fn push(&mut self, v: &Vertex) {
+        self.points.push(to_metres(v.p, self.scale));
+        if let Some(n) = &mut self.normals {
+            n.push(v.n);
+        }
+        if let Some(c) = &mut self.conf {
+            c.push(v.conf);
+        }
+    }
+
+    fn from_parsed(parsed: &[Vertex], normals: bool, conf: bool, scale: f32) -> Self {
+        let mut out = Self::with_capacity(parsed.len(), normals, conf);
+        out.scale = scale;
+        for v in parsed {
+            out.push(v);
+        }
+        out
+    }
+}
+
 /// The vertex rows of a binary PLY whose vertex properties are all scalars (every PhoXi,
 /// PCL and Open3D export), decoded straight from the bytes: the same values as the
 /// parser's per-property reads at a fraction of their cost, since a row is fixed-size and
-/// only the fields kept are touched. Advances `payload` past the rows; `None` (nothing
-/// consumed) for ASCII, lists or rows the bytes do not hold, left to the parser.
-fn read_binary_vertices(payload: &mut &[u8], e: &ElementDef, enc: Encoding) -> Option<Vec<Vertex>> {
+/// only the fields kept are touched; `x y z` as three consecutive floats (PhoXi's layout)
+/// are read without any per-field dispatch. Advances `payload` past the rows; `None`
+/// (nothing consumed) for ASCII, lists or rows the bytes do not hold, left to the parser.
+fn read_binary_vertices(
+    payload: &mut &[u8],
+    e: &ElementDef,
+    enc: Encoding,
+    normals: bool,
+    conf: bool,
+    scale: f32,
+) -> Option<Vertices> {
     let big_endian = match enc {
         Encoding::BinaryLittleEndian => false,
         Encoding::BinaryBigEndian => true,
         Encoding::Ascii => return None,
     };
     let mut fields = Vec::new();
+    let mut xyz_at = [None; 3];
     let mut stride = 0usize;
     for (key, p) in &e.properties {
         let PropertyType::Scalar(t) = &p.data_type else {
             return None;
         };
         if let Some(s) = slot(key) {
+            if let (Slot::P(a), ScalarType::Float) = (s, t) {
+                xyz_at[a] = Some(stride);
+            }
             fields.push((s, stride, t.clone()));
         }
         stride += usize::try_from(scalar_size(t)).ok()?;
     }
     let len = e.count.checked_mul(stride)?;
     let rows = payload.get(..len)?;
-    let mut vertices = Vec::with_capacity(e.count);
+    let mut out = Vertices::with_capacity(e.count, normals, conf);
+    out.scale = scale;
     if stride == 0 {
-        vertices.resize(e.count, Vertex::default());
-    } else {
-        for row in rows.chunks_exact(stride) {
-            let mut v = Vertex::default();
-            for (s, at, t) in &fields {
-                let x = scalar_f32(t, &row[*at..], big_endian);
-                match *s {
-                    Slot::P(i) => v.p[i] = x,
-                    Slot::N(i) => v.n[i] = x,
-                    Slot::Conf => v.conf = x,
-                }
-            }
-            vertices.push(v);
+        for _ in 0..e.count {
+            out.push(&Vertex::default());
         }
+    } else if let ([Some(x), Some(y), Some(z)], None, None) = (xyz_at, &out.normals, &out.conf) {
+        if y == x + 4 && z == x + 8 {
+            // Offsets x..x + 12 lie inside every row (they are fields of the stride).
+            let decode = |r: &[u8]| {
+                let mut b = [0u8; 12];
+                b.copy_from_slice(&r[x..x + 12]);
+                let word = |k: usize| {
+                    let w = [b[k], b[k + 1], b[k + 2], b[k + 3]];
+                    if big_endian {
+                        u32::from_be_bytes(w)
+                    } else {
+                        u32::from_le_bytes(w)
+                    }
+                };
+                point_from_bits([word(0), word(4), word(8)], scale)
+            };
+            out.points.extend(rows.chunks_exact(stride).map(decode));
+        } else {
+            decode_rows(rows, stride, &fields, big_endian, &mut out);
+        }
+    } else {
+        decode_rows(rows, stride, &fields, big_endian, &mut out);
     }
     *payload = &payload[len..];
-    Some(vertices)
+    Some(out)
+}
+
+/// Fixed-size rows field by field, for any scalar types and order.
+fn decode_rows(
+    rows: &[u8],
+    stride: usize,
+    fields: &[(Slot, usize, ScalarType)],
+    big_endian: bool,
+    out: &mut Vertices,
+) {
+    for row in rows.chunks_exact(stride) {
+        let mut v = Vertex::default();
+        for (s, at, t) in fields {
+            let x = scalar_f32(t, &row[*at..], big_endian);
+            match *s {
+                Slot::P(i) => v.p[i] = x,
+                Slot::N(i) => v.n[i] = x,
+                Slot::Conf => v.conf = x,
+            }
+        }
+        out.push(&v);
+    }
 }
 
 /// Parses "Photoneo PLY PointCloud ( Width = 2064; Height = 1544)".
@@ -369,18 +475,44 @@ pub fn read_ply_with_units(bytes: &[u8], units: Units) -> Result<Cloud, ReadErro
 
     let rparser = Parser::<Record>::new();
     let dparser = Parser::<DefaultElement>::new();
-    let mut vertices: Vec<Vertex> = Vec::new();
+    // The units, when the header already tells them (a PhoXi comment means millimetres):
+    // the points are scaled as they are decoded.
+    let phoxi_comment = header
+        .comments
+        .iter()
+        .any(|c| parse_phoxi_comment(c).is_some());
+    let units_in_header = units != Units::Auto || phoxi_comment;
+    let early_scale = match units {
+        Units::Millimetres => 1e-3,
+        Units::Metres => 1.0,
+        Units::Auto if phoxi_comment => 1e-3,
+        Units::Auto => 1.0,
+    };
+    let mut vertices = Vertices::with_capacity(0, has_normals, has_conf);
     let mut camera: Option<Record> = None;
     let mut frame: Option<Record> = None;
     let mut range_grid: Option<Vec<RangeCell>> = None;
     for e in header.elements.values() {
         match e.name.as_str() {
             "vertex" => {
-                vertices = match read_binary_vertices(reader.get_mut(), e, header.encoding) {
+                let fast = read_binary_vertices(
+                    reader.get_mut(),
+                    e,
+                    header.encoding,
+                    has_normals,
+                    has_conf,
+                    early_scale,
+                );
+                vertices = match fast {
                     Some(v) => v,
-                    None => vparser
-                        .read_payload_for_element(&mut reader, e, &header)
-                        .map_err(ply_err)?,
+                    None => Vertices::from_parsed(
+                        &vparser
+                            .read_payload_for_element(&mut reader, e, &header)
+                            .map_err(ply_err)?,
+                        has_normals,
+                        has_conf,
+                        early_scale,
+                    ),
                 };
             }
             "camera_matrix" | "phoxi_frame_params" | "distortion_matrix" => {
@@ -444,49 +576,55 @@ pub fn read_ply_with_units(bytes: &[u8], units: Units) -> Result<Cloud, ReadErro
                 found: grid.len() as u64,
             });
         }
+        let n = vertices.points.len();
         let mut cells = Vec::with_capacity(grid.len());
         for (pixel, cell) in grid.iter().enumerate() {
             cells.push(match cell.vertex {
                 None => None,
-                Some(i) => match usize::try_from(i).ok().filter(|&i| i < vertices.len()) {
-                    Some(i) => Some(vertices[i]),
+                Some(i) => match usize::try_from(i).ok().filter(|&i| i < n) {
+                    Some(i) => Some(i),
                     None => {
                         return Err(ReadError::Invalid(format!(
-                            "range_grid cell {pixel} names vertex {i} of {}",
-                            vertices.len()
+                            "range_grid cell {pixel} names vertex {i} of {n}"
                         )))
                     }
                 },
             });
         }
-        // Missing pixels as NaN, which `to_metres` marks as missing.
-        vertices = cells
-            .into_iter()
-            .map(|c| {
-                c.unwrap_or(Vertex {
-                    p: [f32::NAN; 3],
-                    n: [f32::NAN; 3],
-                    conf: 0.0,
-                })
-            })
-            .collect();
+        // Missing pixels: no point, NaN normals, confidence 0.
+        vertices = Vertices {
+            points: cells
+                .iter()
+                .map(|c| c.and_then(|i| vertices.points[i]))
+                .collect(),
+            normals: vertices.normals.map(|v| {
+                cells
+                    .iter()
+                    .map(|c| c.map_or([f32::NAN; 3], |i| v[i]))
+                    .collect()
+            }),
+            conf: vertices
+                .conf
+                .map(|v| cells.iter().map(|c| c.map_or(0.0, |i| v[i])).collect()),
+            scale: vertices.scale,
+        };
     }
     let raster = raster.or(pcl);
 
     let (width, height) = match raster {
         Some((w, h)) => {
             let expected = (w as u64).saturating_mul(h as u64);
-            if expected != vertices.len() as u64 || w == 0 || h == 0 {
+            if expected != vertices.points.len() as u64 || w == 0 || h == 0 {
                 return Err(ReadError::RasterMismatch {
                     width: w,
                     height: h,
                     expected,
-                    found: vertices.len() as u64,
+                    found: vertices.points.len() as u64,
                 });
             }
             (w, h)
         }
-        None => (vertices.len(), 1),
+        None => (vertices.points.len(), 1),
     };
 
     let units = if phoxi && units == Units::Auto {
@@ -494,15 +632,24 @@ pub fn read_ply_with_units(bytes: &[u8], units: Units) -> Result<Cloud, ReadErro
     } else {
         units
     };
-    let scale = units.scale_for(
-        vertices
-            .iter()
-            .map(|v| v.p)
-            .filter(|p| *p != [0.0, 0.0, 0.0]),
-    );
-
-    let points_cam: Vec<Option<[f32; 3]>> =
-        vertices.iter().map(|v| to_metres(v.p, scale)).collect();
+    let Vertices {
+        points: mut points_cam,
+        normals,
+        conf,
+        scale: applied,
+    } = vertices;
+    if !units_in_header {
+        // Units the header did not tell: from a `phoxi_frame_params` element or the points,
+        // applied now (the points are still in file units).
+        let scale = units.scale_for(points_cam.iter().flatten().copied());
+        if scale != 1.0 {
+            for p in points_cam.iter_mut().flatten() {
+                *p = [p[0] * scale, p[1] * scale, p[2] * scale];
+            }
+        }
+    } else {
+        debug_assert_eq!(applied, units.scale_for(core::iter::empty()));
+    }
     let intrinsics = match camera {
         Some(k) => Some(intrinsics_from_camera_matrix(&k, width, height)?),
         None => None,
@@ -511,8 +658,8 @@ pub fn read_ply_with_units(bytes: &[u8], units: Units) -> Result<Cloud, ReadErro
         width,
         height,
         points_cam,
-        normals_cam: has_normals.then(|| vertices.iter().map(|v| v.n).collect()),
-        confidence: has_conf.then(|| vertices.iter().map(|v| v.conf).collect()),
+        normals_cam: normals,
+        confidence: conf,
         intrinsics,
     };
     compact_unorganised(&mut cloud);
@@ -742,26 +889,86 @@ mod tests {
                 let header = parser.read_header(&mut reader).unwrap();
                 let e = &header.elements["vertex"];
                 let v = if fast {
-                    read_binary_vertices(reader.get_mut(), e, header.encoding).unwrap()
-                } else {
-                    parser
-                        .read_payload_for_element(&mut reader, e, &header)
+                    read_binary_vertices(reader.get_mut(), e, header.encoding, true, true, 1.0)
                         .unwrap()
+                } else {
+                    Vertices::from_parsed(
+                        &parser
+                            .read_payload_for_element(&mut reader, e, &header)
+                            .unwrap(),
+                        true,
+                        true,
+                        1.0,
+                    )
                 };
                 assert!(reader.get_ref().is_empty());
                 v
             };
             let (fast, slow) = (parse(true), parse(false));
-            assert_eq!(fast.len(), 7);
-            for (a, b) in fast.iter().zip(&slow) {
-                let bits = |v: &Vertex| {
-                    let mut all = v.p.to_vec();
-                    all.extend(v.n);
-                    all.push(v.conf);
-                    all.into_iter().map(f32::to_bits).collect::<Vec<_>>()
-                };
-                assert_eq!(bits(a), bits(b));
+            assert_eq!(fast.points.len(), 7);
+            assert_eq!(vertex_bits(&fast), vertex_bits(&slow));
+        }
+    }
+
+    /// Every channel's bits, a missing point as NaN bits.
+    fn vertex_bits(v: &Vertices) -> Vec<u32> {
+        let mut all = Vec::new();
+        for p in &v.points {
+            all.extend(p.unwrap_or([f32::NAN; 3]).map(f32::to_bits));
+        }
+        for n in v.normals.iter().flatten() {
+            all.extend(n.map(f32::to_bits));
+        }
+        all.extend(v.conf.iter().flatten().map(|c| c.to_bits()));
+        all
+    }
+
+    /// PhoXi's layout (`x y z` consecutive floats, then other fields) takes the undispatched
+    /// path and reads as the parser does, zero and non-finite points missing, either order.
+    #[test]
+    fn consecutive_float_xyz_rows_decode_as_the_parser_reads_them() {
+        let props = "property uchar red\nproperty float x\nproperty float y\nproperty float z\n\
+                     property float Depth32\n";
+        for (big, name) in [(false, "binary_little_endian"), (true, "binary_big_endian")] {
+            let mut bytes =
+                format!("ply\nformat {name} 1.0\nelement vertex 5\n{props}end_header\n")
+                    .into_bytes();
+            let rows: [[f32; 3]; 5] = [
+                [1.5, -2.25, 900.125],
+                [0.0, 0.0, 0.0],
+                [f32::NAN, 1.0, 2.0],
+                [-0.0, 0.0, 0.0],
+                [3.0e-3, f32::INFINITY, 1.0],
+            ];
+            for (i, r) in rows.iter().enumerate() {
+                bytes.push(i as u8);
+                for v in r.iter().chain(&[7.5f32]) {
+                    if big {
+                        bytes.extend_from_slice(&v.to_be_bytes());
+                    } else {
+                        bytes.extend_from_slice(&v.to_le_bytes());
+                    }
+                }
             }
+            let mut reader = Reader::new(&bytes[..]);
+            let parser = Parser::<Vertex>::new();
+            let header = parser.read_header(&mut reader).unwrap();
+            let e = &header.elements["vertex"];
+            let mut payload = *reader.get_ref();
+            let fast =
+                read_binary_vertices(&mut payload, e, header.encoding, false, false, 1e-3).unwrap();
+            assert!(payload.is_empty());
+            let slow = Vertices::from_parsed(
+                &parser
+                    .read_payload_for_element(&mut reader, e, &header)
+                    .unwrap(),
+                false,
+                false,
+                1e-3,
+            );
+            assert_eq!(vertex_bits(&fast), vertex_bits(&slow));
+            let valid: Vec<bool> = fast.points.iter().map(Option::is_some).collect();
+            assert_eq!(valid, [true, false, false, false, false]);
         }
     }
 }
