@@ -215,6 +215,73 @@ mod tests {
     use super::*;
 
     #[test]
+    fn every_limit_is_accepted_at_its_edge() {
+        let d = Config::default();
+        let edges = [
+            Config {
+                push_height_fraction: 1.0,
+                ..d
+            },
+            Config {
+                min_push_height: 0.03,
+                max_push_height: 0.03,
+                ..d
+            },
+            Config {
+                min_push_travel: d.push_length,
+                ..d
+            },
+            Config {
+                max_push_length: d.push_length,
+                ..d
+            },
+            Config {
+                free_space_refinements: 8,
+                ..d
+            },
+        ];
+        for c in edges {
+            assert_eq!(c.check(), Ok(()), "{c:?}");
+        }
+        let zero_fraction = Config {
+            push_height_fraction: 0.0,
+            ..d
+        };
+        assert_eq!(zero_fraction.check(), Err(ConfigError::PushHeightFraction));
+    }
+
+    #[test]
+    fn errors_read_as_text() {
+        extern crate alloc;
+        use alloc::string::ToString;
+        let cases = [
+            (
+                ConfigError::Length("standoff"),
+                "config `standoff` must be a finite length in 0..=10 m",
+            ),
+            (
+                ConfigError::PushHeightFraction,
+                "config `push_height_fraction` must lie in (0, 1]",
+            ),
+            (
+                ConfigError::PushHeightRange,
+                "config `min_push_height` exceeds `max_push_height`",
+            ),
+            (
+                ConfigError::PushLengthRange,
+                "config lengths must satisfy min_push_travel <= push_length <= max_push_length",
+            ),
+            (
+                ConfigError::Count("search_directions"),
+                "config `search_directions` is out of its range",
+            ),
+        ];
+        for (e, text) in cases {
+            assert_eq!(e.to_string(), text);
+        }
+    }
+
+    #[test]
     fn default_is_valid() {
         assert_eq!(Config::default().check(), Ok(()));
     }
