@@ -66,3 +66,38 @@ pub(crate) fn clamp(v: f32, lo: f32, hi: f32) -> f32 {
 pub(crate) fn cosine(a: V2, b: V2) -> f32 {
     clamp(a.dot(&b), -1.0, 1.0)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_vector_of_exactly_the_length_tolerance_has_no_direction() {
+        let v = V2::new(LENGTH_EPS, 0.0);
+        assert_eq!(norm(v), LENGTH_EPS);
+        assert_eq!(unit(v), None);
+        assert_eq!(unit(V2::new(3.0, 4.0)), Some(V2::new(0.6, 0.8)));
+        assert_eq!(unit(V2::new(f32::INFINITY, 0.0)), None);
+    }
+
+    #[test]
+    fn rotation_by_hand() {
+        let quarter = core::f32::consts::FRAC_PI_2;
+        let r = rotate(V2::new(2.0, 1.0), quarter);
+        assert!((r - V2::new(-1.0, 2.0)).norm() < 1e-6, "{r:?}");
+        let r = rotate(V2::new(2.0, 0.0), -quarter);
+        assert!((r - V2::new(0.0, -2.0)).norm() < 1e-6, "{r:?}");
+    }
+
+    #[test]
+    fn cosines_by_hand_and_limited_to_one() {
+        let x = V2::new(1.0, 0.0);
+        assert_eq!(cosine(x, V2::new(0.0, 1.0)), 0.0);
+        assert_eq!(cosine(x, -x), -1.0);
+        assert!((cosine(V2::new(0.6, 0.8), V2::new(0.8, 0.6)) - 0.96).abs() < 1e-6);
+        // Unit vectors rounded a little long: the product passes 1 and is limited to it.
+        let long = V2::new(1.000_001, 0.0);
+        assert_eq!(cosine(long, long), 1.0);
+        assert_eq!(cosine(long, -long), -1.0);
+    }
+}
