@@ -46,3 +46,45 @@ pub fn free_space_point<const K: usize, const P: usize>(
     let ctx = Context { scene, config };
     ctx.free_space_point(i).map(|p| [p.x, p.y])
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::{Bin, Pusher};
+
+    /// Two 4 cm squares 16 cm apart along x in the tote.
+    fn pair() -> Scene<2, 32> {
+        let square = |cx: f32| {
+            core::array::from_fn::<_, 25, _>(|k| {
+                let (a, b) = ((k % 5) as f32 / 4.0, (k / 5) as f32 / 4.0);
+                [cx - 0.02 + 0.04 * a, 0.18 + 0.04 * b, 0.04]
+            })
+        };
+        let mut s = Scene::new(Bin::TOTE, Pusher::default()).unwrap();
+        s.add_cluster(&square(0.1)).unwrap();
+        s.add_cluster(&square(0.3)).unwrap();
+        s
+    }
+
+    #[test]
+    fn each_step_measures_what_the_planner_does() {
+        let s = pair();
+        let near = |v: Option<f32>, want: f32| v.is_some_and(|v| (v - want).abs() < 1e-4);
+        assert!(near(gap(&s, 0, 1, [0.0, 0.0]), 0.16));
+        // The first square moved 5 cm toward the second.
+        assert!(near(gap(&s, 0, 1, [0.05, 0.0]), 0.11));
+        assert_eq!(gap(&s, 0, 2, [0.0, 0.0]), None);
+        assert!(near(time_of_impact(&s, 0, 1, [1.0, 0.0]), 0.16));
+        assert_eq!(time_of_impact(&s, 0, 1, [-1.0, 0.0]), None);
+        assert_eq!(time_of_impact(&s, 2, 1, [1.0, 0.0]), None);
+        let config = Config::default();
+        let ctx = Context {
+            scene: &s,
+            config: &config,
+        };
+        let p = ctx.free_space_point(0).unwrap();
+        assert_eq!(free_space_point(&s, &config, 0), Some([p.x, p.y]));
+        assert!(p.x > 0.0 && p.y > 0.0 && p.x < 0.5 && p.y < 0.4, "{p:?}");
+        assert_eq!(free_space_point(&s, &config, 2), None);
+    }
+}
