@@ -15,7 +15,8 @@
 //! `--still-tolerance M`, `--still-angle DEGREES` and `--still-window STEPS` change the still-window rest rule
 //! (`--still-window 0` turns it off); `--contact-hz HZ` the contacts' natural frequency and
 //! `--contact-damping RATIO` their damping ratio; `--substeps N` the solver's substeps per step
-//! and `--pgs N` its Gauss-Seidel passes in each.
+//! and `--pgs N` its Gauss-Seidel passes in each (drops and pushes alike); `--back-off` backs
+//! a stalled pusher off before it is raised (`PushParams::back_off_on_stall`).
 //! Prints one line per unsettled heap or push and a summary with the process CPU seconds.
 //! `--diagnose` also prints, for each object named as still moving, what it is (mesh, convex
 //! pieces), what it touches, and its speeds and displacement over one more rest window
@@ -266,27 +267,26 @@ fn tilt_deg(o: &budge_sim::state::ObjectState) -> f32 {
 }
 
 /// The `contacts` subcommand (see the module doc).
-fn contacts(lib: &Library, sim: SimParams) -> Result<(), Box<dyn core::error::Error>> {
+fn contacts(lib: &Library, params: &PushParams) -> Result<(), Box<dyn core::error::Error>> {
     use budge_sim::heap::SINK_TOLERANCE;
     use budge_sim::push::{execute_push, Segment};
     use budge_sim::state::BinSpec;
     let bin = BinSpec::default();
     let pusher = budge::Pusher::default();
-    let params = PushParams {
-        sim,
-        ..PushParams::default()
-    };
+    let sim = params.sim;
     let lowest = |state: &HeapState, shapes: &[ObjectShape]| -> Result<f32, SimError> {
         let w = World::from_state(state, shapes, sim)?;
         Ok(w.object_states()[0].1.mins.z)
     };
     println!(
-        "contacts {} Hz, damping ratio {}, dt {:.5} s, {} substeps of {} PGS passes",
+        "contacts {} Hz, damping ratio {}, dt {:.5} s, {} substeps of {} PGS passes, back-off \
+         on stall {}",
         sim.contact_frequency,
         sim.contact_damping_ratio,
         sim.dt,
         sim.solver_iterations,
-        sim.pgs_iterations
+        sim.pgs_iterations,
+        params.back_off_on_stall
     );
     // A 5 g tile under a 100 g cube 1.1 cm from the wall, the cube pushed 6 cm into it.
     let x = bin.max[0] - 0.011 - 0.025;
@@ -297,7 +297,7 @@ fn contacts(lib: &Library, sim: SimParams) -> Result<(), Box<dyn core::error::Er
         start: [back - 0.02, 0.2, 0.02],
         end: [back + 0.06, 0.2, 0.02],
     };
-    let out = execute_push(&state, &shapes, seg, &pusher, &params)?;
+    let out = execute_push(&state, &shapes, seg, &pusher, params)?;
     let kept = budge_sim::heap::kept_shapes(&state, &shapes, &out.state);
     let pushed = if out.state.objects.iter().any(|o| o.id == 0) {
         format!("{:.2} mm", lowest(&out.state, &kept)? * 1e3)
@@ -320,7 +320,7 @@ fn contacts(lib: &Library, sim: SimParams) -> Result<(), Box<dyn core::error::Er
         start: [0.25, 0.2, 0.01],
         end: [end, 0.2, 0.01],
     };
-    let out = execute_push(&state, &shapes, seg, &pusher, &params)?;
+    let out = execute_push(&state, &shapes, seg, &pusher, params)?;
     match out.state.objects.first() {
         Some(o) => println!(
             "  box into a wall at 1 cm: front {:+.2} mm from the wall, tilt {:.1} deg, {}",
@@ -338,7 +338,7 @@ fn contacts(lib: &Library, sim: SimParams) -> Result<(), Box<dyn core::error::Er
             start: [back - 0.02, 0.2, z],
             end: [back + 0.06, 0.2, z],
         };
-        let out = execute_push(&state, &shapes, seg, &pusher, &params)?;
+        let out = execute_push(&state, &shapes, seg, &pusher, params)?;
         match out.state.objects.first() {
             Some(o) => println!(
                 "  box 6 cm into a wall at {:.1} cm: {}, front {:+.2} mm, tilt {:.1} deg, centre height {:.2} mm",
@@ -419,12 +419,18 @@ fn main() -> Result<(), Box<dyn core::error::Error>> {
     if let Some(w) = value("--still-window") {
         sim.still_window_steps = w.parse()?;
     }
+    // The pushes run with the same physics as the drops.
+    let push = PushParams {
+        back_off_on_stall: args.iter().any(|a| a == "--back-off"),
+        sim,
+        ..PushParams::default()
+    };
     let lib = match value("--assets") {
         Some(p) => Library::open(&PathBuf::from(p))?,
         None => Library::bundled()?,
     };
     match args.first().map(String::as_str) {
-        Some("contacts") => contacts(&lib, sim)?,
+        Some("contacts") => contacts(&lib, &push)?,
         Some("drops") => {
             let drops: u64 = value("--drops").map_or(Ok(3), |v| v.parse())?;
             let (mut total, mut unsettled, mut stilled) = (0, 0, 0);
@@ -490,7 +496,7 @@ fn main() -> Result<(), Box<dyn core::error::Error>> {
                     &budge::Policy::ALL,
                     seed,
                     &budge::Config::default(),
-                    &PushParams::default(),
+                    &push,
                 )?;
                 for (policy, r) in runs {
                     let PolicyResult::Pushed(run) = r else {

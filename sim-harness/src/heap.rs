@@ -347,7 +347,8 @@ pub fn sunk_depths(world: &World, ids: &[u32]) -> Vec<f32> {
 /// rapier's contacts are compliant (30 Hz), relative to each body's mass: under the weight of a
 /// heap a light bottom object rests up to ~2.5 mm inside the floor (a 5 g tile under a 100 g
 /// cube, `tests/push.rs`; the 1000-heap study lost two light objects at 3.05 and 3.3 mm).
-/// Stiffer contacts (120 Hz) remove that but tip a box pushed into a wall (README).
+/// Stiffer contacts (120 Hz) remove that but settle fewer heaps and tip a box pushed into a wall
+/// unless the pusher backs off (README, "Contact stiffness and sinking").
 pub const SINK_TOLERANCE: f32 = 0.003;
 
 /// Ids of objects outside the bin (centre outside the inner rectangle, or resting on or above

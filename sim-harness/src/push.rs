@@ -76,6 +76,12 @@ pub struct PushParams {
     /// Steps the contact force is averaged over before it is compared with `max_force`, at
     /// least 1.
     pub force_window_steps: usize,
+    /// After a stall while pushing, back off along the push (at `speed`, at most
+    /// `force_window_steps` steps, until the contact force is under a tenth of `max_force`)
+    /// before raising, as a controller that stops on force does. Off by default: at the
+    /// default 30 Hz contacts it changes no test's outcome, and it is what lets stiffer contacts
+    /// stall a box against a wall without tipping it (README, "Contact stiffness and sinking").
+    pub back_off_on_stall: bool,
     /// Physics settings.
     pub sim: SimParams,
 }
@@ -99,6 +105,7 @@ impl Default for PushParams {
             // 8 steps = 33 ms at 240 Hz: a 30 Hz low-pass, as a wrist force sensor's
             // controller filters its signal before it acts on a threshold.
             force_window_steps: 8,
+            back_off_on_stall: false,
             sim: SimParams::default(),
         }
     }
@@ -430,6 +437,22 @@ pub fn execute_push(
         }
     }
     let stop = p.centre;
+    // A controller that stops on force backs off before it lifts (`back_off_on_stall`): the
+    // pusher returns along the push at its speed, for at most the force window's steps, until
+    // the contact force on it falls under a tenth of the limit, so raising does not drag up an
+    // object still squeezed against it.
+    if params.back_off_on_stall && stalled_at.is_some_and(|s| s[2] <= z) {
+        for _ in 0..params.force_window_steps {
+            let c = p.centre;
+            let back = params.speed * dt;
+            let to = [c[0] - back * dir[0], c[1] - back * dir[1], c[2]];
+            p.step_to(&mut world, to, first);
+            motion_steps += 1;
+            if world.contact_force_on(p.body) < 0.1 * params.max_force {
+                break;
+            }
+        }
+    }
     // The first raising step's detection sees the pose where the push stopped.
     motion_steps += p.vertical(
         &mut world,

@@ -358,3 +358,52 @@ fn a_light_object_under_a_pushed_one_is_not_driven_through_the_floor() {
     assert!(stalled.is_some(), "the push should stall at the wall");
     assert!(settled > -1e-3 && pushed > -1e-3, "{settled} {pushed}");
 }
+
+/// Stiffer contacts and the back-off: at 120 Hz a 4 cm box stalled against a wall at 1 cm height
+/// is tipped over when the pusher is raised still squeezing it; a pusher that backs off on the
+/// stall first (`PushParams::back_off_on_stall`) leaves it upright at the wall.
+#[test]
+fn backing_off_a_stall_keeps_a_box_upright_under_stiff_contacts() {
+    let lib = Library::bundled().unwrap();
+    let bin = BinSpec::default();
+    let (state, shapes) = cube_at(&lib, bin.max[0] - 0.011 - HALF);
+    let pusher = budge::Pusher::default();
+    let back = state.objects[0].translation[0] - HALF - 0.5 * pusher.thickness;
+    let seg = Segment {
+        start: [back - 0.02, 0.2, 0.01],
+        end: [back + 0.06, 0.2, 0.01],
+    };
+    let sim = SimParams {
+        contact_frequency: 120.0,
+        ..SimParams::default()
+    };
+    // The angle of the box's local z axis from the vertical, degrees.
+    let tilt = |back_off_on_stall: bool| {
+        let params = PushParams {
+            sim,
+            back_off_on_stall,
+            ..PushParams::default()
+        };
+        let out = execute_push(&state, &shapes, seg, &pusher, &params).unwrap();
+        assert!(
+            out.stalled_at.is_some(),
+            "the push should stall at the wall"
+        );
+        assert!(out.report.escaped.is_empty() && out.report.sunk.is_empty());
+        let o = &out.state.objects[0];
+        let [x, y, _, _] = o.rotation;
+        let front = o.translation[0] + HALF;
+        (
+            (1.0 - 2.0 * (x * x + y * y))
+                .clamp(-1.0, 1.0)
+                .acos()
+                .to_degrees(),
+            front,
+        )
+    };
+    let (tipped, _) = tilt(false);
+    assert!(tipped > 45.0, "tilt {tipped} deg without the back-off");
+    let (upright, front) = tilt(true);
+    assert!(upright < 2.0, "tilt {upright} deg with the back-off");
+    assert!((front - bin.max[0]).abs() < 0.002, "box front at {front} m");
+}

@@ -57,8 +57,9 @@ impl Default for SimParams {
             // body's own mass (stiffness m (2 pi f)^2), so a light object under a heavy one
             // sinks in proportion to the load over its own weight: a 5 g tile under a 100 g
             // cube rests 2.5 mm inside the floor at 30 Hz, 0.8 mm at 120 Hz (`tests/push.rs`).
-            // 120 Hz is not the default: with it a box pushed into a wall at 1 cm tips over and
-            // cylinders lying on their side roll on for the whole 6 s cap (README).
+            // 120 Hz is not the default: with it a box pushed into a wall at 1 cm tips over
+            // (unless the pusher backs off on the stall), 98 of 100 heaps settle and stalls are
+            // 4x as many (README, "Contact stiffness and sinking").
             contact_frequency: 30.0,
             contact_damping_ratio: 5.0,
             gravity: 9.81,
