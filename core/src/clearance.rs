@@ -18,10 +18,18 @@
 //! 5. with [`TargetAtWall::Stop`] (the default), the target's footprint, carried along the
 //!    push from first contact to the end, stays `collision_margin` inside the walls.
 //!
-//! Distances and times of impact come from parry2d's GJK on the footprint [`Hull`]s.
+//! First contact with the target (conditions 3 and 4) is found on its contact part
+//! ([`Footprint::contact`]), the points at or above the push height the fingers can meet, so
+//! a low part of the target reaching under the fingers (a flange, a lying handle) neither
+//! counts as met nor as travel; obstacles and the lowered pusher are checked against whole
+//! footprints, which contain every part the fingers could meet. A push above the height a
+//! footprint's contact part was built for (a scene built with another configuration than the
+//! planner's: use [`Scene::with_config`]) is met on the whole footprint, the paper's model.
 //!
-//! What these conditions cannot promise (a footprint spans all of an object's heights; the
-//! target's own motion; objects a scan does not show) is listed in the crate's README,
+//! Distances and times of impact come from parry2d's GJK on the footprint [`Hull`](crate::Hull)s.
+//!
+//! What these conditions cannot promise (the target's own motion; objects a scan does not
+//! show) is listed in the crate's README,
 //! "What the clearance checker promises, and what it cannot", and measured in physics by
 //! `budge-sim validate`.
 
@@ -119,12 +127,17 @@ pub struct Contact {
 /// The height a target is pushed at: `push_height_fraction` of its top height, clamped to
 /// `min_push_height..=max_push_height`; `None` when that is not at least 2 mm below its top.
 pub fn push_height(footprint: &Footprint, config: &Config) -> Option<f32> {
+    height_for_top(footprint.top_height, config)
+}
+
+/// [`push_height`] of a cluster whose top is at `top` (m).
+pub(crate) fn height_for_top(top: f32, config: &Config) -> Option<f32> {
     let z = crate::geometry::clamp(
-        footprint.top_height * config.push_height_fraction,
+        top * config.push_height_fraction,
         config.min_push_height,
         config.max_push_height,
     );
-    (z <= footprint.top_height - MIN_FINGER_OVERLAP).then_some(z)
+    (z <= top - MIN_FINGER_OVERLAP).then_some(z)
 }
 
 /// Slack (m) on bounding-circle tests that skip a GJK: wide enough for the rounding of radii
@@ -195,7 +208,17 @@ pub fn check<const K: usize, const P: usize>(
     }
     // The pusher's local +x is the push direction.
     let forward = V2::new(1.0, 0.0);
-    let contact = time_of_impact(&to_local, &shape, &goal.hull, forward)
+    // The target is met where the fingers meet its contact part (its points at or above
+    // the push height), not where they pass over a lower part of its footprint; above the
+    // height the part was built for, only the whole footprint is known.
+    let contact_part;
+    let met = if z <= goal.contact_height {
+        contact_part = goal.contact.widened();
+        &contact_part
+    } else {
+        &goal.hull
+    };
+    let contact = time_of_impact(&to_local, &shape, met, forward)
         .filter(|&t| t <= length)
         .ok_or(Inadmissible::MissesTarget)?;
     if length - contact < config.min_push_travel - LENGTH_EPS {
@@ -827,5 +850,100 @@ mod tests {
         let p = Pusher::default();
         let t = max_travel(&BIN, &p, V2::new(0.1, 0.2), V2::new(1.0, 0.0), 0.003);
         assert!((t - (0.5 - 0.003 - 0.008 - 0.1)).abs() < 1e-6, "{t}");
+    }
+
+    /// A 4 x 4 cm block 6 cm tall over x 0.22..0.26, y 0.18..0.22, with a flange 5 mm high
+    /// reaching 8 cm toward -x (to x 0.14) under the fingers of a push at 3 cm.
+    fn flanged() -> [[f32; 3]; 8] {
+        [
+            [0.22, 0.18, 0.06],
+            [0.26, 0.18, 0.06],
+            [0.26, 0.22, 0.06],
+            [0.22, 0.22, 0.06],
+            [0.14, 0.18, 0.005],
+            [0.14, 0.22, 0.005],
+            [0.26, 0.18, 0.0],
+            [0.26, 0.22, 0.0],
+        ]
+    }
+
+    fn flanged_scene(neighbour: Option<[[f32; 3]; 4]>) -> Scene<4, 16> {
+        let mut s = Scene::new(BIN, Pusher::default()).unwrap();
+        s.add_cluster(&flanged()).unwrap();
+        if let Some(n) = neighbour {
+            s.add_cluster(&n).unwrap();
+        }
+        s
+    }
+
+    #[test]
+    fn the_target_is_met_where_the_fingers_meet_it_not_over_its_low_flange() {
+        let s = flanged_scene(None);
+        let c = Config::default();
+        let f = &s.footprints()[0];
+        assert_eq!(push_height(f, &c), Some(0.03));
+        assert_eq!(f.contact_height, 0.03);
+        // The contact part is the block's top; the footprint reaches the flange's edge.
+        assert_eq!(f.contact.support(-V2::x()), -0.22);
+        assert_eq!(f.hull.support(-V2::x()), -0.14);
+        // Fingers lowered 1 cm behind the flange (front face at 0.13) meet the block at 0.22.
+        let (start, end) = ([0.122, 0.2, 0.03], [0.232, 0.2, 0.03]);
+        let contact = check(&s, &c, 0, start, end, Strictness::Full).unwrap();
+        assert!(
+            (contact.travel_to_contact - 0.09).abs() < 1e-5,
+            "{contact:?}"
+        );
+        assert!(
+            (contact.travel_past_contact - 0.02).abs() < 1e-5,
+            "{contact:?}"
+        );
+        // 5 mm past the block is too short, though 9 cm past the flange's edge.
+        let short = [0.217, 0.2, 0.03];
+        assert_eq!(
+            check(&s, &c, 0, start, short, Strictness::Full),
+            Err(Inadmissible::TooShort)
+        );
+    }
+
+    #[test]
+    fn a_neighbour_over_the_targets_flange_is_met_first() {
+        // A tall neighbour standing over the flange, in the swept band, before the block.
+        let neighbour = square(0.185, 0.205, 0.01, 0.06);
+        let s = flanged_scene(Some(neighbour));
+        let c = Config::default();
+        let (start, end) = ([0.122, 0.2, 0.03], [0.30, 0.2, 0.03]);
+        assert_eq!(
+            check(&s, &c, 0, start, end, Strictness::Full),
+            Err(Inadmissible::FirstContact { cluster: 1 })
+        );
+        // The baseline's executable check does not ask for first contact.
+        assert!(check(&s, &c, 0, start, end, Strictness::Executable).is_ok());
+    }
+
+    #[test]
+    fn a_push_above_the_scenes_push_height_is_met_on_the_whole_footprint() {
+        let s = flanged_scene(None);
+        let c = Config::default();
+        let (start, end) = ([0.122, 0.2, 0.035], [0.232, 0.2, 0.035]);
+        let contact = check(&s, &c, 0, start, end, Strictness::Full).unwrap();
+        assert!(
+            (contact.travel_to_contact - 0.01).abs() < 1e-5,
+            "{contact:?}"
+        );
+        // Built for the planner's configuration, the scene's contact part is for 3.5 cm.
+        let high = Config {
+            push_height_fraction: 35.0 / 60.0,
+            ..c
+        };
+        let mut built = Scene::<4, 16>::with_config(BIN, Pusher::default(), &high).unwrap();
+        built.add_cluster(&flanged()).unwrap();
+        let z = push_height(&built.footprints()[0], &high).unwrap();
+        assert!((z - 0.035).abs() < 1e-6, "{z}");
+        let (start, end) = ([0.122, 0.2, z], [0.232, 0.2, z]);
+        let contact = check(&built, &high, 0, start, end, Strictness::Full).unwrap();
+        assert!(
+            (contact.travel_to_contact - 0.09).abs() < 1e-5,
+            "{contact:?}"
+        );
     }
 }

@@ -3,10 +3,15 @@
 //! The footprint is the convex hull of the cluster's points projected on the floor, held in a
 //! fixed capacity of [`HULL_CAPACITY`] vertices. It implements parry2d's [`SupportMap`], so
 //! parry's GJK answers distance and time-of-impact queries on it without allocating.
+//!
+//! Beside it each footprint keeps its contact part ([`Footprint::contact`]): a polygon inside
+//! the floor projection of the points at or above the cluster's push height, the part the
+//! lowered fingers can meet. The clearance checker finds the target's first contact on it.
 
 use nalgebra::{Point2, Vector2};
 use parry2d::shape::SupportMap;
 
+use crate::config::Config;
 use crate::geometry::{P2, V2};
 
 /// Most vertices a [`Hull`] holds. A cluster whose exact hull has more is replaced by the
@@ -15,15 +20,27 @@ use crate::geometry::{P2, V2};
 /// the cluster radius `r`: conservative for collision checking.
 pub const HULL_CAPACITY: usize = 32;
 
-/// Convex polygon in the floor plane, bin frame, metres; vertices counter-clockwise.
+/// Most vertices a contact polygon ([`Footprint::contact`]) holds. The polygon is the exact
+/// hull of its points when that fits, else lies inside it (see
+/// [`Hull::inner_of_points_above`]): a contact found on it comes no earlier than on the exact
+/// hull.
+pub const CONTACT_CAPACITY: usize = 16;
+const _: () = assert!(
+    CONTACT_CAPACITY <= HULL_CAPACITY,
+    "a contact part fits a footprint's"
+);
+
+/// Convex polygon in the floor plane, bin frame, metres; vertices counter-clockwise. At most
+/// `N` vertices: [`HULL_CAPACITY`] for a footprint, [`CONTACT_CAPACITY`] for its contact part.
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
-pub struct Hull {
-    vertices: heapless::Vec<[f32; 2], HULL_CAPACITY>,
+pub struct Hull<const N: usize = HULL_CAPACITY> {
+    vertices: heapless::Vec<[f32; 2], N>,
 }
 
-impl Hull {
-    /// The vertices, counter-clockwise, at least two (a segment) and at most [`HULL_CAPACITY`].
+impl<const N: usize> Hull<N> {
+    /// The vertices, counter-clockwise, at least one (a contact part may be a point) and at
+    /// most `N`; a footprint's hull has at least two (a segment).
     pub fn vertices(&self) -> &[[f32; 2]] {
         &self.vertices
     }
@@ -47,7 +64,90 @@ impl Hull {
             .map(|v| v[0] * dir.x + v[1] * dir.y)
             .fold(f32::NEG_INFINITY, f32::max)
     }
+}
 
+impl Hull<CONTACT_CAPACITY> {
+    /// The exact hull of the floor projection of the points at or above `height` when it has
+    /// at most [`CONTACT_CAPACITY`] vertices, else the polygon of their extremes along that
+    /// many directions at uniform angles ([`Self::extremes`]); both have input points as
+    /// corners, so they lie inside the exact hull. A single location is a point. `None` when
+    /// no point reaches `height`. Gift wrapping visits only the points outside their octagon
+    /// ([`wrap_candidates`]), and the extremes only those; with more than 64 of them the
+    /// extremes of all are taken. Work: at most `points * (CONTACT_CAPACITY + 3) + 64 * (2 *
+    /// CONTACT_CAPACITY + 1)` point visits.
+    pub(crate) fn inner_of_points_above(points: &[[f32; 3]], height: f32) -> Option<Self> {
+        let above = points.iter().filter(move |p| p[2] >= height);
+        let mut start = [f32::INFINITY; 2];
+        for p in above.clone() {
+            if p[0] < start[0] || (p[0] == start[0] && p[1] < start[1]) {
+                start = [p[0], p[1]];
+            }
+        }
+        if !start[0].is_finite() {
+            return None;
+        }
+        // Every hull vertex, so every extreme point, is a candidate. More than 64 points
+        // outside the octagon: more than 16 hull vertices, most likely, so no wrap.
+        match wrap_candidates_of(above.clone()) {
+            Some(c) => wrap(c.iter().copied(), start).or_else(|| Self::extremes(c.iter().copied())),
+            None => Self::extremes(above.map(|p| [p[0], p[1]])),
+        }
+    }
+
+    /// The polygon of the extremes of `points` (at least one) along [`CONTACT_CAPACITY`]
+    /// uniformly spaced directions, in counter-clockwise order, consecutive equal corners
+    /// merged. It lies inside their exact hull, by at most `r * (1 - cos(pi / 16))` (1.9 %)
+    /// on a circle of radius `r`; on points that are extreme along none of the directions
+    /// the gap is wider (at most `2 sin(pi / 32) d`, 0.2 d, for a part of diameter `d`).
+    fn extremes(points: impl Iterator<Item = [f32; 2]>) -> Option<Self> {
+        let step = core::f32::consts::TAU / CONTACT_CAPACITY as f32;
+        let mut normals = [V2::zeros(); CONTACT_CAPACITY];
+        for (k, n) in normals.iter_mut().enumerate() {
+            *n = crate::geometry::direction(step * k as f32);
+        }
+        let mut best = [f32::NEG_INFINITY; CONTACT_CAPACITY];
+        let mut corners = [[0.0f32; 2]; CONTACT_CAPACITY];
+        let mut any = false;
+        for p in points {
+            any = true;
+            for ((n, b), c) in normals.iter().zip(best.iter_mut()).zip(corners.iter_mut()) {
+                let d = p[0] * n.x + p[1] * n.y;
+                if d > *b {
+                    (*b, *c) = (d, p);
+                }
+            }
+        }
+        if !any {
+            return None;
+        }
+        // The extremes along directions in counter-clockwise order are hull vertices in
+        // counter-clockwise order (one vertex may be extreme along several directions).
+        let mut vertices: heapless::Vec<[f32; 2], CONTACT_CAPACITY> = heapless::Vec::new();
+        for c in corners {
+            if vertices.last() != Some(&c) {
+                // At most one corner per direction, so this push cannot fail.
+                let _ = vertices.push(c);
+            }
+        }
+        while vertices.len() > 1 && vertices.first() == vertices.last() {
+            vertices.pop();
+        }
+        Some(Self { vertices })
+    }
+
+    /// The same polygon in a footprint's capacity, so the clearance checker's GJK runs on one
+    /// shape type (one instance of parry's code in flash, not two).
+    pub(crate) fn widened(&self) -> Hull {
+        let mut vertices = heapless::Vec::new();
+        for v in &self.vertices {
+            // CONTACT_CAPACITY <= HULL_CAPACITY, so this push cannot fail.
+            let _ = vertices.push(*v);
+        }
+        Hull { vertices }
+    }
+}
+
+impl Hull {
     /// Builds the hull of `points` projected on the floor by gift wrapping (Jarvis march).
     ///
     /// Gift wrapping needs no buffer beyond the output and no sort, and is output-sensitive:
@@ -79,31 +179,7 @@ impl Hull {
     }
 
     fn wrap(points: impl Iterator<Item = [f32; 2]> + Clone, start: [f32; 2]) -> Option<Self> {
-        let mut vertices = heapless::Vec::new();
-        let mut current = start;
-        for _ in 0..=HULL_CAPACITY {
-            vertices.push(current).ok()?;
-            // Next vertex: every other point lies to the left of current -> next; among
-            // collinear candidates take the farthest so collinear points are skipped.
-            let mut rest = points.clone();
-            let mut next = rest.by_ref().find(|&q| q != current)?;
-            // `next - current`, kept rather than recomputed per point (the same values).
-            let (mut ax, mut ay) = (next[0] - current[0], next[1] - current[1]);
-            for q in rest {
-                let (bx, by) = (q[0] - current[0], q[1] - current[1]);
-                let cross = ax * by - ay * bx;
-                // A point equal to `current` has cross 0 and length 0, so it is never
-                // taken: the same as skipping it, without a comparison per point.
-                if cross < 0.0 || (cross == 0.0 && bx * bx + by * by > ax * ax + ay * ay) {
-                    (next, ax, ay) = (q, bx, by);
-                }
-            }
-            if next == start {
-                return Some(Self { vertices });
-            }
-            current = next;
-        }
-        None
+        wrap(points, start)
     }
 
     /// Enclosing polygon of [`HULL_CAPACITY`] supporting lines at uniform angles.
@@ -135,6 +211,39 @@ impl Hull {
     }
 }
 
+/// Gift wrapping from the hull vertex `start`: the exact hull of `points` when it closes
+/// within `N` vertices, else `None`. At most `N + 1` passes over `points`.
+fn wrap<const N: usize>(
+    points: impl Iterator<Item = [f32; 2]> + Clone,
+    start: [f32; 2],
+) -> Option<Hull<N>> {
+    let mut vertices = heapless::Vec::new();
+    let mut current = start;
+    for _ in 0..=N {
+        vertices.push(current).ok()?;
+        // Next vertex: every other point lies to the left of current -> next; among
+        // collinear candidates take the farthest so collinear points are skipped.
+        let mut rest = points.clone();
+        let mut next = rest.by_ref().find(|&q| q != current)?;
+        // `next - current`, kept rather than recomputed per point (the same values).
+        let (mut ax, mut ay) = (next[0] - current[0], next[1] - current[1]);
+        for q in rest {
+            let (bx, by) = (q[0] - current[0], q[1] - current[1]);
+            let cross = ax * by - ay * bx;
+            // A point equal to `current` has cross 0 and length 0, so it is never
+            // taken: the same as skipping it, without a comparison per point.
+            if cross < 0.0 || (cross == 0.0 && bx * bx + by * by > ax * ax + ay * ay) {
+                (next, ax, ay) = (q, bx, by);
+            }
+        }
+        if next == start {
+            return Some(Hull { vertices });
+        }
+        current = next;
+    }
+    None
+}
+
 /// Most points [`wrap_candidates`] keeps: 512 B of stack. A cluster with more points outside
 /// its octagon is wrapped over all its points.
 const CANDIDATE_CAPACITY: usize = 64;
@@ -151,15 +260,22 @@ const CANDIDATE_MARGIN: f32 = 1.0e-5;
 /// boundary (32 of a 256-point disc) instead of all. `None` when the octagon has fewer than
 /// three distinct corners or too many points lie outside it. Work: two passes over `points`.
 fn wrap_candidates(points: &[[f32; 3]]) -> Option<heapless::Vec<[f32; 2], CANDIDATE_CAPACITY>> {
+    wrap_candidates_of(points.iter())
+}
+
+/// [`wrap_candidates`] over any pass-again iterator of points (the contact part's filter).
+fn wrap_candidates_of<'a>(
+    points: impl Iterator<Item = &'a [f32; 3]> + Clone,
+) -> Option<heapless::Vec<[f32; 2], CANDIDATE_CAPACITY>> {
     // Extent along (1, 0), (1, 1), (0, 1), (-1, 1), ... (1, -1): counter-clockwise.
     let extents = |p: &[f32; 3]| {
         let (x, y) = (p[0], p[1]);
         [x, x + y, y, y - x, -x, -x - y, -y, x - y]
     };
-    let first = points.first()?;
+    let first = points.clone().next()?;
     let mut best = extents(first);
     let mut corners = [[first[0], first[1]]; 8];
-    for p in points {
+    for p in points.clone() {
         for ((b, c), e) in best.iter_mut().zip(corners.iter_mut()).zip(extents(p)) {
             if e > *b {
                 (*b, *c) = (e, [p[0], p[1]]);
@@ -209,7 +325,7 @@ fn wrap_candidates(points: &[[f32; 3]]) -> Option<heapless::Vec<[f32; 2], CANDID
     Some(candidates)
 }
 
-impl SupportMap for Hull {
+impl<const N: usize> SupportMap for Hull<N> {
     fn local_support_point(&self, dir: &Vector2<f32>) -> Point2<f32> {
         let mut best = P2::origin();
         let mut best_dot = f32::NEG_INFINITY;
@@ -240,15 +356,24 @@ pub struct Footprint {
     pub point_count: u32,
     /// Convex hull of the floor projection.
     pub hull: Hull,
+    /// The push height this footprint's contact part is for (m): the one
+    /// [`push_height`](crate::clearance::push_height) gives it under the scene's
+    /// configuration, or its top when it is too low to push.
+    pub contact_height: f32,
+    /// The contact part: a polygon inside the floor projection of the points at or above
+    /// `contact_height` ([`Hull::inner_of_points_above`]'s corners are points). Fingers with
+    /// their tips at `contact_height` or lower meet the object no later than this polygon.
+    pub contact: Hull<CONTACT_CAPACITY>,
     /// The hull's support values along -x, +x, -y, +y (m), kept because the wall distances
     /// of every free-space evaluation and carried target need them.
     axis_support: [f32; 4],
 }
 
 impl Footprint {
-    /// Reduces validated, finite points (at least two) to a footprint; `None` if they all
-    /// project to one floor location. Work: `O(points * HULL_CAPACITY)`.
-    pub(crate) fn from_points(points: &[[f32; 3]]) -> Option<Self> {
+    /// Reduces validated, finite points (at least two) to a footprint whose contact part is
+    /// for the push height `config` gives it; `None` if they all project to one floor
+    /// location. Work: `O(points * (HULL_CAPACITY + CONTACT_CAPACITY))`.
+    pub(crate) fn from_points(points: &[[f32; 3]], config: &Config) -> Option<Self> {
         let hull = Hull::from_points(points)?;
         let mut sum = [0.0f32; 3];
         let mut bottom = f32::INFINITY;
@@ -267,12 +392,17 @@ impl Footprint {
             .iter()
             .map(|v| crate::geometry::norm(V2::new(v[0] - centroid[0], v[1] - centroid[1])))
             .fold(0.0, f32::max);
+        let contact_height = crate::clearance::height_for_top(top, config).unwrap_or(top);
+        // The highest point is at or above `contact_height` (at most `top`), so it exists.
+        let contact = Hull::inner_of_points_above(points, contact_height)?;
         Some(Self {
             centroid,
             bottom_height: bottom,
             top_height: top,
             radius,
             point_count: points.len() as u32,
+            contact_height,
+            contact,
             axis_support: [
                 hull.support(V2::new(-1.0, 0.0)),
                 hull.support(V2::new(1.0, 0.0)),
@@ -523,11 +653,73 @@ mod tests {
             [0.02, 0.02, 0.02],
             [0.0, 0.02, 0.02],
         ];
-        let f = Footprint::from_points(&pts).unwrap();
+        let f = Footprint::from_points(&pts, &Config::default()).unwrap();
         assert_eq!(f.centroid, [0.01, 0.01, 0.02]);
         assert_eq!(f.bottom_height, 0.01);
         assert_eq!(f.top_height, 0.03);
         assert!((f.radius - libm::sqrtf(2.0) * 0.01).abs() < 1e-7);
         assert_eq!(f.hull.vertices().len(), 4);
+    }
+
+    #[test]
+    fn the_contact_part_is_inside_the_hull_of_the_points_at_or_above_its_height() {
+        // A cone of rings of 24 points: radius shrinks with height. Each contact part (24
+        // vertices, more than fit: the extremes along 16 directions) has its corners among
+        // the points at or above its height, and falls short of their hull by at most
+        // r (1 - cos 15 deg) = 3.4 % of their radius (chosen corners at most 30 deg apart).
+        let mut pts: heapless::Vec<[f32; 3], 256> = heapless::Vec::new();
+        for ring in 0..8 {
+            let (r, z) = (0.05 - 0.005 * ring as f32, 0.01 * ring as f32);
+            for k in 0..24 {
+                let t = (k as f32 + 0.3 * ring as f32) * core::f32::consts::TAU / 24.0;
+                let _ = pts.push([0.2 + r * libm::cosf(t), 0.2 + r * libm::sinf(t), z]);
+            }
+        }
+        for height in [0.0, 0.025, 0.045, 0.065] {
+            let part = Hull::inner_of_points_above(&pts, height).unwrap();
+            let above: heapless::Vec<[f32; 3], 256> =
+                pts.iter().copied().filter(|p| p[2] >= height).collect();
+            let r = 0.05 - 0.5 * libm::ceilf(height / 0.01 - 1e-4) * 0.01;
+            for v in part.vertices() {
+                assert!(above.iter().any(|p| [p[0], p[1]] == *v), "{v:?}");
+            }
+            for k in 0..64 {
+                let n = crate::geometry::direction(k as f32 * 0.1);
+                let exact = above
+                    .iter()
+                    .map(|p| p[0] * n.x + p[1] * n.y)
+                    .fold(f32::NEG_INFINITY, f32::max);
+                let s = part.support(n);
+                assert!(s <= exact + 1e-7 && s >= exact - 0.035 * r, "{height} {k}");
+            }
+        }
+        assert_eq!(Hull::inner_of_points_above(&pts, 0.08), None);
+        // One point at the top: a point.
+        let peak = [[0.1, 0.1, 0.0], [0.2, 0.1, 0.0], [0.15, 0.15, 0.05]];
+        let part = Hull::inner_of_points_above(&peak, 0.03).unwrap();
+        assert_eq!(part.vertices(), &[[0.15, 0.15]]);
+    }
+
+    #[test]
+    fn a_footprints_contact_part_is_for_its_push_height() {
+        // Box 4 cm tall with its top at 4 cm and a flange at 5 mm: push height 2 cm.
+        let pts = [
+            [0.10, 0.10, 0.04],
+            [0.14, 0.10, 0.04],
+            [0.14, 0.14, 0.04],
+            [0.10, 0.14, 0.04],
+            [0.02, 0.10, 0.005],
+            [0.02, 0.14, 0.005],
+        ];
+        let f = Footprint::from_points(&pts, &Config::default()).unwrap();
+        assert_eq!(f.contact_height, 0.02);
+        assert_eq!(f.contact.vertices().len(), 4);
+        assert!((f.contact.area() - 0.04 * 0.04).abs() < 1e-7);
+        assert!((f.hull.area() - 0.12 * 0.04).abs() < 1e-7);
+        // Too low to push (top 1 cm): the contact part is its top.
+        let low = [[0.1, 0.1, 0.0], [0.2, 0.1, 0.01], [0.2, 0.2, 0.01]];
+        let f = Footprint::from_points(&low, &Config::default()).unwrap();
+        assert_eq!(f.contact_height, 0.01);
+        assert_eq!(f.contact.vertices(), &[[0.2, 0.1], [0.2, 0.2]]);
     }
 }

@@ -40,7 +40,7 @@ mod geometry;
 
 pub use clearance::Inadmissible;
 pub use config::{Config, ConfigError, Proximity, TargetAtWall};
-pub use footprint::{Footprint, Hull, HULL_CAPACITY};
+pub use footprint::{Footprint, Hull, CONTACT_CAPACITY, HULL_CAPACITY};
 pub use metrics::MetricError;
 pub use policy::{PlanError, Planner, Policy, PushAction};
 pub use scene::{Bin, Pusher, Scene, SceneError};

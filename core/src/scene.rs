@@ -6,6 +6,7 @@
 
 use core::fmt;
 
+use crate::config::{Config, ConfigError};
 use crate::footprint::Footprint;
 
 /// How far (m) a cluster point may lie outside the bin's inner rectangle, or below the floor,
@@ -192,6 +193,8 @@ pub enum SceneError {
         /// Index the cluster would have had.
         cluster: usize,
     },
+    /// The configuration given to [`Scene::with_config`] is refused; names the field.
+    Config(ConfigError),
 }
 
 impl fmt::Display for SceneError {
@@ -237,6 +240,7 @@ impl fmt::Display for SceneError {
                 f,
                 "cluster {cluster} has all its points over one floor location"
             ),
+            Self::Config(e) => write!(f, "scene configuration refused: {e}"),
         }
     }
 }
@@ -245,13 +249,19 @@ impl core::error::Error for SceneError {}
 
 /// A validated scene of at most `K` clusters, each built from at most `P` points.
 ///
-/// Memory: `K` footprints of [`HULL_CAPACITY`](crate::HULL_CAPACITY) vertices each
-/// (`size_of::<Scene<K, P>>()` is about `K * 300` bytes); `P` only bounds the work per cluster.
+/// Each footprint keeps its contact part for the push height of the scene's configuration
+/// ([`Scene::with_config`]; [`Scene::new`] takes [`Config::default`]): plan with the same
+/// configuration, or the clearance checker falls back to whole footprints above that height.
+///
+/// Memory: `K` footprints of [`HULL_CAPACITY`](crate::HULL_CAPACITY) hull vertices and
+/// [`CONTACT_CAPACITY`](crate::CONTACT_CAPACITY) contact vertices each
+/// (`size_of::<Scene<K, P>>()` is about `K * 446` bytes); `P` only bounds the work per cluster.
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct Scene<const K: usize, const P: usize> {
     bin: Bin,
     pusher: Pusher,
+    config: Config,
     footprints: heapless::Vec<Footprint, K>,
 }
 
@@ -261,14 +271,24 @@ impl<const K: usize, const P: usize> Scene<K, P> {
     // firmware measures them per call (and a caller can size its stack per call).
     #[inline(never)]
     pub fn new(bin: Bin, pusher: Pusher) -> Result<Self, SceneError> {
+        Self::with_config(bin, pusher, &Config::default())
+    }
+
+    /// An empty scene over a checked bin and pusher whose footprints' contact parts are for
+    /// the push heights `config` gives (pass the planner's configuration).
+    // A real call, never inlined, as `new`.
+    #[inline(never)]
+    pub fn with_config(bin: Bin, pusher: Pusher, config: &Config) -> Result<Self, SceneError> {
         const { assert!(K >= 1, "a scene holds at least one cluster") };
         const { assert!(K <= u16::MAX as usize, "cluster indices fit in u16") };
         const { assert!(P >= 2, "a footprint needs at least two points") };
         bin.check()?;
         pusher.check(&bin)?;
+        config.check().map_err(SceneError::Config)?;
         Ok(Self {
             bin,
             pusher,
+            config: *config,
             footprints: heapless::Vec::new(),
         })
     }
@@ -308,8 +328,8 @@ impl<const K: usize, const P: usize> Scene<K, P> {
                 return Err(SceneError::ClusterOutsideBin { cluster, point });
             }
         }
-        let footprint =
-            Footprint::from_points(points).ok_or(SceneError::DegenerateCluster { cluster })?;
+        let footprint = Footprint::from_points(points, &self.config)
+            .ok_or(SceneError::DegenerateCluster { cluster })?;
         self.footprints
             .push(footprint)
             .map_err(|_| SceneError::TooManyClusters { capacity: K })?;
@@ -338,6 +358,11 @@ impl<const K: usize, const P: usize> Scene<K, P> {
     /// The pusher.
     pub fn pusher(&self) -> &Pusher {
         &self.pusher
+    }
+
+    /// The configuration the footprints' contact parts were built for.
+    pub fn config(&self) -> &Config {
+        &self.config
     }
 
     /// One footprint per accepted cluster, in input order.
@@ -372,6 +397,27 @@ mod tests {
         [0.14, 0.14, 0.04],
         [0.10, 0.14, 0.04],
     ];
+
+    #[test]
+    fn a_refused_configuration_is_named() {
+        extern crate alloc;
+        use alloc::string::ToString;
+        let bad = Config {
+            push_height_fraction: 0.0,
+            ..Config::default()
+        };
+        let refused = Scene::<2, 8>::with_config(BIN, Pusher::default(), &bad);
+        assert_eq!(
+            refused,
+            Err(SceneError::Config(ConfigError::PushHeightFraction))
+        );
+        assert!(refused
+            .unwrap_err()
+            .to_string()
+            .contains("push_height_fraction"));
+        let s = Scene::<2, 8>::new(BIN, Pusher::default()).unwrap();
+        assert_eq!(s.config(), &Config::default());
+    }
 
     #[test]
     fn accepts_a_box() {

@@ -2,17 +2,24 @@
 """Adds every broken promise of `budge-sim validate` run folders to the regression corpus.
 
 usage: promise-corpus.py --status documented|fixed [--limit N] RUN_DIR... [--out DIR]
+       promise-corpus.py --refresh "WHAT FIXED THEM"
 
 For each push of each run's journal.jsonl that broke a promise, copies the heap file from
 RUN_DIR/broken/ into DIR (default sim-harness/tests/promises) and writes one
 PERCEPTION.SEED.POLICY.PROMISE.case.json per broken promise with the measurement and the cause of its
 kind (see core/README.md, "What the clearance checker promises, and what it cannot").
 `cargo test -p budge-sim --test promises` replays them.
+
+--refresh replays the corpus (that test, with BUDGE_PROMISES_FIXED_BY set) and moves every
+documented case that now holds to `fixed`, its cause saying what fixed it; a fixed case that
+breaks again still fails the test. Run it after a change meant to fix a cause.
 """
 import argparse
 import json
+import os
 import pathlib
 import shutil
+import subprocess
 
 CAUSES = {
     ("truth", "first_contact_target"):
@@ -40,12 +47,23 @@ CAUSES = {
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("dirs", nargs="+", type=pathlib.Path)
-    ap.add_argument("--status", required=True, choices=["documented", "fixed"])
+    ap.add_argument("dirs", nargs="*", type=pathlib.Path)
+    ap.add_argument("--status", choices=["documented", "fixed"])
+    ap.add_argument("--refresh", metavar="WHAT_FIXED_THEM",
+                    help="move the documented cases that now hold to fixed, saying why")
     ap.add_argument("--limit", type=int, default=0, help="at most N cases per run (0: all)")
     ap.add_argument("--out", type=pathlib.Path,
                     default=pathlib.Path(__file__).resolve().parent.parent / "tests/promises")
     a = ap.parse_args()
+    if a.refresh is not None:
+        if a.dirs or not a.refresh.strip():
+            ap.error("--refresh takes the reason and no run folders")
+        env = dict(os.environ, BUDGE_PROMISES_FIXED_BY=a.refresh.strip())
+        cmd = ["cargo", "test", "--release", "-p", "budge-sim", "--test", "promises", "--",
+               "--nocapture"]
+        raise SystemExit(subprocess.call(cmd, env=env))
+    if not a.dirs or a.status is None:
+        ap.error("give --status and at least one run folder (or --refresh)")
     a.out.mkdir(parents=True, exist_ok=True)
     for d in a.dirs:
         lines = (d / "journal.jsonl").read_text().splitlines()

@@ -158,7 +158,7 @@ pub fn plan_and_push_on(
     params: &PushParams,
 ) -> Result<PolicyRun, SimError> {
     let pusher = budge::Pusher::default();
-    let (scene, ids) = core_scene(state, clusters, pusher)?;
+    let (scene, ids) = core_scene(state, clusters, pusher, planner)?;
     let planner = budge::Planner::new(*planner)
         .map_err(|e| SimError::InvalidParameter(format!("planner configuration: {e}")))?;
     let action = planner

@@ -78,12 +78,13 @@ pub fn render_clusters(state: &HeapState, render: &Render, min_points: usize) ->
     out
 }
 
-/// Builds the core's scene from clusters (each reduced to the capacity), returning it with the
-/// object id of each cluster index.
+/// Builds the core's scene from clusters (each reduced to the capacity) for planning with
+/// `planner`, returning it with the object id of each cluster index.
 pub fn core_scene(
     state: &HeapState,
     clusters: &[TruthCluster],
     pusher: budge::Pusher,
+    planner: &budge::Config,
 ) -> Result<(Box<CoreScene>, Vec<u32>), SimError> {
     if clusters.len() > MAX_CLUSTERS {
         return Err(SimError::InvalidParameter(format!(
@@ -92,7 +93,12 @@ pub fn core_scene(
         )));
     }
     let mut scene = Box::new(
-        CoreScene::new(state.bin.into(), pusher).map_err(|e| SimError::Plan(e.to_string()))?,
+        CoreScene::with_config(state.bin.into(), pusher, planner).map_err(|e| match e {
+            budge::SceneError::Config(e) => {
+                SimError::InvalidParameter(format!("planner configuration: {e}"))
+            }
+            e => SimError::Plan(e.to_string()),
+        })?,
     );
     let mut ids = Vec::with_capacity(clusters.len());
     for c in clusters {

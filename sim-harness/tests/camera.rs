@@ -133,8 +133,13 @@ fn render_clusters_give_the_core_one_cluster_per_visible_object() {
         .points
         .iter()
         .all(|p| (p[2] - 2.0 * HALF[2]).abs() < 1e-4));
-    let (scene, ids) =
-        budge_sim::truth::core_scene(&state, &clusters, budge::Pusher::default()).unwrap();
+    let (scene, ids) = budge_sim::truth::core_scene(
+        &state,
+        &clusters,
+        budge::Pusher::default(),
+        &budge::Config::default(),
+    )
+    .unwrap();
     assert_eq!(ids, vec![3]);
     assert_eq!(scene.len(), 1);
 }

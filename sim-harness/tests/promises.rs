@@ -7,6 +7,11 @@
 //! documentation states (`core/README.md`, "What the clearance checker promises, and what it
 //! cannot"): it must still break the same promise, so the documentation stays true; once it
 //! holds, move it to `fixed`.
+//!
+//! `BUDGE_PROMISES_FIXED_BY="what fixed them" cargo test -p budge-sim --release --test
+//! promises` (what `scripts/promise-corpus.py --refresh` runs) moves every documented case
+//! that now holds to `fixed`, its cause saying what fixed it; a fixed case broken again
+//! still fails.
 
 use std::path::{Path, PathBuf};
 
@@ -17,9 +22,9 @@ use budge_sim::study::rollout::Perception;
 use budge_sim::study::{seed_for, Stream};
 use budge_sim::validate::run::clusters_seen;
 use budge_sim::validate::{check_push, Promise, ValidateConfig, ValidateSettings};
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
-#[derive(Debug, Deserialize, PartialEq, Eq)]
+#[derive(Debug, Deserialize, Serialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 enum Status {
     Fixed,
@@ -27,7 +32,7 @@ enum Status {
 }
 
 /// One `*.case.json`.
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Deserialize, Serialize)]
 struct Case {
     /// The heap file, beside the case file.
     heap: String,
@@ -60,10 +65,12 @@ fn cases() -> Vec<(PathBuf, Case)> {
 
 #[test]
 fn every_case_of_the_corpus_replays_as_its_status_says() {
-    let cases = cases();
+    let fixed_by = std::env::var("BUDGE_PROMISES_FIXED_BY").ok();
+    let mut cases = cases();
     assert!(!cases.is_empty(), "the corpus is empty");
     let mut failures = Vec::new();
-    for (path, case) in &cases {
+    let mut moved = 0;
+    for (path, case) in &mut cases {
         assert!(
             !case.found.is_empty() && !case.cause.is_empty(),
             "{}",
@@ -89,18 +96,35 @@ fn every_case_of_the_corpus_replays_as_its_status_says() {
             .as_ref()
             .is_some_and(|v| v.get(case.promise).is_broken());
         let name = path.file_name().unwrap().to_string_lossy();
-        match (&case.status, broken) {
+        let status = if case.status == Status::Fixed {
+            Status::Fixed
+        } else {
+            Status::Documented
+        };
+        match (status, broken) {
             (Status::Fixed, true) => failures.push(format!(
                 "{name}: fixed, but {} is broken again: {:?}",
                 case.promise.name(),
                 checked.check.verdicts.map(|v| v.get(case.promise).clone())
             )),
-            (Status::Documented, false) => failures.push(format!(
-                "{name}: documented as a limit, but {} now holds: mark it fixed",
-                case.promise.name()
-            )),
+            (Status::Documented, false) => match &fixed_by {
+                Some(reason) => {
+                    case.status = Status::Fixed;
+                    case.cause = format!("{reason} (documented before as: {})", case.cause);
+                    let text = serde_json::to_string_pretty(&case).unwrap() + "\n";
+                    std::fs::write(&*path, text).unwrap();
+                    moved += 1;
+                }
+                None => failures.push(format!(
+                    "{name}: documented as a limit, but {} now holds: mark it fixed",
+                    case.promise.name()
+                )),
+            },
             _ => {}
         }
+    }
+    if fixed_by.is_some() {
+        eprintln!("{moved} documented cases now hold: moved to fixed");
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
