@@ -869,3 +869,25 @@ fn boundary_shear_takes_the_negative_boundary_direction_when_only_it_is_admissib
     assert!(dir(&p).y < -0.999, "{p:?}");
     assert_admissible(&s, &p, Strictness::Full);
 }
+
+#[test]
+fn the_free_space_point_of_a_lone_object_is_the_penalised_optimum() {
+    // The paper's model (centroid proximity), one object at (0.1, 0.1) in the 50 x 40 cm
+    // tote: the score min(x, 0.5 - x, y, 0.4 - y) - 0.5 |p - c|² peaks at (0.2, 0.2), where it
+    // is 0.2 - 0.01 = 0.19. The 16 x 16 grid's best cell scores 0.178; the two refinements
+    // must bring the point within their last spacing (2 mm) of the peak.
+    let s = scene(&[box_points(0.1, 0.1, 0.02, 0.02, 0.04)]);
+    let config = Config {
+        proximity: Proximity::Centroid,
+        ..Config::default()
+    };
+    let ctx = Context {
+        scene: &s,
+        config: &config,
+    };
+    let p = ctx.free_space_point(0).unwrap();
+    assert!((p - V2::new(0.2, 0.2)).norm() < 0.002, "{p:?}");
+    let c = s.footprints()[0].centre();
+    let score = p.x.min(0.5 - p.x).min(p.y).min(0.4 - p.y) - 0.5 * (p - c).norm_squared();
+    assert!(score > 0.1895, "{p:?} {score}");
+}
