@@ -891,3 +891,23 @@ fn the_free_space_point_of_a_lone_object_is_the_penalised_optimum() {
     let score = p.x.min(0.5 - p.x).min(p.y).min(0.4 - p.y) - 0.5 * (p - c).norm_squared();
     assert!(score > 0.1895, "{p:?} {score}");
 }
+
+#[test]
+fn the_free_space_point_of_a_lone_footprint_is_the_penalised_optimum_in_a_bin_off_the_origin() {
+    // Footprint proximity, a 4 cm box at (-0.2, 0.3) in a 50 x 40 cm bin from (-0.3, 0.2):
+    // the score is the moved footprint's least wall gap less 0.5 |p - c|², which peaks 10 cm
+    // along both axes, at (-0.1, 0.4), where it is 0.18 - 0.01 = 0.17.
+    let bin = Bin {
+        min: [-0.3, 0.2],
+        max: [0.2, 0.6],
+        wall_height: 0.12,
+    };
+    let s = scene_in(bin, &[box_points(-0.2, 0.3, 0.02, 0.02, 0.04)]);
+    let config = Config::default();
+    let ctx = Context {
+        scene: &s,
+        config: &config,
+    };
+    let p = ctx.free_space_point(0).unwrap();
+    assert!((p - V2::new(-0.1, 0.4)).norm() < 0.002, "{p:?}");
+}
