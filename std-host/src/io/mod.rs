@@ -43,16 +43,18 @@ impl Units {
             Units::Millimetres => 1e-3,
             Units::Metres => 1.0,
             Units::Auto => {
-                let mut ranges: Vec<f32> = points
-                    .map(|p| (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt())
-                    .filter(|r| r.is_finite())
-                    .collect();
-                if ranges.is_empty() {
-                    return 1.0;
+                // The median of n finite ranges (the element at n / 2 in sorted order)
+                // exceeds the threshold exactly when at least n - n / 2 of them do: a count,
+                // with no copy or selection of the ranges.
+                let (mut finite, mut above) = (0usize, 0usize);
+                for p in points {
+                    let r = (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt();
+                    if r.is_finite() {
+                        finite += 1;
+                        above += usize::from(r > AUTO_MM_THRESHOLD);
+                    }
                 }
-                let mid = ranges.len() / 2;
-                let (_, median, _) = ranges.select_nth_unstable_by(mid, f32::total_cmp);
-                if *median > AUTO_MM_THRESHOLD {
+                if finite > 0 && above >= finite - finite / 2 {
                     1e-3
                 } else {
                     1.0
@@ -430,4 +432,48 @@ pub fn read_scan(path: &Path, options: &ScanOptions) -> Result<Cloud, FileError>
         tiff::apply_confidence(&mut cloud, w, h, conf, *min).map_err(at(conf_path))?;
     }
     Ok(cloud)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The counting rule decides as the median of the ranges does, at and around the
+    /// threshold, for odd and even counts, with non-finite points left out.
+    #[test]
+    fn auto_units_follow_the_median_range() {
+        let median_rule = |ranges: &[f32]| {
+            let mut r: Vec<f32> = ranges.iter().copied().filter(|r| r.is_finite()).collect();
+            if r.is_empty() {
+                return 1.0;
+            }
+            let mid = r.len() / 2;
+            r.sort_by(f32::total_cmp);
+            if r[mid] > AUTO_MM_THRESHOLD {
+                1e-3
+            } else {
+                1.0
+            }
+        };
+        let t = AUTO_MM_THRESHOLD;
+        let cases: [&[f32]; 9] = [
+            &[],
+            &[f32::NAN],
+            &[t],
+            &[t * 1.01],
+            &[1.0, t * 2.0],
+            &[1.0, t, t * 2.0],
+            &[1.0, 2.0, t * 2.0, t * 3.0],
+            &[1.0, t * 2.0, t * 3.0, f32::INFINITY, f32::NAN],
+            &[900.0, 850.0, 0.9, 870.0, 0.8, 0.85],
+        ];
+        for ranges in cases {
+            let points = ranges.iter().map(|&r| [0.0, 0.0, r]);
+            assert_eq!(
+                Units::Auto.scale_for(points),
+                median_rule(ranges),
+                "{ranges:?}"
+            );
+        }
+    }
 }
