@@ -296,3 +296,53 @@ fn a_one_row_depth_map_is_refused() {
         Err(ReadError::Unsupported(_))
     ));
 }
+
+/// A file is read as it is decoded, a block of rows at a time: it reads as its bytes do,
+/// rasters over several blocks with normals and confidence or without, binary or ASCII,
+/// and a truncated file still says its header lies.
+#[test]
+fn ply_files_read_as_their_bytes_do() {
+    use budge_host::io::ply::{read_ply_file, read_ply_with_units};
+    use budge_host::io::{read_scan, ScanOptions};
+    let (w, h) = (130, 90); // 11 700 pixels: more than one block of 8192 rows
+    let mut cloud = Cloud {
+        width: w,
+        height: h,
+        points_cam: (0..w * h)
+            .map(|i| (i % 11 != 4).then(|| [i as f32 * 1e-4, -0.01, 1.0 + i as f32 * 1e-6]))
+            .collect(),
+        normals_cam: Some(vec![[0.0, 0.6, -0.8]; w * h]),
+        confidence: Some((0..w * h).map(|i| (i % 13) as f32).collect()),
+        intrinsics: None,
+    };
+    let dir = tempfile::tempdir().unwrap();
+    for with_channels in [true, false] {
+        if !with_channels {
+            cloud.normals_cam = None;
+            cloud.confidence = None;
+        }
+        for enc in [PlyEncoding::BinaryLittleEndian, PlyEncoding::Ascii] {
+            let mut bytes = Vec::new();
+            write_phoxi_ply(&mut bytes, &cloud, enc).unwrap();
+            let path = dir.path().join("scan.ply");
+            std::fs::write(&path, &bytes).unwrap();
+            let from_bytes = read_ply_with_units(&bytes, Units::Auto).unwrap();
+            assert_eq!(read_ply_file(&path, Units::Auto).unwrap(), from_bytes);
+            assert_eq!(
+                read_scan(&path, &ScanOptions::default()).unwrap(),
+                from_bytes
+            );
+            assert_eq!(from_bytes.points_cam.len(), w * h);
+            if enc == PlyEncoding::BinaryLittleEndian {
+                std::fs::write(&path, &bytes[..bytes.len() - 100]).unwrap();
+                let err = read_scan(&path, &ScanOptions::default())
+                    .unwrap_err()
+                    .to_string();
+                assert!(
+                    err.contains("scan.ply") && err.contains("declares"),
+                    "{err}"
+                );
+            }
+        }
+    }
+}

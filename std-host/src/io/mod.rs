@@ -170,6 +170,17 @@ pub(crate) fn read_bytes(path: &Path) -> Result<Vec<u8>, FileError> {
     })
 }
 
+/// Opens a file for reading and says its length, naming it in the error.
+pub(crate) fn open_file(path: &Path) -> Result<(std::fs::File, u64), FileError> {
+    let io = |source| FileError::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    let file = std::fs::File::open(path).map_err(io)?;
+    let len = file.metadata().map_err(io)?.len();
+    Ok((file, len))
+}
+
 /// Attaches a path to a content error.
 pub(crate) fn at(path: &Path) -> impl FnOnce(ReadError) -> FileError + '_ {
     move |source| FileError::Read {
@@ -194,6 +205,8 @@ pub enum ScanFormat {
 }
 
 const PNG_MAGIC: &[u8] = b"\x89PNG\r\n\x1a\n";
+/// The most leading bytes [`ScanFormat::sniff`] looks at.
+const SNIFF_BYTES: usize = 4096;
 /// MCAP's magic (`\x89MCAP0\r\n`), the same as the `mcap` crate checks.
 pub const MCAP_MAGIC: &[u8] = b"\x89MCAP0\r\n";
 
@@ -232,7 +245,7 @@ impl ScanFormat {
         }
         // PCD: comment lines (PCL writes `# .PCD v0.7 - Point Cloud Data file format`),
         // then the `VERSION` line. Only the first 4 KiB are looked at.
-        let head = &bytes[..bytes.len().min(4096)];
+        let head = &bytes[..bytes.len().min(SNIFF_BYTES)];
         for line in head.split(|&b| b == b'\n') {
             let line = line.strip_suffix(b"\r").unwrap_or(line);
             if line.starts_with(b"# .PCD") || line.starts_with(b"VERSION") {
@@ -390,6 +403,18 @@ pub fn read_scan_bytes(
         }
         ScanFormat::Mcap => Err(ReadError::IsBag),
     };
+    finish_scan(format, result, named, options)
+}
+
+/// A reader's result as [`read_scan_bytes`] returns it: an error on a file whose name
+/// promises another format names both, and an organised point cloud takes the given
+/// pinhole (for the organised neighbour search).
+fn finish_scan(
+    format: ScanFormat,
+    result: Result<Cloud, ReadError>,
+    named: Option<ScanFormat>,
+    options: &ScanOptions,
+) -> Result<Cloud, ReadError> {
     let mut cloud = match (result, named) {
         (Ok(c), _) => c,
         (Err(e @ ReadError::IsBag), _) => return Err(e),
@@ -420,8 +445,23 @@ pub fn read_scan_bytes(
 /// Reads a scan file of any format the host knows (recognised by its magic bytes, not its
 /// name) into a camera-frame cloud in metres, naming the file in every error.
 pub fn read_scan(path: &Path, options: &ScanOptions) -> Result<Cloud, FileError> {
-    let bytes = read_bytes(path)?;
-    let mut cloud = read_scan_bytes(&bytes, ScanFormat::of(path), options).map_err(at(path))?;
+    let io = |source| FileError::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    let (file, len) = open_file(path)?;
+    let mut input = std::io::BufReader::with_capacity(SNIFF_BYTES.max(64 << 10), file);
+    let head = std::io::BufRead::fill_buf(&mut input).map_err(io)?;
+    let named = ScanFormat::of(path);
+    let mut cloud = if ScanFormat::sniff(head) == Some(ScanFormat::Ply) {
+        // PLY rows are decoded as they are read: the file is never held whole.
+        let result = ply::read_ply_from(input, len, options.units);
+        finish_scan(ScanFormat::Ply, result, named, options).map_err(at(path))?
+    } else {
+        let mut bytes = Vec::with_capacity(usize::try_from(len).unwrap_or(0));
+        std::io::Read::read_to_end(&mut input, &mut bytes).map_err(io)?;
+        read_scan_bytes(&bytes, named, options).map_err(at(path))?
+    };
     if let Some((conf_path, min)) = &options.confidence {
         if !cloud.is_organised() {
             return Err(at(path)(ReadError::Unsupported(

@@ -8,7 +8,7 @@
 //! `Texture32`, `Depth32`, ...) are accepted and ignored. `camera_matrix` (`cm0..cm8`,
 //! row-major K) becomes the cloud's intrinsics.
 
-use std::io::Write;
+use std::io::{BufRead, BufReader, Read, Write};
 use std::path::Path;
 
 use ply_rs_bw::parser::{Parser, Reader};
@@ -17,7 +17,7 @@ use ply_rs_bw::ply::{
     PropertyDef, PropertyType, ScalarType,
 };
 
-use super::{at, compact_unorganised, read_bytes, to_metres, FileError, ReadError, Units};
+use super::{at, compact_unorganised, open_file, to_metres, FileError, ReadError, Units};
 use crate::cloud::{Cloud, Intrinsics};
 
 /// PLY payload encoding for the writer.
@@ -307,31 +307,61 @@ impl Vertices {
     }
 }
 
+/// A byte source that counts the bytes it has handed out: the header's length, for the
+/// check that the file holds what the header declares.
+struct Counted<R> {
+    inner: R,
+    consumed: u64,
+}
+
+impl<R: Read> Read for Counted<R> {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        let n = self.inner.read(buf)?;
+        self.consumed += n as u64;
+        Ok(n)
+    }
+}
+
+impl<R: BufRead> BufRead for Counted<R> {
+    fn fill_buf(&mut self) -> std::io::Result<&[u8]> {
+        self.inner.fill_buf()
+    }
+    fn consume(&mut self, n: usize) {
+        self.consumed += n as u64;
+        self.inner.consume(n);
+    }
+}
+
+/// Vertex rows decoded per block read: a block of PhoXi rows is 96 KiB, so a file is never
+/// held whole.
+const BLOCK_ROWS: usize = 8192;
+
 /// The vertex rows of a binary PLY whose vertex properties are all scalars (every PhoXi,
 /// PCL and Open3D export), decoded straight from the bytes: the same values as the
 /// parser's per-property reads at a fraction of their cost, since a row is fixed-size and
 /// only the fields kept are touched; `x y z` as three consecutive floats (PhoXi's layout)
-/// are read without any per-field dispatch. Advances `payload` past the rows; `None`
-/// (nothing consumed) for ASCII, lists or rows the bytes do not hold, left to the parser.
-fn read_binary_vertices(
-    payload: &mut &[u8],
+/// are read without any per-field dispatch. Reads the rows from `input` a block at a time;
+/// `Ok(None)` (nothing read) for ASCII or lists, left to the parser.
+#[allow(clippy::cast_possible_truncation)] // a scalar is at most 8 bytes
+fn read_binary_vertices<R: Read>(
+    input: &mut R,
     e: &ElementDef,
     enc: Encoding,
     normals: bool,
     conf: bool,
     scale: f32,
-) -> Option<Vertices> {
+) -> Result<Option<Vertices>, ReadError> {
     let big_endian = match enc {
         Encoding::BinaryLittleEndian => false,
         Encoding::BinaryBigEndian => true,
-        Encoding::Ascii => return None,
+        Encoding::Ascii => return Ok(None),
     };
     let mut fields = Vec::new();
     let mut xyz_at = [None; 3];
     let mut stride = 0usize;
     for (key, p) in &e.properties {
         let PropertyType::Scalar(t) = &p.data_type else {
-            return None;
+            return Ok(None);
         };
         if let Some(s) = slot(key) {
             if let (Slot::P(a), ScalarType::Float) = (s, t) {
@@ -339,41 +369,50 @@ fn read_binary_vertices(
             }
             fields.push((s, stride, t.clone()));
         }
-        stride += usize::try_from(scalar_size(t)).ok()?;
+        stride += scalar_size(t) as usize;
     }
-    let len = e.count.checked_mul(stride)?;
-    let rows = payload.get(..len)?;
     let mut out = Vertices::with_capacity(e.count, normals, conf);
     out.scale = scale;
     if stride == 0 {
         for _ in 0..e.count {
             out.push(&Vertex::default());
         }
-    } else if let ([Some(x), Some(y), Some(z)], None, None) = (xyz_at, &out.normals, &out.conf) {
-        if y == x + 4 && z == x + 8 {
-            // Offsets x..x + 12 lie inside every row (they are fields of the stride).
-            let decode = |r: &[u8]| {
-                let mut b = [0u8; 12];
-                b.copy_from_slice(&r[x..x + 12]);
-                let word = |k: usize| {
-                    let w = [b[k], b[k + 1], b[k + 2], b[k + 3]];
-                    if big_endian {
-                        u32::from_be_bytes(w)
-                    } else {
-                        u32::from_le_bytes(w)
-                    }
-                };
-                point_from_bits([word(0), word(4), word(8)], scale)
-            };
-            out.points.extend(rows.chunks_exact(stride).map(decode));
-        } else {
-            decode_rows(rows, stride, &fields, big_endian, &mut out);
-        }
-    } else {
-        decode_rows(rows, stride, &fields, big_endian, &mut out);
+        return Ok(Some(out));
     }
-    *payload = &payload[len..];
-    Some(out)
+    // x y z as consecutive floats, and nothing else kept: decoded without dispatch.
+    let xyz = match (xyz_at, &out.normals, &out.conf) {
+        ([Some(x), Some(y), Some(z)], None, None) if y == x + 4 && z == x + 8 => Some(x),
+        _ => None,
+    };
+    let mut block = vec![0u8; BLOCK_ROWS.min(e.count) * stride];
+    let mut left = e.count;
+    while left > 0 {
+        let rows = left.min(BLOCK_ROWS);
+        let bytes = &mut block[..rows * stride];
+        input.read_exact(bytes).map_err(ply_err)?;
+        match xyz {
+            Some(x) => {
+                // Offsets x..x + 12 lie inside every row (they are fields of the stride).
+                let decode = |r: &[u8]| {
+                    let mut b = [0u8; 12];
+                    b.copy_from_slice(&r[x..x + 12]);
+                    let word = |k: usize| {
+                        let w = [b[k], b[k + 1], b[k + 2], b[k + 3]];
+                        if big_endian {
+                            u32::from_be_bytes(w)
+                        } else {
+                            u32::from_le_bytes(w)
+                        }
+                    };
+                    point_from_bits([word(0), word(4), word(8)], scale)
+                };
+                out.points.extend(bytes.chunks_exact(stride).map(decode));
+            }
+            None => decode_rows(bytes, stride, &fields, big_endian, &mut out),
+        }
+        left -= rows;
+    }
+    Ok(Some(out))
 }
 
 /// Fixed-size rows field by field, for any scalar types and order.
@@ -429,13 +468,22 @@ pub fn read_ply(bytes: &[u8]) -> Result<Cloud, ReadError> {
 /// Organised PhoXi rasters keep every pixel (invalid ones as `None`); plain clouds keep only
 /// valid points. Coordinates come out in metres, camera frame.
 pub fn read_ply_with_units(bytes: &[u8], units: Units) -> Result<Cloud, ReadError> {
-    let mut reader = Reader::new(bytes);
+    read_ply_from(bytes, bytes.len() as u64, units)
+}
+
+/// Reads a PLY point cloud of `len` bytes from `input` (a file read as it is decoded, or
+/// bytes in memory), as [`read_ply_with_units`] does.
+pub fn read_ply_from<R: BufRead>(input: R, len: u64, units: Units) -> Result<Cloud, ReadError> {
+    let mut reader = Reader::new(Counted {
+        inner: input,
+        consumed: 0,
+    });
     let vparser = Parser::<Vertex>::new();
     let header = vparser.read_header(&mut reader).map_err(ply_err)?;
 
     // Refuse a header that promises more binary data than follows, before reading any.
     if header.encoding != Encoding::Ascii {
-        let available = reader.get_ref().len() as u64;
+        let available = len.saturating_sub(reader.get_ref().consumed);
         let mut declared: u64 = 0;
         let mut exact = true;
         for e in header.elements.values() {
@@ -502,7 +550,7 @@ pub fn read_ply_with_units(bytes: &[u8], units: Units) -> Result<Cloud, ReadErro
                     has_normals,
                     has_conf,
                     early_scale,
-                );
+                )?;
                 vertices = match fast {
                     Some(v) => v,
                     None => Vertices::from_parsed(
@@ -699,8 +747,8 @@ fn intrinsics_from_camera_matrix(
 
 /// Reads a PLY file, naming it in the error.
 pub fn read_ply_file(path: &Path, units: Units) -> Result<Cloud, FileError> {
-    let bytes = read_bytes(path)?;
-    read_ply_with_units(&bytes, units).map_err(at(path))
+    let (file, len) = open_file(path)?;
+    read_ply_from(BufReader::new(file), len, units).map_err(at(path))
 }
 
 fn float_prop(name: &str) -> PropertyDef {
@@ -891,6 +939,7 @@ mod tests {
                 let v = if fast {
                     read_binary_vertices(reader.get_mut(), e, header.encoding, true, true, 1.0)
                         .unwrap()
+                        .unwrap()
                 } else {
                     Vertices::from_parsed(
                         &parser
@@ -955,8 +1004,9 @@ mod tests {
             let header = parser.read_header(&mut reader).unwrap();
             let e = &header.elements["vertex"];
             let mut payload = *reader.get_ref();
-            let fast =
-                read_binary_vertices(&mut payload, e, header.encoding, false, false, 1e-3).unwrap();
+            let fast = read_binary_vertices(&mut payload, e, header.encoding, false, false, 1e-3)
+                .unwrap()
+                .unwrap();
             assert!(payload.is_empty());
             let slow = Vertices::from_parsed(
                 &parser
