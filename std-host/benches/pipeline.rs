@@ -25,8 +25,9 @@ fn bench(c: &mut Criterion) {
             let mut t = Timings::default();
             segment_cloud(&cloud, &s.camera_to_bin, &BIN, &params, method, &mut t).expect("segment")
         };
+        g.bench_function("segment_grid", |b| b.iter(|| segment(ClusterMethod::Auto)));
         g.bench_function("segment_organised", |b| {
-            b.iter(|| segment(ClusterMethod::Auto))
+            b.iter(|| segment(ClusterMethod::Organised))
         });
         g.bench_function("segment_kdtree", |b| {
             b.iter(|| segment(ClusterMethod::Kdtree))
