@@ -2,8 +2,8 @@
 //! included (raw IEEE bits), as well as in-bin quantised points that reach planning.
 //!
 //! Invariants: nothing panics; every returned push is finite, at one height, with its start
-//! and end inside the bin, its line through the target's centroid, and the same bits when
-//! planned twice.
+//! and end inside the bin, its line through the target's centroid; and the policy the seed
+//! names (`seed % 5` in `Policy::ALL` order) gives the same bits when planned twice.
 //!
 //! Input layout (little-endian; missing bytes read as zero):
 //! `flags u8` (bit 0 raw bin and pusher floats, bit 1 raw point floats, bit 2 u16 point
@@ -119,10 +119,15 @@ fuzz_target!(|data: &[u8]| {
         }
         let _ = scene.add_cluster(&points);
     }
+    // Determinism: one policy per input, named by the seed, is planned a second time (every
+    // policy's turn comes over a run; planning each twice doubled the cost of an execution).
+    let again_policy = Policy::ALL[(seed % Policy::ALL.len() as u64) as usize];
     for policy in Policy::ALL {
         let first = planner.plan(&scene, policy, seed);
-        let again = planner.plan(&scene, policy, seed);
-        assert_eq!(first, again, "{policy:?} is not deterministic");
+        if policy == again_policy {
+            let again = planner.plan(&scene, policy, seed);
+            assert_eq!(first, again, "{policy:?} is not deterministic");
+        }
         let Ok(a) = first else { continue };
         assert_eq!(a.policy, policy);
         let target = scene
