@@ -911,3 +911,25 @@ fn the_free_space_point_of_a_lone_footprint_is_the_penalised_optimum_in_a_bin_of
     let p = ctx.free_space_point(0).unwrap();
     assert!((p - V2::new(-0.1, 0.4)).norm() < 0.002, "{p:?}");
 }
+
+#[test]
+fn the_papers_free_space_point_in_a_bin_off_the_origin() {
+    // As the lone-object case above, the whole scene moved by (-0.3, 0.2): the walls count
+    // from the bin's corners, not the origin, so the peak moves with it, to (-0.1, 0.4).
+    let bin = Bin {
+        min: [-0.3, 0.2],
+        max: [0.2, 0.6],
+        wall_height: 0.12,
+    };
+    let s = scene_in(bin, &[box_points(-0.2, 0.3, 0.02, 0.02, 0.04)]);
+    let config = Config {
+        proximity: Proximity::Centroid,
+        ..Config::default()
+    };
+    let ctx = Context {
+        scene: &s,
+        config: &config,
+    };
+    let p = ctx.free_space_point(0).unwrap();
+    assert!((p - V2::new(-0.1, 0.4)).norm() < 0.002, "{p:?}");
+}
