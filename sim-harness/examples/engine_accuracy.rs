@@ -325,31 +325,43 @@ fn run_cases(
     Ok(())
 }
 
+/// Pushes for the matched-accuracy comparison: write the cases, or run them in budge-sim.
+#[derive(clap::Parser)]
+enum Args {
+    /// Write `--heaps` heaps and their pushes as cases into `--out`.
+    Cases {
+        /// Heaps (seeds 0..heaps).
+        #[arg(long, default_value_t = 8)]
+        heaps: u64,
+        /// Folder of the cases.
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Execute every case of a folder; print the outcomes as JSON.
+    Run {
+        /// The folder `cases` wrote.
+        dir: PathBuf,
+        /// Time step, seconds.
+        #[arg(long, default_value_t = DEFAULT_DT)]
+        dt: f32,
+        /// Solver iterations per step.
+        #[arg(long, default_value_t = 10)]
+        iterations: usize,
+        /// Settling after the push, seconds.
+        #[arg(long, default_value_t = 1.0)]
+        settle_seconds: f32,
+    },
+}
+
 fn main() -> Result<(), Box<dyn core::error::Error>> {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let value = |flag: &str| {
-        args.iter()
-            .position(|a| a == flag)
-            .and_then(|i| args.get(i + 1))
-            .cloned()
-    };
     let lib = Library::bundled()?;
-    match args.first().map(String::as_str) {
-        Some("cases") => {
-            let heaps: u64 = value("--heaps").map_or(Ok(8), |v| v.parse())?;
-            let out = PathBuf::from(value("--out").ok_or("cases needs --out DIR")?);
-            write_cases(&lib, heaps, &out)
-        }
-        Some("run") => {
-            let dir = PathBuf::from(args.get(1).ok_or("run needs the cases folder")?);
-            let dt: f32 = value("--dt").map_or(Ok(DEFAULT_DT), |v| v.parse())?;
-            let iterations: usize = value("--iterations").map_or(Ok(10), |v| v.parse())?;
-            let settle: f32 = value("--settle-seconds").map_or(Ok(1.0), |v| v.parse())?;
-            run_cases(&lib, &dir, dt, iterations, settle)
-        }
-        _ => Err(
-            "usage: engine_accuracy cases --heaps N --out DIR | run DIR --dt S --iterations N"
-                .into(),
-        ),
+    match <Args as clap::Parser>::parse() {
+        Args::Cases { heaps, out } => write_cases(&lib, heaps, &out),
+        Args::Run {
+            dir,
+            dt,
+            iterations,
+            settle_seconds,
+        } => run_cases(&lib, &dir, dt, iterations, settle_seconds),
     }
 }

@@ -25,13 +25,15 @@ fn box_heap() -> HeapState {
 
 fn args(heap: &Path, out: &Path, grasps: bool) -> RenderArgs {
     RenderArgs {
-        heap: heap.to_path_buf(),
+        heap: budge_sim::cli::SavedHeap {
+            heap: heap.to_path_buf(),
+            assets: None,
+        },
         push: None,
         after: None,
         out: out.to_path_buf(),
         grasps,
         grasp_seed: Some(9),
-        assets: None,
     }
 }
 

@@ -91,7 +91,7 @@ fn a_free_graspable_box_is_grasped_out_not_recorded() {
     let params = fast_dataset();
     let run = grasp_until_stuck(state, shapes, &params, 0, 5).unwrap();
     assert!(matches!(run.outcome, Outcome::Cleared), "{:?}", run.entry());
-    let q0 = run.initial_quality.unwrap().overall;
+    let q0 = run.start.initial_quality.unwrap().overall;
     assert!(q0 > params.threshold, "a free 4 x 3 x 3 cm box: Q*_o {q0}");
     let last = run.attempts.last().unwrap();
     assert!(last.succeeded && last.object_id == 0, "{:?}", run.attempts);
@@ -140,7 +140,7 @@ fn recorded_heaps_follow_algorithm_1() {
     for i in 0..4 {
         let seed = budge_sim::study::heap_seed(1, i);
         let run = budge_sim::study::dataset::generate(&lib, &params, i, seed).unwrap();
-        let left = run.dropped - run.lost_in_drop;
+        let left = run.start.dropped - run.start.lost_in_drop;
         let removed = run.attempts.iter().filter(|a| a.succeeded).count()
             + run.attempts.iter().map(|a| a.lost.len()).sum::<usize>();
         match run.entry() {

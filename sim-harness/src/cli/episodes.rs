@@ -5,7 +5,9 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::time::Instant;
 
-use super::args::{analyse_target, assets_object_set, count, ObjectChoice};
+use super::args::{
+    assets_object_set, count, probability, report_done, AnalyseFolders, JournalArgs, ObjectChoice,
+};
 use crate::episodes::{
     merge, run, write_outputs, Arm, EpisodeConfig, EpisodeSettings, Rule, DEFAULT_ACTION_SECONDS,
     DEFAULT_MAX_FAILURES, DEFAULT_THRESHOLD,
@@ -14,19 +16,6 @@ use crate::error::{io_err, SimError};
 use crate::heap::HeapParams;
 use crate::journal::Shard;
 use crate::study::rollout::Perception;
-
-fn unit_interval(s: &str) -> Result<f64, String> {
-    let v: f64 = s
-        .parse()
-        .map_err(|e| format!("`{s}` is not a number: {e}"))?;
-    if (0.0..=1.0).contains(&v) {
-        Ok(v)
-    } else {
-        Err(format!(
-            "{v} is outside 0..=1 (a grasp success probability)"
-        ))
-    }
-}
 
 fn seconds(s: &str) -> Result<f64, String> {
     let v: f64 = s
@@ -61,7 +50,7 @@ pub struct EpisodesArgs {
     #[arg(long, default_value = "threshold", value_parser = Rule::parse)]
     pub rule: Rule,
     /// τ of the threshold rule: push when Q*_o <= τ, in 0..=1.
-    #[arg(long, default_value_t = DEFAULT_THRESHOLD, value_parser = unit_interval)]
+    #[arg(long, default_value_t = DEFAULT_THRESHOLD, value_parser = probability)]
     pub threshold: f64,
     /// Most actions per episode (default: 3 × the objects in the bin at the start).
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..=10_000))]
@@ -89,12 +78,9 @@ pub struct EpisodesArgs {
     /// Folder of OBJ meshes (default: the bundled assets); refused meshes are skipped.
     #[arg(long)]
     pub assets: Option<PathBuf>,
-    /// Run only the heaps with index ≡ I (mod N); `episodes analyse` merges the N folders.
-    #[arg(long, value_parser = Shard::parse)]
-    pub shard: Option<Shard>,
-    /// Continue the interrupted run in --out (same arguments; refused otherwise).
-    #[arg(long)]
-    pub resume: bool,
+    /// `--shard` and `--resume`.
+    #[command(flatten)]
+    pub journal: JournalArgs,
     /// Output folder: journal.jsonl, episodes.csv, report.json, report.md and two charts.
     #[arg(long, default_value = "episodes")]
     pub out: PathBuf,
@@ -110,12 +96,9 @@ pub enum EpisodesAction {
 /// Arguments of `budge-sim episodes analyse`.
 #[derive(Clone, Debug, clap::Args)]
 pub struct AnalyseArgs {
-    /// Run folders (each with its journal.jsonl).
-    #[arg(required = true)]
-    pub dirs: Vec<PathBuf>,
-    /// Output folder (default: the run folder, when there is one).
-    #[arg(long)]
-    pub out: Option<PathBuf>,
+    /// The run folders and the output folder.
+    #[command(flatten)]
+    pub folders: AnalyseFolders,
     /// Analyse the heaps one unfinished run folder has journaled so far (the report says how
     /// many of how many); a run still going on keeps appending.
     #[arg(long)]
@@ -157,7 +140,7 @@ pub fn config_from_args(args: &EpisodesArgs) -> Result<EpisodeConfig, SimError> 
         objects: args.objects.object_set(),
         ..HeapParams::default()
     };
-    let config = EpisodeConfig::new(settings, heap, args.shard.unwrap_or(Shard::WHOLE));
+    let config = EpisodeConfig::new(settings, heap, args.journal.shard());
     config.check()?;
     Ok(config)
 }
@@ -176,7 +159,7 @@ pub fn run_episodes(args: &EpisodesArgs, out: &mut dyn Write) -> Result<(), SimE
     let started = Instant::now();
     let total = config.shard.units(config.settings.heaps);
     let done = core::sync::atomic::AtomicUsize::new(0);
-    let heaps = run(&lib, &config, &args.out, args.resume, &|h| {
+    let heaps = run(&lib, &config, &args.out, args.journal.resume, &|h| {
         let n = done.fetch_add(1, core::sync::atomic::Ordering::Relaxed) + 1;
         let picks: Vec<String> = h
             .episodes
@@ -190,27 +173,17 @@ pub fn run_episodes(args: &EpisodesArgs, out: &mut dyn Write) -> Result<(), SimE
             picks.join(", ")
         );
     })?;
-    let err = io_err(&args.out);
     if config.shard == Shard::WHOLE {
         finish(&config.settings, &heaps, &args.out, out)?;
-    } else {
-        writeln!(
-            out,
-            "shard {}: {} heaps journaled in {}; merge every shard with `budge-sim episodes \
-             analyse DIR... --out OUT`",
-            config.shard,
-            heaps.len(),
-            args.out.display()
-        )
-        .map_err(&err)?;
     }
-    writeln!(
+    report_done(
         out,
-        "wrote {} in {:.1} s",
-        args.out.display(),
-        started.elapsed().as_secs_f64()
+        "episodes",
+        config.shard,
+        heaps.len(),
+        &args.out,
+        started,
     )
-    .map_err(&err)
 }
 
 fn finish(
@@ -239,9 +212,9 @@ fn finish(
 
 /// `budge-sim episodes analyse DIR... [--out OUT]`.
 pub fn run_analyse(args: &AnalyseArgs, out: &mut dyn Write) -> Result<(), SimError> {
-    let target = analyse_target(args.out.as_ref(), &args.dirs)?;
+    let target = args.folders.target()?;
     let (settings, heaps) = if args.partial {
-        let [dir] = args.dirs.as_slice() else {
+        let [dir] = args.folders.dirs.as_slice() else {
             return Err(SimError::InvalidParameter(
                 "--partial analyses one run folder".into(),
             ));
@@ -253,7 +226,7 @@ pub fn run_analyse(args: &AnalyseArgs, out: &mut dyn Write) -> Result<(), SimErr
         heaps.sort_by_key(|h| h.heap_index);
         (contents.header.settings, heaps)
     } else {
-        merge(&args.dirs)?
+        merge(&args.folders.dirs)?
     };
     finish(&settings, &heaps, &target, out)?;
     writeln!(out, "wrote {}", target.display()).map_err(io_err(&target))

@@ -16,6 +16,7 @@ use std::path::Path;
 use crate::error::SimError;
 use crate::objects::Library;
 
+pub use args::{AnalyseFolders, JournalArgs, SavedHeap};
 pub use heap::{run_heap, HeapArgs};
 pub use push::{run_push, PushArgs};
 pub use render::{run_render, RenderArgs};

@@ -3,21 +3,20 @@
 use std::io::Write;
 use std::path::PathBuf;
 
+use super::args::SavedHeap;
 use super::io_err;
 use crate::episode::{policies, run_policies, PolicyResult};
 use crate::error::SimError;
 use crate::heap::build_shapes;
-use crate::objects::Library;
 use crate::picture::{render_policy_grid, Arrow};
 use crate::push::PushParams;
-use crate::state::HeapState;
 
 /// Arguments of `budge-sim push`.
 #[derive(Clone, Debug, clap::Args)]
 pub struct PushArgs {
-    /// Heap file to push from (every policy starts from this identical state).
-    #[arg(long)]
-    pub heap: PathBuf,
+    /// The heap to push from (every policy starts from this identical state) and its meshes.
+    #[command(flatten)]
+    pub heap: SavedHeap,
     /// Policy name (quasi_random, boundary_shear, free_space, max_clearance,
     /// cluster_diffusion) or `all`.
     #[arg(long, default_value = "all")]
@@ -29,19 +28,14 @@ pub struct PushArgs {
     /// Seed of the quasi-random policy (default: the heap's seed).
     #[arg(long)]
     pub seed: Option<u64>,
-    /// Folder of OBJ meshes (default: the folder the heap file records, else the bundled
-    /// assets); every mesh the heap uses must match the content hash it records.
-    #[arg(long)]
-    pub assets: Option<PathBuf>,
 }
 
 /// `budge-sim push`: every selected policy's push from the identical saved state.
 pub fn run_push(args: &PushArgs, out: &mut dyn Write) -> Result<(), SimError> {
-    let state = HeapState::load(&args.heap)?;
-    let lib = Library::for_state(args.assets.as_deref(), &state)?;
+    let (state, lib) = args.heap.load()?;
     let selected = policies(&args.policy)?;
     let dir = args.out_dir.clone().unwrap_or_else(|| {
-        let mut d = args.heap.clone();
+        let mut d = args.heap.heap.clone();
         d.set_extension("push");
         d
     });

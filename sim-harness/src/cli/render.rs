@@ -3,6 +3,7 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
+use super::args::SavedHeap;
 use super::io_err;
 use crate::episode::PushFile;
 use crate::error::SimError;
@@ -13,9 +14,9 @@ use crate::state::HeapState;
 /// Arguments of `budge-sim render`.
 #[derive(Clone, Debug, clap::Args)]
 pub struct RenderArgs {
-    /// Heap file to draw (the "before" state when `--after` is given).
-    #[arg(long)]
-    pub heap: PathBuf,
+    /// The heap to draw (the "before" state when `--after` is given) and its meshes.
+    #[command(flatten)]
+    pub heap: SavedHeap,
     /// A push file (from `budge-sim push`) drawn as an arrow, tail at start, head at end.
     #[arg(long)]
     pub push: Option<PathBuf>,
@@ -32,16 +33,11 @@ pub struct RenderArgs {
     /// Seed of the grasp oracle with `--grasps` (default: each heap's seed).
     #[arg(long)]
     pub grasp_seed: Option<u64>,
-    /// Folder of OBJ meshes (default: the folder the heap file records, else the bundled
-    /// assets); every mesh the heap uses must match the content hash it records.
-    #[arg(long)]
-    pub assets: Option<PathBuf>,
 }
 
 /// `budge-sim render`: top and side views, with an optional push arrow and after-state.
 pub fn run_render(args: &RenderArgs, out: &mut dyn Write) -> Result<(), SimError> {
-    let state = HeapState::load(&args.heap)?;
-    let lib = Library::for_state(args.assets.as_deref(), &state)?;
+    let (state, lib) = args.heap.load()?;
     let arrow = match &args.push {
         Some(p) => {
             let f = PushFile::load(p)?;
@@ -77,7 +73,7 @@ pub fn run_render(args: &RenderArgs, out: &mut dyn Write) -> Result<(), SimError
             let after = HeapState::load(a)?;
             // The same meshes as the first state: checked against the after-state's record too.
             Library::for_state(Some(lib.root()), &after)?;
-            let m0 = marks(&state, &args.heap)?;
+            let m0 = marks(&state, &args.heap.heap)?;
             let m1 = marks(&after, a)?;
             render_pair(
                 &lib,
@@ -89,7 +85,7 @@ pub fn run_render(args: &RenderArgs, out: &mut dyn Write) -> Result<(), SimError
             )?;
         }
         None => {
-            let m = marks(&state, &args.heap)?;
+            let m = marks(&state, &args.heap.heap)?;
             render_state(&lib, &state, arrow, m.as_ref(), &args.out)?;
         }
     }

@@ -3,19 +3,18 @@
 use std::io::Write;
 use std::path::PathBuf;
 
+use super::args::SavedHeap;
 use super::io_err;
 use crate::camera::{write_scan, Camera};
 use crate::error::SimError;
 use crate::heap::build_shapes;
-use crate::objects::Library;
-use crate::state::HeapState;
 
 /// Arguments of `budge-sim scan`.
 #[derive(Clone, Debug, clap::Args)]
 pub struct ScanArgs {
-    /// Heap file to render.
-    #[arg(long)]
-    pub heap: PathBuf,
+    /// The heap to render and its meshes.
+    #[command(flatten)]
+    pub heap: SavedHeap,
     /// SCAN.ply (PhoXi-style, mm) or SCAN.tif (float depth, mm); SCAN.intrinsics.toml,
     /// SCAN.extrinsics.toml and SCAN.labels.png are written beside it.
     #[arg(long)]
@@ -23,16 +22,11 @@ pub struct ScanArgs {
     /// Seed of the camera pose (default: the heap's seed).
     #[arg(long)]
     pub camera_seed: Option<u64>,
-    /// Folder of OBJ meshes (default: the folder the heap file records, else the bundled
-    /// assets); every mesh the heap uses must match the content hash it records.
-    #[arg(long)]
-    pub assets: Option<PathBuf>,
 }
 
 /// `budge-sim scan`: renders the heap with a sampled camera and writes the scan files.
 pub fn run_scan(args: &ScanArgs, out: &mut dyn Write) -> Result<(), SimError> {
-    let state = HeapState::load(&args.heap)?;
-    let lib = Library::for_state(args.assets.as_deref(), &state)?;
+    let (state, lib) = args.heap.load()?;
     let shapes = build_shapes(&lib, &state)?;
     let camera = Camera::sample(&state.bin, args.camera_seed.unwrap_or(state.seed));
     let render = camera.render(&state, &shapes)?;

@@ -6,7 +6,9 @@ use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 use std::time::Instant;
 
-use super::args::{analyse_target, assets_object_set, count};
+use super::args::{
+    assets_object_set, count, probability, report_done, AnalyseFolders, JournalArgs,
+};
 use crate::error::{io_err, SimError};
 use crate::heap::HeapParams;
 use crate::study::analysis::StudySettings;
@@ -19,19 +21,6 @@ use crate::study::run::{
 use crate::study::tables::signed;
 
 pub use super::args::ObjectChoice;
-
-fn threshold(s: &str) -> Result<f64, String> {
-    let v: f64 = s
-        .parse()
-        .map_err(|e| format!("`{s}` is not a number: {e}"))?;
-    if (0.0..=1.0).contains(&v) {
-        Ok(v)
-    } else {
-        Err(format!(
-            "{v} is outside 0..=1 (a grasp success probability)"
-        ))
-    }
-}
 
 /// Arguments of `budge-sim study`.
 #[derive(Clone, Debug, clap::Args)]
@@ -53,7 +42,7 @@ pub struct StudyArgs {
     #[arg(long, value_enum, default_value_t = Perception::Truth)]
     pub perception: Perception,
     /// A heap is recorded when its best grasp quality Q*_o is at or below this, in 0..=1.
-    #[arg(long, default_value_t = crate::study::dataset::DEFAULT_THRESHOLD, value_parser = threshold)]
+    #[arg(long, default_value_t = crate::study::dataset::DEFAULT_THRESHOLD, value_parser = probability)]
     pub threshold: f64,
     /// A heap is recorded after this many failed grasps in a row, 1..=100.
     #[arg(long, default_value_t = DEFAULT_MAX_FAILURES as u64,
@@ -68,13 +57,9 @@ pub struct StudyArgs {
     /// (the paper's model).
     #[arg(long, value_enum, default_value_t = ProximityModel::Footprint)]
     pub proximity: ProximityModel,
-    /// Run only the heaps with index ≡ I (mod N), e.g. `--shard 2/4`; the folder then holds
-    /// the journal and dataset of that shard, and `study analyse` merges the N folders.
-    #[arg(long, value_parser = Shard::parse)]
-    pub shard: Option<Shard>,
-    /// Continue the interrupted study in --out (same arguments; refused otherwise).
-    #[arg(long)]
-    pub resume: bool,
+    /// `--shard` (a shard's folder also holds its dataset) and `--resume`.
+    #[command(flatten)]
+    pub journal: JournalArgs,
     /// Output folder: journal.jsonl, records.csv, report.json, report.md, fig2.png, fig3.png,
     /// fig4.png, fig5.png, dataset/.
     #[arg(long, default_value = "study")]
@@ -96,12 +81,9 @@ pub enum StudyAction {
 /// Arguments of `budge-sim study analyse`.
 #[derive(Clone, Debug, clap::Args)]
 pub struct AnalyseArgs {
-    /// Study folders (each with its journal.jsonl).
-    #[arg(required = true)]
-    pub dirs: Vec<PathBuf>,
-    /// Output folder (default: the study folder, when there is one).
-    #[arg(long)]
-    pub out: Option<PathBuf>,
+    /// The study folders and the output folder.
+    #[command(flatten)]
+    pub folders: AnalyseFolders,
     /// Analyse the finished shards given even if others of the split are missing (each given
     /// folder must still be finished); report.md says which shards it covers.
     #[arg(long)]
@@ -142,7 +124,7 @@ pub fn config_from_args(args: &StudyArgs) -> Result<StudyConfig, SimError> {
         },
         dataset,
         rollout,
-        shard: args.shard.unwrap_or(Shard::WHOLE),
+        shard: args.journal.shard(),
     };
     config.check()?;
     Ok(config)
@@ -273,39 +255,23 @@ pub fn run_study(args: &StudyArgs, out: &mut dyn Write) -> Result<(), SimError> 
         .filter(|i| config.shard.contains(*i))
         .count();
     let progress = Progress::new(total, std::io::stderr().is_terminal());
-    let result = run(&lib, &config, &args.out, args.resume, &|line| {
+    let result = run(&lib, &config, &args.out, args.journal.resume, &|line| {
         progress.heap(line);
     })?;
     progress.bar.finish_and_clear();
-    let err = io_err(&args.out);
     if config.shard == Shard::WHOLE {
         finish(&result, &args.out, out)?;
-    } else {
-        writeln!(
-            out,
-            "shard {} of the study: {} heaps journaled in {}; merge every shard with \
-             `budge-sim study analyse DIR... --out OUT`",
-            config.shard,
-            result.heaps.len(),
-            args.out.display()
-        )
-        .map_err(&err)?;
     }
-    writeln!(
-        out,
-        "wrote {} in {:.1} s",
-        args.out.display(),
-        started.elapsed().as_secs_f64()
-    )
-    .map_err(&err)?;
-    Ok(())
+    let units = result.heaps.len();
+    report_done(out, "study", config.shard, units, &args.out, started)
 }
 
 /// `budge-sim study analyse DIR... [--out OUT]`.
 pub fn run_analyse(args: &AnalyseArgs, out: &mut dyn Write) -> Result<(), SimError> {
-    let target = analyse_target(args.out.as_ref(), &args.dirs)?;
-    let (_, result) = merge(&args.dirs, args.partial)?;
-    gather_dataset(&result, &args.dirs, &target)?;
+    let target = args.folders.target()?;
+    let dirs = &args.folders.dirs;
+    let (_, result) = merge(dirs, args.partial)?;
+    gather_dataset(&result, dirs, &target)?;
     finish(&result, &target, out)?;
     writeln!(out, "wrote {}", target.display()).map_err(io_err(&target))
 }

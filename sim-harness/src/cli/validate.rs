@@ -5,7 +5,7 @@ use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 use std::time::Instant;
 
-use super::args::{accepted_meshes, analyse_target, count};
+use super::args::{accepted_meshes, count, report_done, AnalyseFolders, JournalArgs};
 use crate::error::{io_err, SimError};
 use crate::heap::{HeapParams, ObjectSet};
 use crate::journal::{merge, publish, Shard};
@@ -38,13 +38,9 @@ pub struct ValidateArgs {
     /// in a warning and skipped.
     #[arg(long)]
     pub assets: Option<PathBuf>,
-    /// Run only the heaps with index ≡ I (mod N), e.g. `--shard 1/4`; `validate analyse`
-    /// merges the N folders.
-    #[arg(long, value_parser = Shard::parse)]
-    pub shard: Option<Shard>,
-    /// Continue the interrupted run in --out (same arguments; refused otherwise).
-    #[arg(long)]
-    pub resume: bool,
+    /// `--shard` and `--resume`.
+    #[command(flatten)]
+    pub journal: JournalArgs,
     /// Output folder: journal.jsonl, broken/ (each broken push's heap and push file),
     /// report.json, report.md, worst/ (pictures).
     #[arg(long, default_value = "validate")]
@@ -62,12 +58,9 @@ pub enum ValidateAction {
 /// Arguments of `budge-sim validate analyse`.
 #[derive(Clone, Debug, clap::Args)]
 pub struct ValidateAnalyseArgs {
-    /// Run folders (each with its journal.jsonl and broken/).
-    #[arg(required = true)]
-    pub dirs: Vec<PathBuf>,
-    /// Output folder (default: the run folder, when there is one).
-    #[arg(long)]
-    pub out: Option<PathBuf>,
+    /// The run folders (each also with its broken/) and the output folder.
+    #[command(flatten)]
+    pub folders: AnalyseFolders,
     /// Folder of OBJ meshes the heaps were made from (default: the folder each heap records).
     #[arg(long)]
     pub assets: Option<PathBuf>,
@@ -166,12 +159,12 @@ pub fn run_validate(args: &ValidateArgs, out: &mut dyn Write) -> Result<(), SimE
         return run_analyse(a, out);
     }
     let (lib, config) = config_from_args(args)?;
-    let shard = args.shard.unwrap_or(Shard::WHOLE);
+    let shard = args.journal.shard();
     let started = Instant::now();
     let tty = std::io::stderr().is_terminal();
     let done = core::sync::atomic::AtomicUsize::new(0);
     let total = shard.units(config.settings.heaps);
-    let lines = run(&lib, &config, shard, &args.out, args.resume, &|l| {
+    let lines = run(&lib, &config, shard, &args.out, args.journal.resume, &|l| {
         let n = done.fetch_add(1, core::sync::atomic::Ordering::Relaxed) + 1;
         if tty {
             eprint!("\r[{n}/{total}] heaps checked");
@@ -182,7 +175,6 @@ pub fn run_validate(args: &ValidateArgs, out: &mut dyn Write) -> Result<(), SimE
     if tty {
         eprintln!();
     }
-    let err = io_err(&args.out);
     if shard == Shard::WHOLE {
         let report = analyse(config.settings.clone(), &lines);
         finish(
@@ -192,30 +184,16 @@ pub fn run_validate(args: &ValidateArgs, out: &mut dyn Write) -> Result<(), SimE
             &args.out,
             out,
         )?;
-    } else {
-        writeln!(
-            out,
-            "shard {shard} of the run: {} heaps journaled in {}; merge every shard with \
-             `budge-sim validate analyse DIR... --out OUT`",
-            lines.len(),
-            args.out.display()
-        )
-        .map_err(&err)?;
     }
-    writeln!(
-        out,
-        "wrote {} in {:.1} s",
-        args.out.display(),
-        started.elapsed().as_secs_f64()
-    )
-    .map_err(&err)
+    report_done(out, "validate", shard, lines.len(), &args.out, started)
 }
 
 /// `budge-sim validate analyse DIR... [--out OUT]`.
 pub fn run_analyse(args: &ValidateAnalyseArgs, out: &mut dyn Write) -> Result<(), SimError> {
-    let target = analyse_target(args.out.as_ref(), &args.dirs)?;
+    let target = args.folders.target()?;
+    let dirs = &args.folders.dirs;
     let (settings, lines) = if args.unfinished {
-        let [dir] = args.dirs.as_slice() else {
+        let [dir] = dirs.as_slice() else {
             return Err(SimError::InvalidParameter(
                 "--unfinished reports one run folder".into(),
             ));
@@ -225,9 +203,9 @@ pub fn run_analyse(args: &ValidateAnalyseArgs, out: &mut dyn Write) -> Result<()
         )?;
         (c.header.settings, c.lines.read_all()?)
     } else {
-        let (header, lines) = merge::<ValidateSettings, HeapChecks>(&args.dirs)?;
+        let (header, lines) = merge::<ValidateSettings, HeapChecks>(dirs)?;
         (header.settings, lines.read_all()?)
     };
     let report = analyse(settings, &lines);
-    finish(&report, &args.dirs, args.assets.as_deref(), &target, out)
+    finish(&report, dirs, args.assets.as_deref(), &target, out)
 }

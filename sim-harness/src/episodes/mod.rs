@@ -31,6 +31,7 @@ pub mod lookahead;
 pub mod record;
 pub mod run;
 pub mod settings;
+pub mod tables;
 
 pub use lookahead::{predict_without_simulation, PlannedPush};
 pub use record::{Action, Episode, HeapEpisodes, PsiValues, Step, Stop};

@@ -9,7 +9,7 @@ use super::lookahead::{
 };
 use super::record::{Action, Episode, HeapEpisodes, PsiValues, Step, Stop};
 use super::settings::{Arm, EpisodeConfig, EpisodeSettings, Rule};
-use super::{analysis, figures};
+use super::{analysis, figures, tables};
 use crate::error::SimError;
 use crate::heap::sample_heap;
 use crate::objects::{Library, ObjectShape};
@@ -249,14 +249,14 @@ pub fn write_outputs(
     let report = analysis::analyse(settings, heaps);
     publish(
         &dir.join("episodes.csv"),
-        analysis::episodes_csv(heaps).as_bytes(),
+        tables::episodes_csv(heaps).as_bytes(),
     )?;
     let text = serde_json::to_string_pretty(&report)
         .map_err(|e| SimError::Internal(format!("report to JSON: {e}")))?;
     publish(&dir.join("report.json"), text.as_bytes())?;
     publish(
         &dir.join("report.md"),
-        analysis::report_markdown(&report).as_bytes(),
+        tables::report_markdown(&report).as_bytes(),
     )?;
     figures::write_figures(&report, dir)?;
     Ok(report)

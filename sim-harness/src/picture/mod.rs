@@ -293,8 +293,21 @@ pub fn render_pair(
     grasps: [Option<&GraspMarks>; 2],
     out: &Path,
 ) -> Result<(), SimError> {
+    let c = draw_pair(lib, before, arrow, after, grasps, 0.0)?;
+    save_png(&c, out)
+}
+
+/// The canvas of a before/after pair, `extra_h` pixels taller than the views (room below them).
+fn draw_pair(
+    lib: &Library,
+    before: &HeapState,
+    arrow: Option<Arrow>,
+    after: &HeapState,
+    grasps: [Option<&GraspMarks>; 2],
+    extra_h: f32,
+) -> Result<Canvas, SimError> {
     let (w, h) = panel_size(before);
-    let mut c = new_canvas(2.0 * w, h)?;
+    let mut c = new_canvas(2.0 * w, h + extra_h)?;
     let s0 = build_shapes(lib, before)?;
     let s1 = build_shapes(lib, after)?;
     draw_state(
@@ -315,7 +328,7 @@ pub fn render_pair(
         grasps[1],
         "after",
     );
-    save_png(&c, out)
+    Ok(c)
 }
 
 /// A contact to mark on a before/after picture: where the fingertips were, and a caption.
@@ -337,22 +350,9 @@ pub fn render_pair_marked(
     mark: &ContactMark,
     out: &Path,
 ) -> Result<(), SimError> {
-    let (w, h) = panel_size(before);
-    let caption_h = 2.0 * LABEL_H;
-    let mut c = new_canvas(2.0 * w, h + caption_h)?;
-    let s0 = build_shapes(lib, before)?;
-    let s1 = build_shapes(lib, after)?;
+    let (_, h) = panel_size(before);
+    let mut c = draw_pair(lib, before, arrow, after, [None, None], 2.0 * LABEL_H)?;
     let left = Panel { x0: 0.0, y0: 0.0 };
-    draw_state(&mut c, left, before, &s0, arrow, None, "before");
-    draw_state(
-        &mut c,
-        Panel { x0: w, y0: 0.0 },
-        after,
-        &s1,
-        None,
-        None,
-        "after",
-    );
     let red = Color::from_rgba8(220, 20, 20, 255);
     if let Some(p) = mark.at {
         for view in [View::Top, View::Side] {

@@ -467,13 +467,13 @@ pub fn analyse(
         rejected: entries.len().saturating_sub(improvable.len()),
         grasp_attempts: heaps.iter().map(|h| h.grasp_attempts).sum(),
         grasp_successes: heaps.iter().map(|h| h.grasp_successes).sum(),
-        objects_lost_in_drop: heaps.iter().map(|h| h.lost_in_drop).sum(),
+        objects_lost_in_drop: heaps.iter().map(|h| h.start.lost_in_drop).sum(),
         recorded_by_objects,
         policies,
     };
     let initial: Vec<f64> = heaps
         .iter()
-        .filter_map(|h| h.initial_quality.map(|q| q.overall))
+        .filter_map(|h| h.start.initial_quality.map(|q| q.overall))
         .collect();
     let before: Vec<f64> = entries.iter().map(|e| e.quality.overall).collect();
     // Every policy's record of a heap holds the same before-quality; take the baseline's.

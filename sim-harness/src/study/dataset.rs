@@ -194,9 +194,9 @@ pub enum Outcome {
     Cleared,
 }
 
-/// Algorithm 1 on one heap.
-#[derive(Clone, Debug)]
-pub struct HeapRun {
+/// A heap as Algorithm 1 starts on it: which heap, what its drop did, Q* at step 0.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct HeapStart {
     /// Index of the heap in the study.
     pub heap_index: usize,
     /// Its seed.
@@ -209,6 +209,13 @@ pub struct HeapRun {
     pub friction: f32,
     /// Q*_o of the freshly settled heap (step 0), `None` if nothing was left in the bin.
     pub initial_quality: Option<Qualities>,
+}
+
+/// Algorithm 1 on one heap.
+#[derive(Clone, Debug)]
+pub struct HeapRun {
+    /// The heap it started on.
+    pub start: HeapStart,
     /// Every grasp executed.
     pub attempts: Vec<GraspAttempt>,
     /// How it ended.
@@ -264,11 +271,11 @@ pub fn generate(
     params.check()?;
     let heap = sample_heap(lib, &params.heap, seed)?;
     let mut run = grasp_until_stuck(heap.state, heap.shapes, params, heap_index, seed)?;
-    run.dropped = heap.report.dropped;
-    run.lost_in_drop = heap.report.escaped.len() + heap.report.sunk.len();
-    run.friction = heap.report.friction;
+    run.start.dropped = heap.report.dropped;
+    run.start.lost_in_drop = heap.report.escaped.len() + heap.report.sunk.len();
+    run.start.friction = heap.report.friction;
     if let Outcome::Recorded { entry, .. } = &mut run.outcome {
-        entry.dropped = run.dropped;
+        entry.dropped = run.start.dropped;
     }
     Ok(run)
 }
@@ -375,12 +382,14 @@ pub fn grasp_until_stuck(
         step += 1;
     };
     Ok(HeapRun {
-        heap_index,
-        seed,
-        dropped,
-        lost_in_drop,
-        friction,
-        initial_quality,
+        start: HeapStart {
+            heap_index,
+            seed,
+            dropped,
+            lost_in_drop,
+            friction,
+            initial_quality,
+        },
         attempts,
         outcome,
     })

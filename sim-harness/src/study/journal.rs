@@ -8,7 +8,7 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use super::analysis::StudySettings;
-use super::dataset::{DatasetEntry, HeapRun, RecordReason};
+use super::dataset::{DatasetEntry, HeapRun, HeapStart, RecordReason};
 use super::rollout::PolicyRecord;
 use super::Qualities;
 use crate::error::SimError;
@@ -67,18 +67,9 @@ pub struct RecordedHeap {
 /// state and every grasp, is the dataset's `heap-SEED.entry.json`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct HeapSummary {
-    /// Index of the heap in the study.
-    pub heap_index: usize,
-    /// Its seed.
-    pub seed: u64,
-    /// Objects dropped.
-    pub dropped: usize,
-    /// Objects lost while dropping.
-    pub lost_in_drop: usize,
-    /// The heap's friction.
-    pub friction: f32,
-    /// Q* of the freshly settled heap, `None` if nothing was left in the bin.
-    pub initial_quality: Option<Qualities>,
+    /// The heap it started on (its fields inline in the journal line).
+    #[serde(flatten)]
+    pub start: HeapStart,
     /// Grasps executed.
     pub grasp_attempts: usize,
     /// ... of which succeeded.
@@ -91,12 +82,7 @@ impl HeapSummary {
     /// The summary of a run.
     pub fn of(run: &HeapRun) -> Self {
         Self {
-            heap_index: run.heap_index,
-            seed: run.seed,
-            dropped: run.dropped,
-            lost_in_drop: run.lost_in_drop,
-            friction: run.friction,
-            initial_quality: run.initial_quality,
+            start: run.start,
             grasp_attempts: run.attempts.len(),
             grasp_successes: run.attempts.iter().filter(|a| a.succeeded).count(),
             recorded: run.entry().map(|e| RecordedHeap {
@@ -119,7 +105,7 @@ pub struct HeapLine {
 
 impl crate::journal::Line for HeapLine {
     fn index(&self) -> usize {
-        self.heap.heap_index
+        self.heap.start.heap_index
     }
 }
 

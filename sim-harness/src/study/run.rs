@@ -213,14 +213,15 @@ pub fn usable_meshes(lib: &Library) -> (Vec<String>, Vec<(String, SimError)>) {
 /// One line per heap: what Algorithm 1 did, and each policy's ΔQ*_o.
 pub fn heap_line(heap: &HeapSummary, records: &[PolicyRecord]) -> String {
     let q0 = heap
+        .start
         .initial_quality
         .map_or("-".to_string(), |q| format!("{:.2}", q.overall));
     let mut line = format!(
         "heap {} (seed {}): {} objects, friction {:.3}, Q*_o {q0} at drop; {} grasps ({} ok); ",
-        heap.heap_index,
-        heap.seed,
-        heap.dropped - heap.lost_in_drop,
-        heap.friction,
+        heap.start.heap_index,
+        heap.start.seed,
+        heap.start.dropped - heap.start.lost_in_drop,
+        heap.start.friction,
         heap.grasp_attempts,
         heap.grasp_successes,
     );
@@ -303,8 +304,8 @@ pub fn gather_dataset(result: &StudyResult, dirs: &[PathBuf], out: &Path) -> Res
     let same = |d: &Path| std::fs::canonicalize(d).ok() == std::fs::canonicalize(out).ok();
     for h in result.heaps.iter().filter(|h| h.recorded.is_some()) {
         for name in [
-            format!("heap-{}.json", h.seed),
-            format!("heap-{}.entry.json", h.seed),
+            format!("heap-{}.json", h.start.seed),
+            format!("heap-{}.entry.json", h.start.seed),
         ] {
             let found = dirs
                 .iter()
