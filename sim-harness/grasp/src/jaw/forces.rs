@@ -5,7 +5,7 @@
 use parry3d::math::Vector;
 use parry3d::na::Vector3;
 
-use crate::config::{ContactConfig, JawConfig};
+use crate::config::{ContactConfig, GraspConfig, JawConfig};
 use crate::geometry::{complete_frame, PreparedObject, SurfaceHit};
 use crate::wrench::{Limit, WrenchProblem};
 
@@ -39,26 +39,36 @@ pub(crate) struct JawContacts<'a> {
     pub jaw: &'a JawConfig,
 }
 
-impl JawContacts<'_> {
-    /// The soft-finger contact-force problem of the two contacts against gravity.
-    pub(crate) fn problem(&self) -> WrenchProblem {
-        let Self {
+impl<'a> JawContacts<'a> {
+    /// The contacts `hits` on `obj` under the contact model and gripper of `cfg`.
+    pub(crate) fn new(
+        obj: &'a PreparedObject,
+        hits: &'a [SurfaceHit; 2],
+        gravity: &'a Vector<f32>,
+        friction: f32,
+        cfg: &'a GraspConfig,
+    ) -> Self {
+        Self {
             obj,
             hits,
             gravity,
             friction,
-            contact,
-            jaw,
-        } = *self;
-        let s = 1.0 / f64::from(obj.length_scale);
-        let mu = f64::from(friction);
-        let faces = contact.cone_faces;
+            contact: &cfg.contact,
+            jaw: &cfg.jaw,
+        }
+    }
+
+    /// The soft-finger contact-force problem of the two contacts against gravity.
+    pub(crate) fn problem(&self) -> WrenchProblem {
+        let s = 1.0 / f64::from(self.obj.length_scale);
+        let mu = f64::from(self.friction);
+        let faces = self.contact.cone_faces;
         // Soft finger: |τ_n| ≤ γ f_n with γ = (2/3)·a·μ (uniform pressure on a disc of radius a).
-        let gamma = contact.torsion_per_newton(mu);
-        let com = obj.com.coords.cast::<f64>();
+        let gamma = self.contact.torsion_per_newton(mu);
+        let com = self.obj.com.coords.cast::<f64>();
         let mut columns = Vec::with_capacity(2 * (faces + 2));
         let mut limits = Vec::with_capacity(2 * (faces + 4));
-        for hit in hits {
+        for hit in self.hits {
             let n_in = -hit.normal;
             let (t1, t2) = complete_frame(&n_in);
             let (n, t1, t2) = (n_in.cast::<f64>(), t1.cast::<f64>(), t2.cast::<f64>());
@@ -90,10 +100,10 @@ impl JawContacts<'_> {
             });
             limits.push(Limit {
                 terms: cone.iter().map(|&j| (j, 1.0)).collect(),
-                bound: f64::from(jaw.finger_force_limit),
+                bound: f64::from(self.jaw.finger_force_limit),
             });
         }
-        WrenchProblem::against_gravity(columns, limits, obj, gravity, contact)
+        WrenchProblem::against_gravity(columns, limits, self.obj, self.gravity, self.contact)
     }
 
     /// A certificate that the grasp resists, found without the QP: the minimum-norm contact
@@ -103,18 +113,10 @@ impl JawContacts<'_> {
     /// is admissible for the same polyhedral model); `false` proves nothing and the caller
     /// falls back to the QP.
     pub(crate) fn squeeze_certificate(&self) -> bool {
-        let Self {
-            obj,
-            hits,
-            gravity,
-            friction,
-            contact,
-            jaw,
-        } = *self;
         use parry3d::na::{Matrix6, SMatrix, Vector6};
-        let com = obj.com.coords.cast::<f64>();
-        let p = hits.map(|h| h.point.coords.cast::<f64>());
-        let n = hits.map(|h| (-h.normal).cast::<f64>());
+        let com = self.obj.com.coords.cast::<f64>();
+        let p = self.hits.map(|h| h.point.coords.cast::<f64>());
+        let n = self.hits.map(|h| (-h.normal).cast::<f64>());
         let Some(u) = (p[1] - p[0]).try_normalize(1e-12) else {
             return false;
         };
@@ -130,17 +132,17 @@ impl JawContacts<'_> {
             }
             a.fixed_view_mut::<3, 1>(3, 6 + k).copy_from(&n[k]);
         }
-        let weight = f64::from(obj.mass) * f64::from(contact.gravity);
-        let g = gravity.cast::<f64>() * weight;
+        let weight = f64::from(self.obj.mass) * f64::from(self.contact.gravity);
+        let g = self.gravity.cast::<f64>() * weight;
         let t = Vector6::new(-g.x, -g.y, -g.z, 0.0, 0.0, 0.0);
         let aat: Matrix6<f64> = a * a.transpose();
         let Some(y) = aat.lu().solve(&t) else {
             return false;
         };
         let x = a.transpose() * y;
-        let mu = f64::from(friction);
-        let faces = contact.cone_faces;
-        let gamma = contact.torsion_per_newton(mu);
+        let mu = f64::from(self.friction);
+        let faces = self.contact.cone_faces;
+        let gamma = self.contact.torsion_per_newton(mu);
         let inscribed = mu * (core::f64::consts::PI / faces as f64).cos();
         let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
         // Adds the constraint c0 + c1·s ≤ 0 on the squeeze s (newtons).
@@ -159,7 +161,7 @@ impl JawContacts<'_> {
         for k in 0..2 {
             let f0 = Vector3::new(x[3 * k], x[3 * k + 1], x[3 * k + 2]);
             let d = if k == 0 { u } else { -u };
-            let (t1, t2) = complete_frame(&hits[k].normal.map(|v| -v));
+            let (t1, t2) = complete_frame(&self.hits[k].normal.map(|v| -v));
             let (t1, t2) = (t1.cast::<f64>(), t2.cast::<f64>());
             let (a0, a1) = (f0.dot(&n[k]), d.dot(&n[k]));
             for e in 0..faces {
@@ -170,7 +172,7 @@ impl JawContacts<'_> {
             }
             let tau = x[6 + k];
             add(tau.abs() - gamma * a0, -gamma * a1);
-            add(a0 - f64::from(jaw.finger_force_limit), a1);
+            add(a0 - f64::from(self.jaw.finger_force_limit), a1);
         }
         lo <= hi
     }
@@ -181,28 +183,24 @@ impl JawContacts<'_> {
     /// `true` when the shortfall alone puts the QP's scaled residual above twice `tol`;
     /// `false` proves nothing.
     pub(crate) fn line_torque_rejects(&self, tol: f64) -> bool {
-        let Self {
-            obj,
-            hits,
-            gravity,
-            friction,
-            contact,
-            jaw,
-        } = *self;
-        let p = hits.map(|h| h.point.coords.cast::<f64>());
+        let p = self.hits.map(|h| h.point.coords.cast::<f64>());
         let Some(u) = (p[1] - p[0]).try_normalize(1e-12) else {
             return false;
         };
-        let weight = f64::from(obj.mass) * f64::from(contact.gravity);
-        let arm = obj.com.coords.cast::<f64>() - p[0];
-        let need = arm.cross(&(gravity.cast::<f64>() * weight)).dot(&u).abs();
-        let gamma = contact.torsion_per_newton(f64::from(friction));
-        let reach: f64 = hits
+        let weight = f64::from(self.obj.mass) * f64::from(self.contact.gravity);
+        let arm = self.obj.com.coords.cast::<f64>() - p[0];
+        let need = arm
+            .cross(&(self.gravity.cast::<f64>() * weight))
+            .dot(&u)
+            .abs();
+        let gamma = self.contact.torsion_per_newton(f64::from(self.friction));
+        let reach: f64 = self
+            .hits
             .iter()
             .map(|h| h.normal.cast::<f64>().dot(&u).abs())
             .sum();
-        let can = gamma * f64::from(jaw.finger_force_limit) * reach;
-        (need - can) / f64::from(obj.length_scale) > 2.0 * tol
+        let can = gamma * f64::from(self.jaw.finger_force_limit) * reach;
+        (need - can) / f64::from(self.obj.length_scale) > 2.0 * tol
     }
 }
 
@@ -211,7 +209,6 @@ mod tests {
     use parry3d::math::Point;
 
     use super::*;
-    use crate::config::GraspConfig;
     use crate::jaw::{close_jaws, sample_jaw_grasps};
     use crate::robust::{rng_for, Perturbation, Stream};
     use crate::shapes::{cuboid, cylinder};
@@ -259,14 +256,7 @@ mod tests {
                     };
                     trials += 1;
                     let tol = cfg.contact.residual_tolerance * f64::from(obj.mass) * 9.81;
-                    let forces = JawContacts {
-                        obj,
-                        hits: &hits,
-                        gravity: &gravity,
-                        friction: pert.friction,
-                        contact: &cfg.contact,
-                        jaw: &cfg.jaw,
-                    };
+                    let forces = JawContacts::new(obj, &hits, &gravity, pert.friction, &cfg);
                     let cert = forces.squeeze_certificate();
                     let r = forces.problem().min_residual().unwrap();
                     let rejected = forces.line_torque_rejects(tol);

@@ -149,14 +149,7 @@ pub(crate) fn jaw_trial(
     let Some((hits, gravity, _)) = perturbed_contacts(scene, index, grasp, pert, cfg) else {
         return Trial::Fails;
     };
-    let forces = JawContacts {
-        obj,
-        hits: &hits,
-        gravity: &gravity,
-        friction: pert.friction,
-        contact: &cfg.contact,
-        jaw: &cfg.jaw,
-    };
+    let forces = JawContacts::new(obj, &hits, &gravity, pert.friction, cfg);
     if forces.squeeze_certificate() {
         return Trial::Resists;
     }

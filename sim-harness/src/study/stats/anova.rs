@@ -4,7 +4,7 @@ use alloc::collections::BTreeMap;
 
 use statrs::distribution::{ContinuousCDF, FisherSnedecor};
 
-use super::{validate, Observation, StatsError};
+use super::{at_least_two, validate_policies, Observation, StatsError};
 
 /// Result of a one-way repeated-measures ANOVA.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -45,13 +45,7 @@ pub fn repeated_measures_table(
     obs: &[Observation],
     policies: usize,
 ) -> Result<AnovaTable, StatsError> {
-    if policies < 2 {
-        return Err(StatsError::TooFewPolicies {
-            needed: 2,
-            got: policies,
-        });
-    }
-    validate(obs, policies)?;
+    validate_policies(obs, policies, 2)?;
     // Per heap and policy: (count, value).
     let mut cells: BTreeMap<u64, Vec<(usize, f64)>> = BTreeMap::new();
     for o in obs {
@@ -67,12 +61,7 @@ pub fn repeated_measures_table(
         .map(|row| row.iter().map(|&(_, v)| v).collect())
         .collect();
     let n = rows.len();
-    if n < 2 {
-        return Err(StatsError::TooFewSubjects {
-            complete: n,
-            needed: 2,
-        });
-    }
+    at_least_two(n)?;
     let k = policies;
     let row_means: Vec<f64> = rows
         .iter()

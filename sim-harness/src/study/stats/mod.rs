@@ -121,7 +121,33 @@ pub enum StatsError {
     Distribution(String),
 }
 
-pub(crate) fn validate(obs: &[Observation], policies: usize) -> Result<(), StatsError> {
+/// Refuses fewer than `needed` policies, then an out-of-range policy or a non-finite value.
+pub(crate) fn validate_policies(
+    obs: &[Observation],
+    policies: usize,
+    needed: usize,
+) -> Result<(), StatsError> {
+    if policies < needed {
+        return Err(StatsError::TooFewPolicies {
+            needed,
+            got: policies,
+        });
+    }
+    validate(obs, policies)
+}
+
+/// Refuses fewer than two subjects (heaps): a spread needs two.
+pub(crate) fn at_least_two(n: usize) -> Result<(), StatsError> {
+    if n < 2 {
+        return Err(StatsError::TooFewSubjects {
+            complete: n,
+            needed: 2,
+        });
+    }
+    Ok(())
+}
+
+fn validate(obs: &[Observation], policies: usize) -> Result<(), StatsError> {
     for o in obs {
         if o.policy >= policies {
             return Err(StatsError::PolicyOutOfRange {
@@ -144,10 +170,7 @@ pub(crate) fn validate(obs: &[Observation], policies: usize) -> Result<(), Stats
 /// for n = 1). Refuses a policy without observations, a non-finite value, an out-of-range
 /// policy index, or `policies == 0`.
 pub fn summaries(obs: &[Observation], policies: usize) -> Result<Vec<Summary>, StatsError> {
-    if policies == 0 {
-        return Err(StatsError::TooFewPolicies { needed: 1, got: 0 });
-    }
-    validate(obs, policies)?;
+    validate_policies(obs, policies, 1)?;
     let mut values = vec![Vec::new(); policies];
     for o in obs {
         values[o.policy].push(o.value);
@@ -188,12 +211,7 @@ pub fn mean_sem(values: &[f64]) -> Option<(f64, f64)> {
 /// Half width of the two-sided 95 % confidence interval of a mean with this standard error
 /// over `n` observations: t(0.975, n - 1) × SEM. Refuses n < 2 (no spread to scale).
 pub fn ci95_half_width(sem: f64, n: usize) -> Result<f64, StatsError> {
-    if n < 2 {
-        return Err(StatsError::TooFewSubjects {
-            complete: n,
-            needed: 2,
-        });
-    }
+    at_least_two(n)?;
     Ok(t_quantile(0.975, (n - 1) as f64)? * sem)
 }
 
@@ -232,13 +250,7 @@ pub fn paired_against_baseline(
     obs: &[Observation],
     policies: usize,
 ) -> Result<Vec<PairedComparison>, StatsError> {
-    if policies < 2 {
-        return Err(StatsError::TooFewPolicies {
-            needed: 2,
-            got: policies,
-        });
-    }
-    validate(obs, policies)?;
+    validate_policies(obs, policies, 2)?;
     let mut by_heap: BTreeMap<u64, Vec<Option<f64>>> = BTreeMap::new();
     for o in obs {
         by_heap
@@ -252,12 +264,7 @@ pub fn paired_against_baseline(
                 .filter_map(|v| Some(v[policy]? - v[0]?))
                 .collect();
             let n = d.len();
-            if n < 2 {
-                return Err(StatsError::TooFewSubjects {
-                    complete: n,
-                    needed: 2,
-                });
-            }
+            at_least_two(n)?;
             let nf = n as f64;
             let mean = d.iter().sum::<f64>() / nf;
             let sd = (d.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / (nf - 1.0)).sqrt();

@@ -5,7 +5,7 @@ use alloc::collections::BTreeMap;
 use nalgebra::{DMatrix, DVector};
 use statrs::distribution::{ContinuousCDF, StudentsT};
 
-use super::{validate, Observation, StatsError};
+use super::{validate_policies, Observation, StatsError};
 
 /// One policy's effect relative to the baseline.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -171,13 +171,7 @@ pub fn robust_fixed_effects(
     obs: &[Observation],
     policies: usize,
 ) -> Result<Regression, StatsError> {
-    if policies < 2 {
-        return Err(StatsError::TooFewPolicies {
-            needed: 2,
-            got: policies,
-        });
-    }
-    validate(obs, policies)?;
+    validate_policies(obs, policies, 2)?;
     let mut by_heap: BTreeMap<u64, Vec<usize>> = BTreeMap::new();
     for (i, o) in obs.iter().enumerate() {
         by_heap.entry(o.heap).or_default().push(i);
