@@ -1,7 +1,8 @@
 //! budge host adapter: PhoXi point clouds to planned pushes.
 //!
 //! Data flows one way (see the workspace `DESIGN.md`): [`io`] reads a scan into a
-//! [`cloud::Cloud`] (camera frame, metres), [`frame`] moves it to the bin frame (z up, floor
+//! [`cloud::Cloud`] (camera frame, metres) ([`scan_source`]: a file or a bag's message, with
+//! its intrinsics and camera-to-bin transform), [`frame`] moves it to the bin frame (z up, floor
 //! z = 0), [`segment`] crops, removes the floor, optionally downsamples and extracts
 //! Euclidean clusters, [`reduce`] fits each cluster to the core's capacity
 //! ([`capacity`]), and [`plan`] runs the `budge` core's policies. [`scene_file`] is the JSON
@@ -23,6 +24,7 @@ pub mod overlay;
 pub mod pipeline;
 pub mod plan;
 pub mod reduce;
+pub mod scan_source;
 pub mod scene_file;
 pub mod segment;
 pub mod synthetic;
