@@ -11,6 +11,7 @@ mod errors;
 mod params;
 mod planning;
 mod scan;
+mod segmentation;
 mod sim;
 
 /// The compiled half of the `budge` package; import `budge` instead.
@@ -20,6 +21,7 @@ fn _budge(m: &Bound<'_, PyModule>) -> PyResult<()> {
     params::register(m)?;
     planning::register(m)?;
     scan::register(m)?;
+    segmentation::register(m)?;
     sim::register(m)?;
     m.add("MAX_CLUSTERS", budge_host::capacity::MAX_CLUSTERS)?;
     m.add("MAX_POINTS", budge_host::capacity::MAX_POINTS)?;
