@@ -89,6 +89,17 @@ impl Line {
         self
     }
 
+    /// Appends `values` in decimal, separated by commas (an error's fields).
+    pub fn decs(&mut self, values: &[u64]) -> &mut Self {
+        for (k, &v) in values.iter().enumerate() {
+            if k > 0 {
+                self.str(",");
+            }
+            self.dec(v);
+        }
+        self
+    }
+
     /// Appends `v` as `digits` lower-case hex digits (the low `4 * digits` bits).
     pub fn hex(&mut self, v: u64, digits: u32) -> &mut Self {
         const HEX: &[u8; 16] = b"0123456789abcdef";
@@ -121,25 +132,17 @@ pub fn scene_error(line: &mut Line, e: &SceneError) {
             capacity,
         } => line
             .str("too_many_points:")
-            .dec(cluster as u64)
-            .str(",")
-            .dec(given as u64)
-            .str(",")
-            .dec(capacity as u64),
+            .decs(&[cluster as u64, given as u64, capacity as u64]),
         SceneError::EmptyCluster { cluster } => line.str("empty_cluster:").dec(cluster as u64),
         SceneError::SinglePointCluster { cluster } => {
             line.str("single_point_cluster:").dec(cluster as u64)
         }
         SceneError::NonFiniteCoordinate { cluster, point } => line
             .str("non_finite:")
-            .dec(cluster as u64)
-            .str(",")
-            .dec(point as u64),
+            .decs(&[cluster as u64, point as u64]),
         SceneError::ClusterOutsideBin { cluster, point } => line
             .str("outside_bin:")
-            .dec(cluster as u64)
-            .str(",")
-            .dec(point as u64),
+            .decs(&[cluster as u64, point as u64]),
         SceneError::DegenerateCluster { cluster } => {
             line.str("degenerate_cluster:").dec(cluster as u64)
         }
@@ -154,9 +157,7 @@ pub fn plan_error(line: &mut Line, e: &PlanError) {
         PlanError::NoClusters => line.str("no_clusters"),
         PlanError::TooFewClusters { needed, given } => line
             .str("too_few_clusters:")
-            .dec(needed as u64)
-            .str(",")
-            .dec(given as u64),
+            .decs(&[needed as u64, given as u64]),
         PlanError::NoAdmissiblePush { candidates } => {
             line.str("no_admissible_push:").dec(u64::from(candidates))
         }
