@@ -23,8 +23,10 @@ import subprocess
 
 CAUSES = {
     ("truth", "first_contact_target"):
-        "the target's footprint spans all its heights: the pusher passes over a low part of "
-        "the target and meets a neighbour's taller part first (core/README.md, first contact)",
+        "a neighbour is met before the target's contact part (its points at or above the push "
+        "height) although its whole footprint lay beyond it: in the cases examined the contact "
+        "part is convex and the fingers enter a notch of a concave target where the neighbour "
+        "lies (core/README.md, concave targets)",
     ("truth", "target_travel"):
         "the checker promises the pusher's travel past contact; the target, held by "
         "neighbours or a wall beyond it, stalls the 5 N pusher or turns in place "
