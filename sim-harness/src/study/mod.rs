@@ -14,6 +14,7 @@ pub mod dataset;
 pub mod figures;
 pub mod grids;
 pub mod journal;
+pub mod report;
 pub mod rollout;
 pub mod run;
 pub mod stats;
