@@ -26,7 +26,7 @@ w = sys.argv[1]
 ply, tif, replay = (json.load(open(f"{w}/{n}.json")) for n in ("ply", "tif", "replay"))
 for name, out in (("ply", ply), ("tif", tif)):
     assert len(out["clusters"]) == 10, (name, out["clusters"])
-    assert out["method"] == "organised", name
+    assert out["method"] == "grid", name
     ok = [p for p in out["pushes"] if "start" in p]
     assert len(ok) >= 3, (name, out["pushes"])
     times = {t["stage"]: t["ms"] for t in out["timings_ms"]}
