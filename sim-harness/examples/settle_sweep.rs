@@ -351,40 +351,44 @@ fn contacts(lib: &Library, params: &PushParams) -> Result<(), Box<dyn core::erro
             None => println!("  box 6 cm into a wall at {:.1} cm: LOST", z * 1e2),
         }
     }
-    let mut settled = 0;
-    for seed in 0..6 {
-        let p = HeapParams {
-            count: Some(1),
-            objects: ObjectSet::Named(vec!["named/cylinder".into()]),
-            drop_height: 0.05,
-            sim,
-            ..HeapParams::default()
-        };
-        let h = sample_heap(lib, &p, seed)?;
-        if h.report.settled {
-            settled += 1;
-        } else {
-            println!("  cylinder seed {seed}: {}", h.report);
-        }
-    }
+    let cylinder = HeapParams {
+        count: Some(1),
+        objects: ObjectSet::Named(vec!["named/cylinder".into()]),
+        drop_height: 0.05,
+        sim,
+        ..HeapParams::default()
+    };
+    let settled = settled_heaps(lib, &cylinder, 6, "cylinder")?;
     println!("  the bundled cylinder dropped alone: {settled} of 6 settled");
-    let mut settled = 0;
-    for seed in 0..10 {
-        let p = HeapParams {
-            count: Some(8),
-            objects: ObjectSet::Procedural,
-            sim,
-            ..HeapParams::default()
-        };
-        let h = sample_heap(lib, &p, seed)?;
-        if h.report.settled {
-            settled += 1;
-        } else {
-            println!("  procedural heap seed {seed}: {}", h.report);
-        }
-    }
+    let procedural = HeapParams {
+        count: Some(8),
+        objects: ObjectSet::Procedural,
+        sim,
+        ..HeapParams::default()
+    };
+    let settled = settled_heaps(lib, &procedural, 10, "procedural heap")?;
     println!("  procedural 8-object heaps: {settled} of 10 settled");
     Ok(())
+}
+
+/// Drops `params`' heap for seeds `0..seeds`, printing the report of each that did not settle;
+/// returns how many settled.
+fn settled_heaps(
+    lib: &Library,
+    params: &HeapParams,
+    seeds: u64,
+    label: &str,
+) -> Result<usize, Box<dyn core::error::Error>> {
+    let mut settled = 0;
+    for seed in 0..seeds {
+        let h = sample_heap(lib, params, seed)?;
+        if h.report.settled {
+            settled += 1;
+        } else {
+            println!("  {label} seed {seed}: {}", h.report);
+        }
+    }
+    Ok(settled)
 }
 
 fn main() -> Result<(), Box<dyn core::error::Error>> {
