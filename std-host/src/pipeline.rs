@@ -462,10 +462,36 @@ pub struct SegmentedScan {
     pub scene: HostScene,
 }
 
-/// Segments a camera-frame scan ([`segment_cloud`]) and builds the scene the planner takes,
-/// checked by the core so a written scene file cannot fail on replay. Stage times are
-/// appended to `timings` (building the scene is the stage `scene`).
+/// Segments a camera-frame scan ([`segment_cloud`]) and builds the scene the default
+/// planner takes, checked by the core so a written scene file cannot fail on replay. Stage
+/// times are appended to `timings` (building the scene is the stage `scene`).
 pub fn segment_scan(
+    cloud: &Cloud,
+    camera_to_bin: &CameraToBin,
+    bin: BinSpec,
+    pusher: Option<PusherSpec>,
+    params: &SegmentParams,
+    method: ClusterMethod,
+    timings: &mut Timings,
+) -> Result<SegmentedScan, SegmentError> {
+    let default = budge::Config::default();
+    segment_scan_for(
+        &default,
+        cloud,
+        camera_to_bin,
+        bin,
+        pusher,
+        params,
+        method,
+        timings,
+    )
+}
+
+/// [`segment_scan`] for the planner configured by `config` (the scene's contact parts are
+/// for its push heights).
+#[allow(clippy::too_many_arguments)]
+pub fn segment_scan_for(
+    config: &budge::Config,
     cloud: &Cloud,
     camera_to_bin: &CameraToBin,
     bin: BinSpec,
@@ -477,7 +503,7 @@ pub fn segment_scan(
     let seg = segment_cloud(cloud, camera_to_bin, &bin, params, method, timings)?;
     let t = Instant::now();
     let file = seg.to_scene_file(bin, pusher);
-    let scene = file.to_scene().map_err(SegmentError::Scene)?;
+    let scene = file.to_scene_for(config).map_err(SegmentError::Scene)?;
     timings.lap("scene", t);
     Ok(SegmentedScan { seg, file, scene })
 }

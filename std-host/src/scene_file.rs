@@ -243,10 +243,18 @@ impl SceneFile {
         self.pusher.map(Into::into).unwrap_or_default()
     }
 
-    /// Builds the core's validated scene; every geometric check happens in the core.
+    /// Builds the core's validated scene for the default planner configuration; every
+    /// geometric check happens in the core.
     pub fn to_scene(&self) -> Result<HostScene, SceneFileError> {
-        let mut scene =
-            HostScene::new(self.bin.into(), self.pusher()).map_err(SceneFileError::Geometry)?;
+        self.to_scene_for(&budge::Config::default())
+    }
+
+    /// Builds the core's validated scene for the planner configured by `config`: its
+    /// footprints' contact parts are for the push heights `config` gives (a scene built for
+    /// other heights plans with whole footprints).
+    pub fn to_scene_for(&self, config: &budge::Config) -> Result<HostScene, SceneFileError> {
+        let mut scene = HostScene::with_config(self.bin.into(), self.pusher(), config)
+            .map_err(SceneFileError::Geometry)?;
         let count = self.clusters.len();
         for (index, c) in self.clusters.iter().enumerate() {
             scene

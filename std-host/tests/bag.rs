@@ -742,8 +742,9 @@ fn bad_bags_name_the_file_the_topic_and_the_message() {
 
 /// The fuzz target's first finding (`fuzz/seeds/bag/zstd-record-claims-exabytes.mcap`): a
 /// zstd chunk whose first record declares a length of about 8 EB. The mcap crate sized its
-/// buffer by it before decompressing and the process aborted; now the length is refused
-/// against the largest size the file's chunks can hold.
+/// buffer by it before decompressing and the process aborted; now the chunk is decompressed
+/// to its declared size (bounded by what its compressed bytes can hold) and the record
+/// refused against the bytes the chunk holds.
 #[test]
 fn a_record_claiming_more_than_its_chunk_can_hold_is_refused() {
     let bytes = include_bytes!("../../fuzz/seeds/bag/zstd-record-claims-exabytes.mcap");
@@ -751,7 +752,7 @@ fn a_record_claiming_more_than_its_chunk_can_hold_is_refused() {
         .unwrap_err()
         .to_string();
     assert!(
-        e.contains("bag.mcap: ") && e.contains("malformed MCAP") && e.contains("exceeds limit"),
+        e.contains("bag.mcap: topic `/points` message 0: malformed MCAP: the chunk at byte 45 holds a record of 8070454032646275088 bytes where 6473 remain"),
         "{e}"
     );
 }

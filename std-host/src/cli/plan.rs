@@ -13,6 +13,7 @@ use crate::pipeline::{ClusterSummary, Segmentation, SegmentedScan, StageTime, Ti
 use crate::plan::{plan_scene, PlanOutput, PushReport};
 use crate::scene_file::SceneFile;
 
+/// The planner; scenes are built for its configuration.
 fn planner() -> Result<budge::Planner, CliError> {
     budge::Planner::new(budge::Config::default()).map_err(CliError::Config)
 }
@@ -36,8 +37,11 @@ pub(super) fn run_plan_scene(
         )));
     }
     let file = SceneFile::read(path).map_err(scene_err(path))?;
-    let scene = file.to_scene().map_err(scene_err(path))?;
-    let pushes = plan_scene(&planner()?, &scene, args.policy, args.seed);
+    let planner = planner()?;
+    let scene = file
+        .to_scene_for(planner.config())
+        .map_err(scene_err(path))?;
+    let pushes = plan_scene(&planner, &scene, args.policy, args.seed);
     if let Some(png) = &args.scan.overlay {
         let clusters: Vec<Vec<[f32; 3]>> = file.clusters.iter().map(|c| c.points.clone()).collect();
         write_overlay(png, &file.bin, &clusters, &pushes)?;
@@ -62,13 +66,14 @@ pub(super) fn run_plan_cloud(
     out: &mut dyn Write,
     err: &mut dyn Write,
 ) -> Result<(), CliError> {
+    let planner = planner()?;
     let ScanScene {
         path,
         segmented: SegmentedScan { seg, file, scene },
         mut timings,
-    } = read_and_segment(&args.scan, err)?;
+    } = read_and_segment(&args.scan, planner.config(), err)?;
     let t = Instant::now();
-    let pushes = plan_scene(&planner()?, &scene, args.policy, args.seed);
+    let pushes = plan_scene(&planner, &scene, args.policy, args.seed);
     let t = timings.lap("plan", t);
     if let Some(png) = &args.scan.overlay {
         write_overlay(png, &file.bin, &seg.reduced, &pushes)?;

@@ -10,7 +10,7 @@ use crate::io::bag::Selection;
 use crate::io::config::read_bin_file;
 use crate::io::tiff::Pinhole;
 use crate::io::ScanOptions;
-use crate::pipeline::{segment_scan, SegmentedScan, Timings};
+use crate::pipeline::{segment_scan_for, SegmentedScan, Timings};
 use crate::scan_source::{IntrinsicsFrom, ScanSource, TransformFrom};
 
 /// A scan segmented into a scene the planner accepts, its warnings already printed.
@@ -85,9 +85,11 @@ impl ScanArgs {
     }
 }
 
-/// Reads the bin and the scan, segments it, prints the warnings.
+/// Reads the bin and the scan, segments it into a scene for the planner configured by
+/// `config`, prints the warnings.
 pub(super) fn read_and_segment(
     scan: &ScanArgs,
+    config: &budge::Config,
     err: &mut dyn Write,
 ) -> Result<ScanScene, CliError> {
     let bin_path = scan.bin.as_ref().ok_or_else(|| {
@@ -100,7 +102,8 @@ pub(super) fn read_and_segment(
     let (cloud, camera_to_bin) = source.read()?;
     timings.lap("read", t);
     let path = source.path().to_path_buf();
-    let segmented = segment_scan(
+    let segmented = segment_scan_for(
+        config,
         &cloud,
         &camera_to_bin,
         bin.bin,

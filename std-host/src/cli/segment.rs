@@ -17,7 +17,7 @@ pub(super) fn run_segment(
         path,
         segmented: SegmentedScan { seg, file, .. },
         timings,
-    } = read_and_segment(&args.scan, err)?;
+    } = read_and_segment(&args.scan, &budge::Config::default(), err)?;
     if let Some(png) = &args.scan.overlay {
         write_overlay(png, &file.bin, &seg.reduced, &[])?;
     }

@@ -7,6 +7,7 @@ use alloc::collections::BTreeMap;
 use core::cell::Cell;
 use std::path::{Path, PathBuf};
 
+use super::mcap_index::{Entry, FileIndex, MessageData};
 use super::ros::{
     decode_camera_info, decode_point_cloud2, decode_tf_message, MessageError, Transform,
 };
@@ -119,13 +120,48 @@ pub enum Selection {
     Nearest(u64),
 }
 
-/// A bag's files in order, read into memory.
+/// A bag's files in order, each mapped (or in memory) and its messages listed.
 #[derive(Debug)]
 pub struct Bag {
     /// The path given (file or folder), for messages.
     pub path: PathBuf,
-    /// Each `.mcap` file and its bytes.
-    pub files: Vec<(PathBuf, Vec<u8>)>,
+    /// Each `.mcap` file.
+    pub files: Vec<BagFile>,
+}
+
+/// One `.mcap` file of a bag: its bytes and the list of its messages.
+#[derive(Debug)]
+pub struct BagFile {
+    /// The file.
+    pub path: PathBuf,
+    bytes: FileBytes,
+    index: FileIndex,
+}
+
+/// A file's bytes: mapped from disk, or given in memory.
+#[derive(Debug)]
+enum FileBytes {
+    Mapped(memmap2::Mmap),
+    Owned(Vec<u8>),
+}
+
+impl FileBytes {
+    fn as_slice(&self) -> &[u8] {
+        match self {
+            Self::Mapped(m) => m,
+            Self::Owned(v) => v,
+        }
+    }
+}
+
+/// Maps a file read-only. A bag's clouds are read in place (no copy of the file, none of a
+/// message), and only the pages of what is read are loaded.
+#[allow(unsafe_code)]
+fn map(file: &std::fs::File) -> std::io::Result<memmap2::Mmap> {
+    // SAFETY: the map is read-only and private to this process; its bytes are only read
+    // through bounds-checked slices. A bag recorder truncating the file while it is read
+    // could end the process with SIGBUS: bags are read after they are recorded.
+    unsafe { memmap2::Mmap::map(file) }
 }
 
 fn io(path: &Path) -> impl FnOnce(std::io::Error) -> BagError + '_ {
@@ -179,45 +215,85 @@ impl Bag {
         };
         let mut files = Vec::with_capacity(paths.len());
         for p in paths {
-            let bytes = std::fs::read(&p).map_err(io(&p))?;
-            files.push((p, bytes));
+            let bytes = std::fs::File::open(&p)
+                .and_then(|f| map(&f))
+                .map_err(io(&p))?;
+            files.push((p, FileBytes::Mapped(bytes)));
         }
-        Self::from_files(path.to_path_buf(), files)
+        Self::from_bytes(path.to_path_buf(), files)
     }
 
     /// A bag of files already in memory (tests, fuzzing).
     pub fn from_files(path: PathBuf, files: Vec<(PathBuf, Vec<u8>)>) -> Result<Self, BagError> {
-        for (p, b) in &files {
-            if !b.starts_with(super::MCAP_MAGIC) {
+        let files = files
+            .into_iter()
+            .map(|(p, b)| (p, FileBytes::Owned(b)))
+            .collect();
+        Self::from_bytes(path, files)
+    }
+
+    fn from_bytes(path: PathBuf, files: Vec<(PathBuf, FileBytes)>) -> Result<Self, BagError> {
+        let mut listed = Vec::with_capacity(files.len());
+        for (p, bytes) in files {
+            if !bytes.as_slice().starts_with(super::MCAP_MAGIC) {
                 return Err(BagError::NotABag {
-                    path: p.clone(),
+                    path: p,
                     message: "not an MCAP file (no MCAP magic bytes at the start)".into(),
                 });
             }
+            let index = FileIndex::new(bytes.as_slice());
+            listed.push(BagFile {
+                path: p,
+                bytes,
+                index,
+            });
         }
-        Ok(Self { path, files })
+        Ok(Self {
+            path,
+            files: listed,
+        })
     }
 
-    /// Visits every message of the bag in file order with its topic, schema name, schema
-    /// encoding, message encoding and log time; `visit` returns false to stop.
-    fn for_each_message(
-        &self,
-        mut visit: impl FnMut(&mcap::Message<'_>) -> Result<bool, BagError>,
+    /// Visits every message of the bag in file order (its file and entry: channel, log
+    /// time); `visit` returns false to stop. A file's damage is reported where its list
+    /// ends, with `counted`'s words for where.
+    fn for_each_message<'b>(
+        &'b self,
+        mut visit: impl FnMut(&'b BagFile, &'b Entry) -> Result<bool, BagError>,
         mut counted: impl FnMut() -> String,
     ) -> Result<(), BagError> {
-        for (p, bytes) in &self.files {
-            for m in super::mcap_stream::Messages::new(bytes) {
-                let m = m.map_err(|e| BagError::Mcap {
-                    path: p.clone(),
-                    after: counted(),
-                    message: e.to_string(),
-                })?;
-                if !visit(&m)? {
+        for f in &self.files {
+            for e in &f.index.entries {
+                if !visit(f, e)? {
                     return Ok(());
                 }
             }
+            if let Some(e) = &f.index.damage {
+                return Err(BagError::Mcap {
+                    path: f.path.clone(),
+                    after: counted(),
+                    message: e.to_string(),
+                });
+            }
         }
         Ok(())
+    }
+
+    /// The data of a listed message: a slice of its file, or of its chunk decompressed.
+    fn data<'b>(
+        &'b self,
+        file: &'b BagFile,
+        entry: &Entry,
+        topic: &str,
+        index: usize,
+    ) -> Result<MessageData<'b>, BagError> {
+        file.index
+            .data(file.bytes.as_slice(), entry)
+            .map_err(|e| BagError::Mcap {
+                path: file.path.clone(),
+                after: format!("topic `{topic}` message {index}"),
+                message: e.to_string(),
+            })
     }
 
     /// Every topic with its schema name and message count, and for point clouds the size,
@@ -226,7 +302,7 @@ impl Bag {
         let mut topics: BTreeMap<String, TopicInfo> = BTreeMap::new();
         let n = Cell::new(0usize);
         self.for_each_message(
-            |m| {
+            |f, m| {
                 n.set(n.get() + 1);
                 let schema = m.channel.schema.as_ref().map_or("", |s| s.name.as_str());
                 let t = topics
@@ -241,8 +317,11 @@ impl Bag {
                         last_time_ns: m.log_time,
                     });
                 if t.count == 0 && schema == POINT_CLOUD2 {
-                    t.first = Some(match decode_point_cloud2(&m.data) {
-                        Ok(c) => format!(
+                    let data = self.data(f, m, &m.channel.topic, 0);
+                    let decoded = data.as_ref().map(|d| decode_point_cloud2(d));
+                    t.first = Some(match decoded {
+                        Err(e) => format!("first message does not read: {e}"),
+                        Ok(Ok(c)) => format!(
                             "{} x {}, point_step {}, frame `{}`, fields {}{}",
                             c.width,
                             c.height,
@@ -251,7 +330,7 @@ impl Bag {
                             c.field_names(),
                             if c.is_dense { "" } else { ", not dense" }
                         ),
-                        Err(e) => format!("first message does not decode: {e}"),
+                        Ok(Err(e)) => format!("first message does not decode: {e}"),
                     });
                 }
                 t.count += 1;
@@ -265,12 +344,10 @@ impl Bag {
     }
 
     /// The schema name, schema encoding and message encoding of the topic's first message.
-    /// (The summary section would name them without reading data, but the mcap crate
-    /// parses it without bounding its string lengths; see [`super::mcap_stream`].)
     fn schema_of(&self, topic: &str) -> Result<Option<(String, String, String)>, BagError> {
         let mut found = None;
         self.for_each_message(
-            |m| {
+            |_, m| {
                 if m.channel.topic == topic {
                     let (name, enc) = m
                         .channel
@@ -331,15 +408,15 @@ impl Bag {
         topic: &str,
         expected: &str,
         selection: Selection,
-    ) -> Result<(usize, u64, Vec<u8>), BagError> {
+    ) -> Result<(usize, u64, MessageData<'_>), BagError> {
         self.check_topic(topic, expected)?;
         let mut start: Option<u64> = None;
         let index = Cell::new(0usize);
         let mut found = None;
-        // With Nearest: (distance, index, log time, bytes) of the nearest so far.
-        let mut nearest: Option<(u64, usize, u64, Vec<u8>)> = None;
+        // With Nearest: (distance, index, file, entry) of the nearest so far.
+        let mut nearest: Option<(u64, usize, &BagFile, &Entry)> = None;
         self.for_each_message(
-            |m| {
+            |f, m| {
                 let t0 = *start.get_or_insert(m.log_time);
                 if m.channel.topic != topic {
                     return Ok(true);
@@ -352,15 +429,15 @@ impl Bag {
                         let d = m.log_time.abs_diff(at);
                         if nearest
                             .as_ref()
-                            .is_none_or(|b| d < b.0 || (d == b.0 && m.log_time < b.2))
+                            .is_none_or(|b| d < b.0 || (d == b.0 && m.log_time < b.3.log_time))
                         {
-                            nearest = Some((d, index.get(), m.log_time, m.data.to_vec()));
+                            nearest = Some((d, index.get(), f, m));
                         }
                         false
                     }
                 };
                 if hit {
-                    found = Some((index.get(), m.log_time, m.data.to_vec()));
+                    found = Some((index.get(), f, m));
                     return Ok(false);
                 }
                 index.set(index.get() + 1);
@@ -368,8 +445,8 @@ impl Bag {
             },
             || format!("topic `{topic}` after message {}", index.get()),
         )?;
-        found
-            .or(nearest.map(|(_, i, t, data)| (i, t, data)))
+        let (i, f, m) = found
+            .or(nearest.map(|(_, i, f, m)| (i, f, m)))
             .ok_or_else(|| BagError::NoSuchMessage {
                 path: self.path.clone(),
                 topic: topic.to_owned(),
@@ -383,7 +460,8 @@ impl Bag {
                     }
                     Selection::Nearest(_) => "the topic has no message".to_owned(),
                 },
-            })
+            })?;
+        Ok((i, m.log_time, self.data(f, m, topic, i)?))
     }
 
     /// Reads one point cloud of `topic` into a camera-frame cloud in metres, with its frame
@@ -456,15 +534,15 @@ impl Bag {
             self.check_topic(topic, TF_MESSAGE)?;
             let index = Cell::new(0usize);
             self.for_each_message(
-                |m| {
+                |f, m| {
                     if m.channel.topic == topic {
-                        let tfs =
-                            decode_tf_message(&m.data).map_err(|source| BagError::Message {
-                                path: self.path.clone(),
-                                topic: topic.to_owned(),
-                                index: index.get(),
-                                source,
-                            })?;
+                        let data = self.data(f, m, topic, index.get())?;
+                        let tfs = decode_tf_message(&data).map_err(|source| BagError::Message {
+                            path: self.path.clone(),
+                            topic: topic.to_owned(),
+                            index: index.get(),
+                            source,
+                        })?;
                         for t in tfs {
                             parents.insert(t.child.clone(), t);
                         }

@@ -6,7 +6,7 @@
 pub mod bag;
 pub mod config;
 pub mod lens;
-pub mod mcap_stream;
+pub mod mcap_index;
 pub mod pcd;
 pub mod ply;
 pub mod png;

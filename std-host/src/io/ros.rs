@@ -299,41 +299,57 @@ impl PointCloud2<'_> {
         if w == 0 || h == 0 {
             return Err(invalid(format!("an empty cloud ({w} x {h})")));
         }
-        let big = self.is_bigendian;
-        let read = |p: &[u8], (off, t): (usize, u8)| -> f32 {
-            #[allow(clippy::cast_possible_truncation)]
-            if t == 8 {
-                let b: [u8; 8] = p[off..off + 8].try_into().unwrap_or_default();
-                (if big {
-                    f64::from_be_bytes(b)
-                } else {
-                    f64::from_le_bytes(b)
-                }) as f32
-            } else {
-                let b: [u8; 4] = p[off..off + 4].try_into().unwrap_or_default();
-                if big {
-                    f32::from_be_bytes(b)
-                } else {
-                    f32::from_le_bytes(b)
+        // Decoded straight into the cloud at the scale given; with `Units::Auto` at 1, then
+        // scaled in place once the ranges decide (the same products: x * 1 is x).
+        let given = match units {
+            Units::Auto => 1.0,
+            u => u.scale_for(core::iter::empty()),
+        };
+        let mut points_cam = Vec::with_capacity(w * h);
+        let rows = (0..h).map(|r| &self.data[r * row..r * row + w * step]);
+        let offsets = axes.map(|(off, _)| off);
+        match (axes.map(|(_, t)| t), self.is_bigendian) {
+            ([7, 7, 7], false) => {
+                decode_points::<false, false>(rows, step, offsets, given, &mut points_cam);
+            }
+            ([7, 7, 7], true) => {
+                decode_points::<false, true>(rows, step, offsets, given, &mut points_cam);
+            }
+            ([8, 8, 8], false) => {
+                decode_points::<true, false>(rows, step, offsets, given, &mut points_cam);
+            }
+            ([8, 8, 8], true) => {
+                decode_points::<true, true>(rows, step, offsets, given, &mut points_cam);
+            }
+            (types, big) => {
+                for line in rows {
+                    for p in line.chunks_exact(step) {
+                        let mut xyz = [0.0; 3];
+                        for ((v, &off), &t) in xyz.iter_mut().zip(&offsets).zip(&types) {
+                            *v = match (t, big) {
+                                (8, false) => axis::<true, false>(p, off),
+                                (8, true) => axis::<true, true>(p, off),
+                                (_, false) => axis::<false, false>(p, off),
+                                (_, true) => axis::<false, true>(p, off),
+                            };
+                        }
+                        points_cam.push(to_metres(xyz, given));
+                    }
                 }
             }
-        };
-        let mut raw = Vec::with_capacity(w * h);
-        for r in 0..h {
-            let line = &self.data[r * row..r * row + w * step];
-            for p in line.chunks_exact(step) {
-                raw.push([read(p, axes[0]), read(p, axes[1]), read(p, axes[2])]);
+        }
+        if units == Units::Auto {
+            let scale = units.scale_for(points_cam.iter().flatten().copied());
+            if scale != 1.0 {
+                for p in points_cam.iter_mut().flatten() {
+                    *p = p.map(|v| v * scale);
+                }
             }
         }
-        let scale = units.scale_for(
-            raw.iter()
-                .copied()
-                .filter(|p| p.iter().all(|v| v.is_finite()) && *p != [0.0; 3]),
-        );
         let mut cloud = Cloud {
             width: w,
             height: h,
-            points_cam: raw.iter().map(|p| to_metres(*p, scale)).collect(),
+            points_cam,
             ..Cloud::default()
         };
         compact_unorganised(&mut cloud);
@@ -347,6 +363,46 @@ impl PointCloud2<'_> {
     pub fn field_names(&self) -> String {
         let names: Vec<&str> = self.fields.iter().map(|f| f.name.as_str()).collect();
         names.join(", ")
+    }
+}
+
+/// One coordinate at byte `off` of a point: float64 (narrowed) or float32, either order.
+/// The caller has checked that the field fits the point.
+#[inline]
+fn axis<const F64: bool, const BIG: bool>(p: &[u8], off: usize) -> f32 {
+    if F64 {
+        let b: [u8; 8] = p[off..off + 8].try_into().unwrap_or_default();
+        #[allow(clippy::cast_possible_truncation)]
+        let v = (if BIG {
+            f64::from_be_bytes(b)
+        } else {
+            f64::from_le_bytes(b)
+        }) as f32;
+        v
+    } else {
+        let b: [u8; 4] = p[off..off + 4].try_into().unwrap_or_default();
+        if BIG {
+            f32::from_be_bytes(b)
+        } else {
+            f32::from_le_bytes(b)
+        }
+    }
+}
+
+/// Decodes the points of `rows` (each `step` bytes, x y z at `offsets`, all of one type and
+/// byte order) into `out`, missing points as `None`, scaled by `scale`.
+fn decode_points<'a, const F64: bool, const BIG: bool>(
+    rows: impl Iterator<Item = &'a [u8]>,
+    step: usize,
+    offsets: [usize; 3],
+    scale: f32,
+    out: &mut Vec<Option<[f32; 3]>>,
+) {
+    for line in rows {
+        out.extend(line.chunks_exact(step).map(|p| {
+            let xyz = offsets.map(|off| axis::<F64, BIG>(p, off));
+            to_metres(xyz, scale)
+        }));
     }
 }
 
