@@ -135,6 +135,16 @@ impl Hull<CONTACT_CAPACITY> {
         Some(Self { vertices })
     }
 
+    /// A hull of at most [`CONTACT_CAPACITY`] vertices in a contact part's capacity; `None`
+    /// when it has more.
+    fn narrowed(hull: &Hull) -> Option<Self> {
+        let mut vertices = heapless::Vec::new();
+        for v in &hull.vertices {
+            vertices.push(*v).ok()?;
+        }
+        Some(Self { vertices })
+    }
+
     /// The same polygon in a footprint's capacity, so the clearance checker's GJK runs on one
     /// shape type (one instance of parry's code in flash, not two).
     pub(crate) fn widened(&self) -> Hull {
@@ -155,15 +165,15 @@ impl Hull {
     /// does not close within that bound (more vertices, or rounding cycling on nearly
     /// collinear points) the enclosing support polygon is used instead; see [`HULL_CAPACITY`].
     /// Returns `None` when all points project within `1e-6` m of one another.
+    #[cfg(test)]
     pub(crate) fn from_points(points: &[[f32; 3]]) -> Option<Self> {
-        let first = points.first()?;
-        // Lowest-x (then lowest-y) point is always a hull vertex.
-        let mut start = [first[0], first[1]];
-        for p in points {
-            if p[0] < start[0] || (p[0] == start[0] && p[1] < start[1]) {
-                start = [p[0], p[1]];
-            }
-        }
+        Self::from_survey(points, &Survey::of(points)?).map(|built| built.hull)
+    }
+
+    /// [`Self::from_points`] given the survey of `points` (its lowest-x point and octagon),
+    /// keeping how the hull was built for the contact part.
+    fn from_survey(points: &[[f32; 3]], survey: &Survey) -> Option<HullBuild> {
+        let start = survey.start;
         let far = points.iter().any(|p| {
             let (dx, dy) = (p[0] - start[0], p[1] - start[1]);
             dx * dx + dy * dy > 1.0e-12
@@ -171,11 +181,18 @@ impl Hull {
         if !far {
             return None;
         }
-        let hull = match wrap_candidates(points) {
-            Some(candidates) => Self::wrap(candidates.iter().copied(), start),
+        let candidates = survey.octagon.candidates(points.iter());
+        let wrapped = match &candidates {
+            Some(c) => Self::wrap(c.iter().copied(), start),
             None => Self::wrap(points.iter().map(|p| [p[0], p[1]]), start),
         };
-        Some(hull.unwrap_or_else(|| Self::support_polygon(points)))
+        let exact = wrapped.is_some();
+        let hull = wrapped.unwrap_or_else(|| Self::support_polygon(points));
+        Some(HullBuild {
+            hull,
+            exact,
+            candidates,
+        })
     }
 
     fn wrap(points: impl Iterator<Item = [f32; 2]> + Clone, start: [f32; 2]) -> Option<Self> {
@@ -259,6 +276,7 @@ const CANDIDATE_MARGIN: f32 = 1.0e-5;
 /// it) and never a vertex: gift wrapping then visits, per vertex, the few points near the
 /// boundary (32 of a 256-point disc) instead of all. `None` when the octagon has fewer than
 /// three distinct corners or too many points lie outside it. Work: two passes over `points`.
+#[cfg(test)]
 fn wrap_candidates(points: &[[f32; 3]]) -> Option<heapless::Vec<[f32; 2], CANDIDATE_CAPACITY>> {
     wrap_candidates_of(points.iter())
 }
@@ -267,62 +285,143 @@ fn wrap_candidates(points: &[[f32; 3]]) -> Option<heapless::Vec<[f32; 2], CANDID
 fn wrap_candidates_of<'a>(
     points: impl Iterator<Item = &'a [f32; 3]> + Clone,
 ) -> Option<heapless::Vec<[f32; 2], CANDIDATE_CAPACITY>> {
-    // Extent along (1, 0), (1, 1), (0, 1), (-1, 1), ... (1, -1): counter-clockwise.
-    let extents = |p: &[f32; 3]| {
+    let mut octagon = Octagon::of(points.clone().next()?);
+    for p in points.clone() {
+        octagon.add(p);
+    }
+    octagon.candidates(points)
+}
+
+/// The extreme points of a point set along (1, 0), (1, 1), (0, 1), (-1, 1), ... (1, -1),
+/// counter-clockwise; the first point wins ties.
+#[derive(Clone, Copy, Debug)]
+struct Octagon {
+    best: [f32; 8],
+    corners: [[f32; 2]; 8],
+}
+
+impl Octagon {
+    /// Extents along the eight directions, unnormalised.
+    fn extents(p: &[f32; 3]) -> [f32; 8] {
         let (x, y) = (p[0], p[1]);
         [x, x + y, y, y - x, -x, -x - y, -y, x - y]
-    };
-    let first = points.clone().next()?;
-    let mut best = extents(first);
-    let mut corners = [[first[0], first[1]]; 8];
-    for p in points.clone() {
-        for ((b, c), e) in best.iter_mut().zip(corners.iter_mut()).zip(extents(p)) {
+    }
+
+    /// The octagon of `first` alone.
+    fn of(first: &[f32; 3]) -> Self {
+        Self {
+            best: Self::extents(first),
+            corners: [[first[0], first[1]]; 8],
+        }
+    }
+
+    fn add(&mut self, p: &[f32; 3]) {
+        let corners = self.corners.iter_mut();
+        for ((b, c), e) in self.best.iter_mut().zip(corners).zip(Self::extents(p)) {
             if e > *b {
                 (*b, *c) = (e, [p[0], p[1]]);
             }
         }
     }
-    // An edge shorter than the margin has no direction to measure depth by: merge its ends.
-    let apart = |a: &[f32; 2], b: &[f32; 2]| {
-        let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-        dx * dx + dy * dy > CANDIDATE_MARGIN * CANDIDATE_MARGIN
-    };
-    let mut octagon: heapless::Vec<[f32; 2], 8> = heapless::Vec::new();
-    for c in corners {
-        if octagon.last().is_none_or(|last| apart(last, &c)) {
-            let _ = octagon.push(c);
+
+    /// The points of `points` (those the octagon was built from) not deeper than
+    /// [`CANDIDATE_MARGIN`] inside it, in order: see [`wrap_candidates`]. One pass.
+    fn candidates<'a>(
+        &self,
+        points: impl Iterator<Item = &'a [f32; 3]>,
+    ) -> Option<heapless::Vec<[f32; 2], CANDIDATE_CAPACITY>> {
+        // An edge shorter than the margin has no direction to measure depth by: merge its
+        // ends.
+        let apart = |a: &[f32; 2], b: &[f32; 2]| {
+            let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+            dx * dx + dy * dy > CANDIDATE_MARGIN * CANDIDATE_MARGIN
+        };
+        let mut octagon: heapless::Vec<[f32; 2], 8> = heapless::Vec::new();
+        for c in self.corners {
+            if octagon.last().is_none_or(|last| apart(last, &c)) {
+                let _ = octagon.push(c);
+            }
         }
-    }
-    let last_meets_first =
-        |o: &[[f32; 2]]| o.first().zip(o.last()).is_some_and(|(f, l)| !apart(f, l));
-    while octagon.len() > 1 && last_meets_first(&octagon) {
-        octagon.pop();
-    }
-    if octagon.len() < 3 {
-        return None;
-    }
-    // Edge a -> b by its left normal n (its length |b - a|) and the margin times that length:
-    // p is inside by the margin when n . (p - a) > depth. Measured from a, not the origin, so
-    // the rounding is relative to the cluster's extent (at most 3.5e-6 |n| over a 10 m bin
-    // diagonal), not to the coordinates' magnitude.
-    let mut edges: heapless::Vec<([f32; 2], [f32; 2], f32), 8> = heapless::Vec::new();
-    let ends = octagon.iter().skip(1).chain(octagon.first());
-    for (a, b) in octagon.iter().zip(ends) {
-        let n = [a[1] - b[1], b[0] - a[0]];
-        let length = libm::sqrtf(n[0] * n[0] + n[1] * n[1]);
-        // As many edges as corners, so this push cannot fail.
-        let _ = edges.push((*a, n, CANDIDATE_MARGIN * length));
-    }
-    let mut candidates = heapless::Vec::new();
-    for p in points {
-        let inside = edges
-            .iter()
-            .all(|(a, n, depth)| n[0] * (p[0] - a[0]) + n[1] * (p[1] - a[1]) > *depth);
-        if !inside {
-            candidates.push([p[0], p[1]]).ok()?;
+        let last_meets_first =
+            |o: &[[f32; 2]]| o.first().zip(o.last()).is_some_and(|(f, l)| !apart(f, l));
+        while octagon.len() > 1 && last_meets_first(&octagon) {
+            octagon.pop();
         }
+        if octagon.len() < 3 {
+            return None;
+        }
+        // Edge a -> b by its left normal n (its length |b - a|) and the margin times that
+        // length: p is inside by the margin when n . (p - a) > depth. Measured from a, not the
+        // origin, so the rounding is relative to the cluster's extent (at most 3.5e-6 |n| over
+        // a 10 m bin diagonal), not to the coordinates' magnitude.
+        let mut edges: heapless::Vec<([f32; 2], [f32; 2], f32), 8> = heapless::Vec::new();
+        let ends = octagon.iter().skip(1).chain(octagon.first());
+        for (a, b) in octagon.iter().zip(ends) {
+            let n = [a[1] - b[1], b[0] - a[0]];
+            let length = libm::sqrtf(n[0] * n[0] + n[1] * n[1]);
+            // As many edges as corners, so this push cannot fail.
+            let _ = edges.push((*a, n, CANDIDATE_MARGIN * length));
+        }
+        let mut candidates = heapless::Vec::new();
+        for p in points {
+            let inside = edges
+                .iter()
+                .all(|(a, n, depth)| n[0] * (p[0] - a[0]) + n[1] * (p[1] - a[1]) > *depth);
+            if !inside {
+                candidates.push([p[0], p[1]]).ok()?;
+            }
+        }
+        Some(candidates)
     }
-    Some(candidates)
+}
+
+/// What one pass over a cluster's points gathers for its footprint.
+struct Survey {
+    /// Sums of x, y and z, in input order.
+    sum: [f32; 3],
+    /// Lowest and highest z.
+    bottom: f32,
+    top: f32,
+    /// The lowest-x (then lowest-y) point: always a hull vertex.
+    start: [f32; 2],
+    octagon: Octagon,
+}
+
+impl Survey {
+    /// One pass over `points`; `None` when there are none.
+    fn of(points: &[[f32; 3]]) -> Option<Self> {
+        let first = points.first()?;
+        let mut survey = Self {
+            sum: [0.0; 3],
+            bottom: f32::INFINITY,
+            top: f32::NEG_INFINITY,
+            start: [first[0], first[1]],
+            octagon: Octagon::of(first),
+        };
+        for p in points {
+            survey.sum[0] += p[0];
+            survey.sum[1] += p[1];
+            survey.sum[2] += p[2];
+            survey.bottom = survey.bottom.min(p[2]);
+            survey.top = survey.top.max(p[2]);
+            let start = survey.start;
+            if p[0] < start[0] || (p[0] == start[0] && p[1] < start[1]) {
+                survey.start = [p[0], p[1]];
+            }
+            survey.octagon.add(p);
+        }
+        Some(survey)
+    }
+}
+
+/// A footprint's hull and how it was built, which its contact part reuses when every point
+/// reaches the push height.
+struct HullBuild {
+    hull: Hull,
+    /// Whether `hull` is the exact hull (the wrap closed), not the support polygon.
+    exact: bool,
+    /// The octagon filter's candidates the wrap ran over; `None`: it ran over every point.
+    candidates: Option<heapless::Vec<[f32; 2], CANDIDATE_CAPACITY>>,
 }
 
 impl<const N: usize> SupportMap for Hull<N> {
@@ -372,29 +471,41 @@ pub struct Footprint {
 impl Footprint {
     /// Reduces validated, finite points (at least two) to a footprint whose contact part is
     /// for the push height `config` gives it; `None` if they all project to one floor
-    /// location. Work: `O(points * (HULL_CAPACITY + CONTACT_CAPACITY))`.
+    /// location. Work: one pass gathering sums, heights, the wrap's start and the octagon,
+    /// one filtering pass, the far-point test, and the wrap (at most `HULL_CAPACITY + 1`
+    /// passes over the filter's candidates, or over every point when it gives up); when every
+    /// point reaches the push height the contact part reuses them (at most 16 passes over
+    /// the candidates more), else [`Hull::inner_of_points_above`] passes again. At most
+    /// `O(points * (HULL_CAPACITY + CONTACT_CAPACITY))`.
     pub(crate) fn from_points(points: &[[f32; 3]], config: &Config) -> Option<Self> {
-        let hull = Hull::from_points(points)?;
-        let mut sum = [0.0f32; 3];
-        let mut bottom = f32::INFINITY;
-        let mut top = f32::NEG_INFINITY;
-        for p in points {
-            sum[0] += p[0];
-            sum[1] += p[1];
-            sum[2] += p[2];
-            bottom = bottom.min(p[2]);
-            top = top.max(p[2]);
-        }
+        let survey = Survey::of(points)?;
+        let built = Hull::from_survey(points, &survey)?;
+        let (sum, bottom, top) = (survey.sum, survey.bottom, survey.top);
         let n = points.len() as f32;
         let centroid = [sum[0] / n, sum[1] / n, sum[2] / n];
+        let hull = built.hull;
         let radius = hull
             .vertices()
             .iter()
             .map(|v| crate::geometry::norm(V2::new(v[0] - centroid[0], v[1] - centroid[1])))
             .fold(0.0, f32::max);
         let contact_height = crate::clearance::height_for_top(top, config).unwrap_or(top);
-        // The highest point is at or above `contact_height` (at most `top`), so it exists.
-        let contact = Hull::inner_of_points_above(points, contact_height)?;
+        let contact = if bottom >= contact_height {
+            // Every point reaches the push height (a top face, the usual segment): the
+            // contact part's points are the hull's, so what `inner_of_points_above` would
+            // compute again is at hand: the same filter, start and wrap, whose first
+            // `CONTACT_CAPACITY + 1` steps are the hull's.
+            match &built.candidates {
+                Some(_) if built.exact && hull.vertices.len() <= CONTACT_CAPACITY => {
+                    Hull::<CONTACT_CAPACITY>::narrowed(&hull)
+                }
+                Some(c) => Hull::extremes(c.iter().copied()),
+                None => Hull::extremes(points.iter().map(|p| [p[0], p[1]])),
+            }
+        } else {
+            // The highest point is at or above `contact_height` (at most `top`), so it exists.
+            Hull::inner_of_points_above(points, contact_height)
+        }?;
         Some(Self {
             centroid,
             bottom_height: bottom,
@@ -698,6 +809,66 @@ mod tests {
         let peak = [[0.1, 0.1, 0.0], [0.2, 0.1, 0.0], [0.15, 0.15, 0.05]];
         let part = Hull::inner_of_points_above(&peak, 0.03).unwrap();
         assert_eq!(part.vertices(), &[[0.15, 0.15]]);
+    }
+
+    #[test]
+    fn a_contact_part_taken_from_the_hull_build_is_the_one_built_from_its_points() {
+        // Every point at or above the push height: the footprint reuses its hull's filter and
+        // wrap for the contact part. It must be what the filtered build gives, on boxes
+        // (hulls of at most 16 vertices), noisy discs (more: the extremes) and rims of more
+        // points than the octagon filter keeps (no filter: extremes over every point).
+        use rand_core::{RngCore, SeedableRng};
+        let mut rng = rand_pcg::Pcg32::seed_from_u64(16);
+        let mut unit = move || (rng.next_u32() >> 8) as f32 / (1u32 << 24) as f32;
+        let config = Config::default();
+        let mut shapes = [0usize; 3];
+        for case in 0..120 {
+            let mut pts: heapless::Vec<[f32; 3], 256> = heapless::Vec::new();
+            let centre = [0.1 + 0.3 * unit(), 0.1 + 0.2 * unit()];
+            let noise = [0.0, 1.0e-4, 1.0e-3][case % 3];
+            let top = 0.03 + 0.05 * unit();
+            let n = match case % 4 {
+                0 | 1 => 100 + (unit() * 156.0) as usize,
+                _ => 256,
+            };
+            for k in 0..n {
+                let (u, v) = match case % 4 {
+                    // A rotated box's top grid.
+                    0 | 1 => (unit() - 0.5, unit() - 0.5),
+                    // Rings of 32 (a disc), or one rim of 256 points.
+                    2 => {
+                        let (ring, at) = ((k / 32) as f32 + 1.0, (k % 32) as f32);
+                        let t = (at + 0.37 * ring) * core::f32::consts::TAU / 32.0;
+                        (0.0625 * ring * libm::cosf(t), 0.0625 * ring * libm::sinf(t))
+                    }
+                    _ => {
+                        let t = k as f32 * core::f32::consts::TAU / 256.0;
+                        (0.5 * libm::cosf(t), 0.5 * libm::sinf(t))
+                    }
+                };
+                let jitter = |unit: &mut dyn FnMut() -> f32| noise * (2.0 * unit() - 1.0);
+                let (dx, dy) = (jitter(&mut unit), jitter(&mut unit));
+                let dz = jitter(&mut unit);
+                let _ = pts.push([
+                    centre[0] + 0.06 * u + dx,
+                    centre[1] + 0.04 * v + dy,
+                    top + dz,
+                ]);
+            }
+            let f = Footprint::from_points(&pts, &config).unwrap();
+            assert!(f.bottom_height >= f.contact_height, "case {case}");
+            let built = Hull::inner_of_points_above(&pts, f.contact_height).unwrap();
+            assert_eq!(f.contact, built, "case {case}");
+            let wrapped = wrap_candidates(&pts).is_some();
+            let index = if !wrapped {
+                2
+            } else {
+                usize::from(f.hull.vertices().len() > CONTACT_CAPACITY)
+            };
+            shapes[index] += 1;
+        }
+        // Each of the three ways the contact part is taken is exercised.
+        assert!(shapes.iter().all(|&s| s > 5), "{shapes:?}");
     }
 
     #[test]
