@@ -168,3 +168,177 @@ const PRUNE_SLACK: f32 = 1.0e-5;
 
 /// Factor on a centroid distance that keeps it above the GJK gap it bounds.
 const GJK_UPPER_FACTOR: f32 = 1.01;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::Config;
+    use crate::scene::{Bin, Pusher, Scene};
+
+    /// An axis-aligned box's top face, 5 x 5 points: its footprint is the rectangle.
+    fn rect(c: [f32; 2], h: [f32; 2]) -> [[f32; 3]; 25] {
+        let mut pts = [[0.0; 3]; 25];
+        for (k, p) in pts.iter_mut().enumerate() {
+            let (a, b) = ((k % 5) as f32 / 4.0, (k / 5) as f32 / 4.0);
+            *p = [
+                c[0] - h[0] + 2.0 * h[0] * a,
+                c[1] - h[1] + 2.0 * h[1] * b,
+                0.04,
+            ];
+        }
+        pts
+    }
+
+    /// The objective by hand: boxes `(centre, half sizes)`, object `i` moved to `p`; its
+    /// footprint (or, in centroid mode, its centroid) against the walls and the others.
+    fn by_hand(bin: &Bin, boxes: &[([f32; 2], [f32; 2])], i: usize, p: V2, c: &Config) -> f32 {
+        let h = if c.proximity == Proximity::Centroid {
+            [0.0, 0.0]
+        } else {
+            boxes[i].1
+        };
+        let mut clear = (p.x - h[0] - bin.min[0])
+            .min(bin.max[0] - h[0] - p.x)
+            .min(p.y - h[1] - bin.min[1])
+            .min(bin.max[1] - h[1] - p.y);
+        for (_, (o, oh)) in boxes.iter().enumerate().filter(|(j, _)| *j != i) {
+            let (ox, oy) = if c.proximity == Proximity::Centroid {
+                (0.0, 0.0)
+            } else {
+                (oh[0], oh[1])
+            };
+            let dx = ((p.x - o[0]).abs() - h[0] - ox).max(0.0);
+            let dy = ((p.y - o[1]).abs() - h[1] - oy).max(0.0);
+            clear = clear.min(libm::sqrtf(dx * dx + dy * dy));
+        }
+        let c0 = V2::new(boxes[i].0[0], boxes[i].0[1]);
+        clear - c.free_space_lambda * (p - c0).norm_squared()
+    }
+
+    /// At each point: the score with no bar is the objective by hand (GJK's tolerance), and
+    /// with a bar it is that same value, bit for bit, when it beats the bar, else at most the
+    /// bar (what the search relies on to stop early).
+    fn scores_keep_their_contract(
+        bin: Bin,
+        boxes: &[([f32; 2], [f32; 2])],
+        points: &[V2],
+        config: &Config,
+    ) {
+        let mut s: Scene<8, 32> = Scene::new(bin, Pusher::default()).unwrap();
+        for (c, h) in boxes {
+            s.add_cluster(&rect(*c, *h)).unwrap();
+        }
+        let ctx = Context { scene: &s, config };
+        for (i, _) in boxes.iter().enumerate() {
+            for &p in points {
+                let full = ctx.free_space_score(i, p, f32::NEG_INFINITY);
+                let expected = by_hand(&bin, boxes, i, p, config);
+                assert!(
+                    (full - expected).abs() < 2e-4,
+                    "{i} at {p:?}: {full} against {expected}"
+                );
+                let near = [
+                    -0.2, -0.05, -0.01, -1e-3, -1e-4, 0.0, 1e-4, 1e-3, 0.01, 0.05, 0.2,
+                ];
+                let bars = near.map(|d| full + d);
+                for bar in bars
+                    .into_iter()
+                    .chain([-3.0, -1.0, 0.0, 0.5, 1.0, 1.54, 1.6, 1.7, 2.0, 3.0])
+                {
+                    let s = ctx.free_space_score(i, p, bar);
+                    if full > bar {
+                        assert_eq!(s, full, "{i} at {p:?}, bar {bar}");
+                    } else {
+                        assert!(s <= bar, "{i} at {p:?}: {s} above bar {bar} (full {full})");
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_score_is_exact_above_its_bar_and_at_most_the_bar_below_it() {
+        // A bin about the origin (so p + c differs from p - c in either sign), three boxes
+        // and two thin parallel plates, whose gap (centroids 10 cm apart, gap 9.96 cm) is
+        // within 1 % of their centroid distance; the points include each object's
+        // mirror image through the origin and points far from every object.
+        let bin = Bin {
+            min: [-0.5, -0.2],
+            max: [0.5, 0.2],
+            wall_height: 0.12,
+        };
+        let boxes = [
+            ([-0.45, -0.15], [0.02, 0.02]),
+            ([0.3, 0.0], [0.02, 0.02]),
+            ([0.0, 0.1], [0.04, 0.01]),
+            ([-0.2, 0.05], [0.05, 0.0001]),
+            ([-0.2, -0.05], [0.05, 0.0001]),
+        ];
+        let mut points = heapless::Vec::<V2, 32>::new();
+        for (c, _) in &boxes {
+            let _ = points.push(V2::new(c[0], c[1]));
+            let _ = points.push(V2::new(-c[0], -c[1]));
+        }
+        for p in [
+            [-0.3, 0.0],
+            [0.1, -0.1],
+            [0.4, 0.15],
+            [-0.2, 0.0],
+            [0.0, 0.0],
+            [0.45, -0.17],
+        ] {
+            let _ = points.push(V2::new(p[0], p[1]));
+        }
+        // At (0, 0) a small box's nearest centroid is a box's 12 cm away (gap 8 cm), but
+        // its nearest footprint a long plate's end (gap 3 cm, centroid 25 cm away).
+        let plate = [
+            ([0.3, -0.15], [0.02, 0.02]),
+            ([0.25, 0.0], [0.2, 0.005]),
+            ([-0.12, 0.0], [0.02, 0.02]),
+        ];
+        let plate_points = [[0.0, 0.0], [0.3, -0.15], [-0.3, 0.1]].map(|p| V2::new(p[0], p[1]));
+        for proximity in [Proximity::Footprint, Proximity::Centroid] {
+            for lambda in [0.0, 0.5, 5.0] {
+                let config = Config {
+                    proximity,
+                    free_space_lambda: lambda,
+                    ..Config::default()
+                };
+                scores_keep_their_contract(bin, &boxes, &points, &config);
+                scores_keep_their_contract(bin, &plate, &plate_points, &config);
+            }
+        }
+    }
+
+    #[test]
+    fn a_score_in_a_ten_metre_bin_keeps_its_contract() {
+        // Clearances of metres and penalties above 1 (λ = 0.1, the object 5.7 m from the
+        // point): a ratio of clearance to penalty is no longer below every bar a difference
+        // is below.
+        let bin = Bin {
+            min: [0.0, 0.0],
+            max: [10.0, 10.0],
+            wall_height: 0.12,
+        };
+        // Two neighbours of the point (5, 5): 0.5 m away, and 4.8 m away (then the bound
+        // from the centroid distance, 4.85 m, is a clearance too).
+        let near = [([1.0, 1.0], [0.02, 0.02]), ([5.5, 5.0], [0.02, 0.02])];
+        let far = [([1.0, 1.0], [0.02, 0.02]), ([9.8, 5.0], [0.02, 0.02])];
+        let points = [[5.0, 5.0], [4.0, 4.0], [6.0, 6.0], [1.0, 1.0], [9.0, 9.0]];
+        for boxes in [near, far] {
+            for proximity in [Proximity::Footprint, Proximity::Centroid] {
+                let config = Config {
+                    proximity,
+                    free_space_lambda: 0.1,
+                    ..Config::default()
+                };
+                scores_keep_their_contract(
+                    bin,
+                    &boxes,
+                    &points.map(|p| V2::new(p[0], p[1])),
+                    &config,
+                );
+            }
+        }
+    }
+}

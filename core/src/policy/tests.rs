@@ -933,3 +933,145 @@ fn the_papers_free_space_point_in_a_bin_off_the_origin() {
     let p = ctx.free_space_point(0).unwrap();
     assert!((p - V2::new(-0.1, 0.4)).norm() < 0.002, "{p:?}");
 }
+
+#[test]
+fn the_free_space_grid_is_the_centres_of_g_by_g_equal_cells() {
+    // Centroid proximity and no refinement, so the free-space point is a grid cell's centre.
+    // 2 x 2 grid over the 50 x 40 cm tote: centres (0.125 | 0.375, 0.1 | 0.3). An object at
+    // (0.4, 0.32) scores min(x, 0.5 - x, y, 0.4 - y) - 0.5 |p - c|²: 0.08 where it stands,
+    // 0.0995 at (0.375, 0.3), at most 0.0755 at the other three centres.
+    let grid = |g: u16| Config {
+        proximity: Proximity::Centroid,
+        free_space_grid: g,
+        free_space_refinements: 0,
+        ..Config::default()
+    };
+    let s = scene(&[box_points(0.4, 0.32, 0.02, 0.02, 0.04)]);
+    let config = grid(2);
+    let p = Context {
+        scene: &s,
+        config: &config,
+    }
+    .free_space_point(0)
+    .unwrap();
+    assert!((p - V2::new(0.375, 0.3)).norm() < 1e-6, "{p:?}");
+    // 16 x 16 (cells 3.125 x 2.5 cm), the object at (0.1, 0.1): the peak (0.2, 0.2) falls
+    // between cells; the best centre is cell (6, 7), (0.203125, 0.1875), scoring 0.1784
+    // (its neighbours (0.171875, 0.1875) 0.1655 and (0.203125, 0.2125) 0.1759).
+    let s = scene(&[box_points(0.1, 0.1, 0.02, 0.02, 0.04)]);
+    let config = grid(16);
+    let p = Context {
+        scene: &s,
+        config: &config,
+    }
+    .free_space_point(0)
+    .unwrap();
+    assert!((p - V2::new(0.203125, 0.1875)).norm() < 1e-6, "{p:?}");
+}
+
+#[test]
+fn of_equally_free_points_the_search_keeps_the_first_it_meets() {
+    // λ = 0 and centroid proximity: a lone object's score is its centroid's least wall
+    // distance. In a 1 m x 20 cm bin with a 4 x 4 grid (cells 25 x 5 cm), the cells of a row
+    // share one y-gap, below all their x-gaps, so they tie exactly: the grid keeps the first
+    // (x = 0.125). Its refinement (offsets of 6.25 cm and 1.25 cm) reaches y = 0.1, where
+    // x = 0.125, 0.1875 and 0.25 tie; it keeps x = 0.125, met first (offsets ascending).
+    // Transposed, the same along y.
+    let config = Config {
+        proximity: Proximity::Centroid,
+        free_space_grid: 4,
+        free_space_refinements: 1,
+        free_space_lambda: 0.0,
+        ..Config::default()
+    };
+    let wide = Bin {
+        min: [0.0, 0.0],
+        max: [1.0, 0.2],
+        wall_height: 0.12,
+    };
+    let s = scene_in(wide, &[box_points(0.5, 0.03, 0.02, 0.02, 0.04)]);
+    let p = Context {
+        scene: &s,
+        config: &config,
+    }
+    .free_space_point(0)
+    .unwrap();
+    assert!((p - V2::new(0.125, 0.1)).norm() < 1e-6, "{p:?}");
+    let tall = Bin {
+        min: [0.0, 0.0],
+        max: [0.2, 1.0],
+        wall_height: 0.12,
+    };
+    let s = scene_in(tall, &[box_points(0.03, 0.5, 0.02, 0.02, 0.04)]);
+    let p = Context {
+        scene: &s,
+        config: &config,
+    }
+    .free_space_point(0)
+    .unwrap();
+    assert!((p - V2::new(0.1, 0.125)).norm() < 1e-6, "{p:?}");
+}
+
+#[test]
+fn the_free_space_point_of_a_lone_footprint_near_the_far_walls_is_the_penalised_optimum() {
+    // The bin-off-the-origin case mirrored across x = -0.05: the 4 cm box at (0.1, 0.3), so
+    // the +x wall binds where the score peaks, at (0.0, 0.4): gaps 0.18 to +x and to both y
+    // walls, 0.28 to -x, score 0.18 - 0.5 (0.1² + 0.1²) = 0.17.
+    let bin = Bin {
+        min: [-0.3, 0.2],
+        max: [0.2, 0.6],
+        wall_height: 0.12,
+    };
+    let s = scene_in(bin, &[box_points(0.1, 0.3, 0.02, 0.02, 0.04)]);
+    let config = Config::default();
+    let ctx = Context {
+        scene: &s,
+        config: &config,
+    };
+    let p = ctx.free_space_point(0).unwrap();
+    assert!((p - V2::new(0.0, 0.4)).norm() < 0.002, "{p:?}");
+}
+
+#[test]
+fn a_heavier_penalty_keeps_the_free_space_point_nearer_the_object() {
+    // The paper's model, one object at (0.1, 0.1) in the tote, λ = 5: along the diagonal
+    // the score t - 5 (2 t²) peaks at t = 1 / (4 λ) = 5 cm, short of the walls' kink at
+    // (0.2, 0.2) where λ = 0.5 stops (the lone-object case above): (0.15, 0.15).
+    let s = scene(&[box_points(0.1, 0.1, 0.02, 0.02, 0.04)]);
+    let config = Config {
+        proximity: Proximity::Centroid,
+        free_space_lambda: 5.0,
+        ..Config::default()
+    };
+    let ctx = Context {
+        scene: &s,
+        config: &config,
+    };
+    let p = ctx.free_space_point(0).unwrap();
+    assert!((p - V2::new(0.15, 0.15)).norm() < 0.003, "{p:?}");
+}
+
+#[test]
+fn a_long_boxs_free_space_point_keeps_its_footprint_off_the_walls() {
+    // An 8 x 2 cm box at (0.1, 0.1) in the tote. Footprint proximity: its gaps
+    // min(x - 0.04, 0.46 - x, y - 0.01, 0.39 - y) level off at 0.19 for y = 0.2 and
+    // x >= 0.23, so the penalty stops it at (0.23, 0.2). The paper's centroid model stops
+    // at (0.2, 0.2), its centroid 0.2 from the near walls.
+    let s = scene(&[box_points(0.1, 0.1, 0.04, 0.01, 0.04)]);
+    let point = |proximity| {
+        let config = Config {
+            proximity,
+            ..Config::default()
+        };
+        Context {
+            scene: &s,
+            config: &config,
+        }
+        .free_space_point(0)
+        .unwrap()
+    };
+    let p = point(Proximity::Footprint);
+    assert!((p - V2::new(0.23, 0.2)).norm() < 0.003, "{p:?}");
+    let p = point(Proximity::Centroid);
+    assert!((p - V2::new(0.2, 0.2)).norm() < 0.003, "{p:?}");
+}
