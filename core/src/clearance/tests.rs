@@ -1,0 +1,565 @@
+use super::distance::{gap, pusher_shape, time_of_impact};
+use super::height::{is_obstacle, MIN_FINGER_OVERLAP};
+use super::walls::{corners, footprint_room, max_travel};
+use super::*;
+use crate::config::{Config, TargetAtWall};
+use crate::geometry::{norm, pose, unit, xy, LENGTH_EPS, V2};
+use crate::scene::{Bin, Pusher, Scene};
+
+const BIN: Bin = Bin::TOTE;
+
+fn square(cx: f32, cy: f32, half: f32, top: f32) -> [[f32; 3]; 4] {
+    [
+        [cx - half, cy - half, top],
+        [cx + half, cy - half, top],
+        [cx + half, cy + half, top],
+        [cx - half, cy + half, top],
+    ]
+}
+
+fn scene(boxes: &[[[f32; 3]; 4]]) -> Scene<4, 16> {
+    let mut s = Scene::new(BIN, Pusher::default()).unwrap();
+    for b in boxes {
+        s.add_cluster(b).unwrap();
+    }
+    s
+}
+
+#[test]
+fn time_of_impact_is_the_gap_along_the_direction() {
+    let s = scene(&[square(0.25, 0.2, 0.02, 0.04)]);
+    let shape = pusher_shape(s.pusher());
+    // Pusher centred 0.1 m left of the box centre, pushing +x: front face at 0.158,
+    // box face at 0.23.
+    let at = pose(V2::new(0.15, 0.2), V2::new(1.0, 0.0));
+    let t = time_of_impact(&at.inverse(), &shape, &s.footprints()[0].hull, V2::x()).unwrap();
+    assert!((t - (0.23 - 0.158)).abs() < 1e-5, "{t}");
+    // Pushing away never meets it.
+    let away = pose(V2::new(0.15, 0.2), V2::new(-1.0, 0.0));
+    assert!(time_of_impact(&away.inverse(), &shape, &s.footprints()[0].hull, V2::x()).is_none());
+    let g = gap(&at.inverse(), &shape, &s.footprints()[0].hull);
+    assert!((g - (0.23 - 0.158)).abs() < 1e-5, "{g}");
+}
+
+#[test]
+fn push_through_a_free_box_is_admissible() {
+    let s = scene(&[square(0.25, 0.2, 0.02, 0.04)]);
+    let c = Config::default();
+    let z = push_height(&s.footprints()[0], &c).unwrap();
+    assert_eq!(z, 0.02);
+    let contact = check(&s, &c, 0, [0.15, 0.2, z], [0.25, 0.2, z], Strictness::Full).unwrap();
+    assert!((contact.travel_to_contact - 0.072).abs() < 1e-5);
+}
+
+#[test]
+fn each_reason_is_reported() {
+    let c = Config::default();
+    let s = scene(&[square(0.25, 0.2, 0.02, 0.04), square(0.35, 0.2, 0.02, 0.04)]);
+    let z = 0.02;
+    let full = Strictness::Full;
+    assert_eq!(
+        check(&s, &c, 5, [0.15, 0.2, z], [0.25, 0.2, z], full),
+        Err(Inadmissible::NoSuchTarget)
+    );
+    assert_eq!(
+        check(&s, &c, 0, [0.15, 0.2, z], [0.25, 0.2, 0.03], full),
+        Err(Inadmissible::NotALinearPush)
+    );
+    assert_eq!(
+        check(&s, &c, 0, [0.15, 0.2, 0.039], [0.25, 0.2, 0.039], full),
+        Err(Inadmissible::TargetTooLow)
+    );
+    assert_eq!(
+        check(&s, &c, 0, [0.005, 0.2, z], [0.25, 0.2, z], full),
+        Err(Inadmissible::StartOutsideBin)
+    );
+    assert_eq!(
+        check(&s, &c, 0, [0.15, 0.2, z], [0.499, 0.2, z], full),
+        Err(Inadmissible::EndOutsideBin)
+    );
+    assert_eq!(
+        check(&s, &c, 0, [0.24, 0.2, z], [0.3, 0.2, z], full),
+        Err(Inadmissible::StartOverlaps { cluster: 0 })
+    );
+    assert_eq!(
+        check(&s, &c, 0, [0.15, 0.1, z], [0.3, 0.1, z], full),
+        Err(Inadmissible::MissesTarget)
+    );
+    assert_eq!(
+        check(&s, &c, 0, [0.15, 0.2, z], [0.225, 0.2, z], full),
+        Err(Inadmissible::TooShort)
+    );
+    // Pushing box 0 from the right meets box 1 first.
+    assert_eq!(
+        check(&s, &c, 0, [0.45, 0.2, z], [0.25, 0.2, z], full),
+        Err(Inadmissible::FirstContact { cluster: 1 })
+    );
+    assert!(check(
+        &s,
+        &c,
+        0,
+        [0.45, 0.2, z],
+        [0.25, 0.2, z],
+        Strictness::Executable
+    )
+    .is_ok());
+}
+
+#[test]
+fn each_reason_reads_as_a_sentence() {
+    extern crate alloc;
+    use alloc::string::ToString;
+    let reasons = [
+        (Inadmissible::NoSuchTarget, "the target names no cluster"),
+        (
+            Inadmissible::StartOverlaps { cluster: 3 },
+            "the lowered pusher touches cluster 3",
+        ),
+        (
+            Inadmissible::FirstContact { cluster: 2 },
+            "the sweep meets cluster 2 before the target",
+        ),
+        (
+            Inadmissible::TargetIntoWall,
+            "the push carries the target into a wall",
+        ),
+    ];
+    for (reason, text) in reasons {
+        assert_eq!(reason.to_string(), text);
+    }
+}
+
+#[test]
+fn an_object_just_under_the_fingertips_is_an_obstacle() {
+    let c = Config::default();
+    // The flat box's top is 1 mm under the fingertips, inside the 3 mm margin.
+    let s = scene(&[
+        square(0.25, 0.2, 0.02, 0.06),
+        square(0.15, 0.2, 0.02, 0.029),
+    ]);
+    let (start, end) = ([0.15, 0.2, 0.03], [0.26, 0.2, 0.03]);
+    assert_eq!(
+        check(&s, &c, 0, start, end, Strictness::Full),
+        Err(Inadmissible::StartOverlaps { cluster: 1 })
+    );
+    let no_margin = Config {
+        collision_margin: 0.0,
+        ..c
+    };
+    assert!(check(&s, &no_margin, 0, start, end, Strictness::Full).is_ok());
+}
+
+#[test]
+fn a_top_exactly_the_margin_under_the_fingertips_passes_under() {
+    let c = Config::default();
+    let z = 0.03;
+    let s = scene(&[
+        square(0.25, 0.2, 0.02, 0.06),
+        square(0.15, 0.2, 0.02, z - c.collision_margin),
+    ]);
+    let (start, end) = ([0.15, 0.2, z], [0.26, 0.2, z]);
+    assert!(check(&s, &c, 0, start, end, Strictness::Full).is_ok());
+    assert!(!is_obstacle(&s.footprints()[1], z, c.collision_margin));
+    let higher = f32::from_bits((z - c.collision_margin).to_bits() + 1);
+    let s = scene(&[
+        square(0.25, 0.2, 0.02, 0.06),
+        square(0.15, 0.2, 0.02, higher),
+    ]);
+    assert_eq!(
+        check(&s, &c, 0, start, end, Strictness::Full),
+        Err(Inadmissible::StartOverlaps { cluster: 1 })
+    );
+}
+
+#[test]
+fn low_objects_pass_under_the_fingers() {
+    let c = Config::default();
+    let s = scene(&[
+        square(0.25, 0.2, 0.02, 0.06),
+        square(0.15, 0.2, 0.02, 0.005),
+    ]);
+    // Push height 0.03 for the tall box; the flat one (5 mm) under the start is no obstacle.
+    assert!(check(
+        &s,
+        &c,
+        0,
+        [0.15, 0.2, 0.03],
+        [0.26, 0.2, 0.03],
+        Strictness::Full
+    )
+    .is_ok());
+}
+
+#[test]
+fn push_height_keeps_two_millimetres_of_finger_overlap() {
+    let c = Config::default();
+    let top = |h: f32| scene(&[square(0.25, 0.2, 0.02, h)]).footprints()[0].clone();
+    // Half of 1.1 cm is under the 1 cm floor, and at 1 cm the fingers overlap 1 mm only.
+    assert_eq!(push_height(&top(0.011), &c), None);
+    assert_eq!(push_height(&top(0.0125), &c), Some(0.01));
+    assert_eq!(push_height(&top(0.08), &c), Some(0.04));
+    assert_eq!(push_height(&top(0.2), &c), Some(0.05));
+}
+
+#[test]
+fn the_lowest_push_height_is_admissible_and_below_it_is_not() {
+    let c = Config::default();
+    let s = scene(&[square(0.25, 0.2, 0.02, 0.04)]);
+    let at = |z: f32| check(&s, &c, 0, [0.15, 0.2, z], [0.25, 0.2, z], Strictness::Full);
+    assert!(at(c.min_push_height).is_ok());
+    assert_eq!(at(0.009), Err(Inadmissible::TargetTooLow));
+    assert!(at(0.037).is_ok());
+    // The highest: exactly the finger overlap under the top.
+    assert!(at(0.04 - MIN_FINGER_OVERLAP).is_ok());
+}
+
+/// A square of half-diagonal `r` whose corner faces the lowered pusher's corner (push
+/// along +x from `s`) across `gap`: the corners are the closest points, so the gap equals
+/// the distance between the two bounding circles.
+fn corner_to_corner(s: V2, gap: f32, r: f32) -> [[f32; 3]; 4] {
+    let p = Pusher::default();
+    let corner = V2::new(0.5 * p.thickness, 0.5 * p.width);
+    let u = unit(corner).unwrap();
+    let c = s + u * (norm(corner) + gap + r);
+    let v = crate::geometry::perp(u);
+    [c - u * r, c + v * r, c + u * r, c - v * r].map(|q| [q.x, q.y, 0.04])
+}
+
+#[test]
+fn a_corner_within_the_margin_of_the_pushers_corner_overlaps() {
+    let c = Config::default();
+    let s = V2::new(0.2, 0.2);
+    // 8 µm inside the margin: only the GJK tells, the bounding circles are 8 µm apart less.
+    let near = scene(&[corner_to_corner(s, c.collision_margin - 8.0e-6, 0.02)]);
+    let (start, end) = ([s.x, s.y, 0.02], [s.x + 0.1, s.y, 0.02]);
+    assert_eq!(
+        check(&near, &c, 0, start, end, Strictness::Full),
+        Err(Inadmissible::StartOverlaps { cluster: 0 })
+    );
+    // A speck 0.2 mm across (a diamond) whose centre is 12.5 mm from the pusher's centre toward its
+    // corner (12.8 mm away) lies under the pusher.
+    let p = Pusher::default();
+    let u = unit(V2::new(p.thickness, p.width)).unwrap();
+    let speck = s + u * 0.0125;
+    let specked = scene(&[diamond(speck.x, speck.y, 1.0e-4)]);
+    assert_eq!(
+        check(&specked, &c, 0, start, end, Strictness::Full),
+        Err(Inadmissible::StartOverlaps { cluster: 0 })
+    );
+    // 8 µm outside it the pusher may be lowered (and then misses the box).
+    let far = scene(&[corner_to_corner(s, c.collision_margin + 8.0e-6, 0.02)]);
+    assert_eq!(
+        check(&far, &c, 0, start, end, Strictness::Full),
+        Err(Inadmissible::MissesTarget)
+    );
+}
+
+#[test]
+fn a_gap_of_exactly_the_margin_is_enough() {
+    let s = scene(&[square(0.231, 0.2, 0.02, 0.04)]);
+    let (start, end) = ([0.2, 0.2, 0.02], [0.3, 0.2, 0.02]);
+    let to_local = pose(xy(start), V2::x()).inverse();
+    let g = gap(
+        &to_local,
+        &pusher_shape(s.pusher()),
+        &s.footprints()[0].hull,
+    );
+    assert!((g - 0.003).abs() < 1e-5, "{g}");
+    let at_gap = Config {
+        collision_margin: g,
+        ..Config::default()
+    };
+    assert!(check(&s, &at_gap, 0, start, end, Strictness::Full).is_ok());
+    let above = Config {
+        collision_margin: f32::from_bits(g.to_bits() + 1),
+        ..at_gap
+    };
+    assert_eq!(
+        check(&s, &above, 0, start, end, Strictness::Full),
+        Err(Inadmissible::StartOverlaps { cluster: 0 })
+    );
+}
+
+#[test]
+fn a_push_of_exactly_the_minimum_travel_is_enough() {
+    let s = scene(&[square(0.25, 0.2, 0.02, 0.04)]);
+    let c = Config::default();
+    let (start, end) = ([0.15, 0.2, 0.02], [0.25, 0.2, 0.02]);
+    let past = check(&s, &c, 0, start, end, Strictness::Full)
+        .unwrap()
+        .travel_past_contact;
+    // The least minimum travel whose tolerance equals the travel, found by its bits.
+    let base = (past + LENGTH_EPS).to_bits();
+    let exact = (base - 8..base + 8)
+        .map(f32::from_bits)
+        .find(|&m| m - LENGTH_EPS == past)
+        .expect("a minimum travel exactly at the push's");
+    let at = |min_push_travel: f32| {
+        let config = Config {
+            min_push_travel,
+            ..c
+        };
+        check(&s, &config, 0, start, end, Strictness::Full)
+    };
+    assert!(at(exact).is_ok());
+    let next = (exact.to_bits()..)
+        .map(f32::from_bits)
+        .find(|&m| m - LENGTH_EPS > past)
+        .unwrap();
+    assert_eq!(at(next), Err(Inadmissible::TooShort));
+}
+
+#[test]
+fn a_target_carried_to_exactly_the_wall_margin_is_admissible() {
+    // Box 0's +x face 4 cm from the x = 0.5 wall, pushed 5 cm past contact toward it.
+    let s = scene(&[square(0.44, 0.2, 0.02, 0.04)]);
+    let (start, end) = ([0.35, 0.2, 0.02], [0.452, 0.2, 0.02]);
+    let paper = Config {
+        target_at_wall: TargetAtWall::Ignore,
+        ..Config::default()
+    };
+    let past = check(&s, &paper, 0, start, end, Strictness::Full)
+        .unwrap()
+        .travel_past_contact;
+    // The wall margin that leaves the target exactly the tolerance more room than the
+    // carry, found by its bits: the carry does not depend on the margin.
+    let room = |margin: f32| footprint_room(&BIN, &s.footprints()[0], V2::x(), margin);
+    let guess = (0.5 - 0.46 - past + LENGTH_EPS).to_bits();
+    let exact = (guess - 4000..guess + 4000)
+        .map(f32::from_bits)
+        .find(|&m| past == room(m) + LENGTH_EPS)
+        .expect("a margin exactly at the carry");
+    let at = |collision_margin: f32| {
+        let config = Config {
+            collision_margin,
+            ..Config::default()
+        };
+        check(&s, &config, 0, start, end, Strictness::Full)
+    };
+    assert!(at(exact).is_ok());
+    let wider = (exact.to_bits()..)
+        .map(f32::from_bits)
+        .find(|&m| past > room(m) + LENGTH_EPS)
+        .unwrap();
+    assert_eq!(at(wider), Err(Inadmissible::TargetIntoWall));
+}
+
+/// A diamond (square on its corner) of half-diagonal `r` centred at `(x, y)`.
+fn diamond(x: f32, y: f32, r: f32) -> [[f32; 3]; 4] {
+    [
+        [x, y - r, 0.04],
+        [x + r, y, 0.04],
+        [x, y + r, 0.04],
+        [x - r, y, 0.04],
+    ]
+}
+
+#[test]
+fn a_corner_reaching_just_into_the_swept_band_is_met_first() {
+    let c = Config::default();
+    let half_width = 0.5 * Pusher::default().width;
+    let (start, end) = ([0.15, 0.2, 0.02], [0.292, 0.2, 0.02]);
+    // The diamond's lowest corner 4 µm inside the band the pusher sweeps toward box 0,
+    // and 4 µm outside it: its bounding circle meets the band's edge within the slack.
+    let (r, reach) = (0.01, 4.0e-6);
+    let inside = scene(&[
+        square(0.30, 0.2, 0.02, 0.04),
+        diamond(0.22, 0.2 + half_width + r - reach, r),
+    ]);
+    assert_eq!(
+        check(&inside, &c, 0, start, end, Strictness::Full),
+        Err(Inadmissible::FirstContact { cluster: 1 })
+    );
+    let outside = scene(&[
+        square(0.30, 0.2, 0.02, 0.04),
+        diamond(0.22, 0.2 + half_width + r + reach, r),
+    ]);
+    assert!(check(&outside, &c, 0, start, end, Strictness::Full).is_ok());
+}
+
+#[test]
+fn a_neighbour_met_just_before_the_target_is_met_first() {
+    let c = Config::default();
+    let (start, end) = ([0.15, 0.2, 0.02], [0.292, 0.2, 0.02]);
+    // A flat target in the lower half of the swept band, its -x face at 0.28, and a
+    // diamond in the upper half whose -x corner is 5 µm ahead of that face, or behind it.
+    let target = [
+        [0.28, 0.191, 0.04],
+        [0.32, 0.191, 0.04],
+        [0.32, 0.199, 0.04],
+        [0.28, 0.199, 0.04],
+    ];
+    let (r, lead) = (0.004, 5.0e-6);
+    let ahead = scene(&[target, diamond(0.28 - lead + r, 0.205, r)]);
+    assert_eq!(
+        check(&ahead, &c, 0, start, end, Strictness::Full),
+        Err(Inadmissible::FirstContact { cluster: 1 })
+    );
+    let behind = scene(&[target, diamond(0.28 + lead + r, 0.205, r)]);
+    assert!(check(&behind, &c, 0, start, end, Strictness::Full).is_ok());
+}
+
+#[test]
+fn the_pushers_corners_are_half_its_thickness_along_and_half_its_width_across() {
+    let p = Pusher::default();
+    let near = |a: V2, b: [f32; 2]| (a.x - b[0]).abs() < 1e-7 && (a.y - b[1]).abs() < 1e-7;
+    // Facing +x: thickness (1.6 cm) along x, width (2 cm) along y.
+    let c = corners(&p, V2::new(0.1, 0.2), V2::x());
+    let expected = [[0.108, 0.21], [0.108, 0.19], [0.092, 0.21], [0.092, 0.19]];
+    for (got, want) in c.iter().zip(expected) {
+        assert!(near(*got, want), "{c:?}");
+    }
+    // Facing +y: the other way round.
+    let c = corners(&p, V2::new(0.1, 0.2), V2::y());
+    let expected = [[0.09, 0.208], [0.11, 0.208], [0.09, 0.192], [0.11, 0.192]];
+    for (got, want) in c.iter().zip(expected) {
+        assert!(near(*got, want), "{c:?}");
+    }
+}
+
+#[test]
+fn max_travel_stops_at_the_first_wall_in_every_direction() {
+    let p = Pusher::default();
+    let m = 0.003;
+    let at =
+        |x: f32, y: f32, dx: f32, dy: f32| max_travel(&BIN, &p, V2::new(x, y), V2::new(dx, dy), m);
+    let close = |t: f32, want: f32| assert!((t - want).abs() < 1e-6, "{t} != {want}");
+    // Front face 8 mm ahead of the centre; walls at x = 0, 0.5 and y = 0, 0.4.
+    close(at(0.1, 0.2, -1.0, 0.0), 0.092 - m);
+    close(at(0.1, 0.2, 0.0, 1.0), 0.4 - m - 0.208);
+    close(at(0.1, 0.15, 0.0, -1.0), 0.142 - m);
+    // Diagonally (0.6, 0.8) from (0.25, 0.2): the leading corner reaches y = 0.2124,
+    // the +y wall limits the travel to (0.397 - 0.2124) / 0.8; and mirrored.
+    close(at(0.25, 0.2, 0.6, 0.8), (0.4 - m - 0.2124) / 0.8);
+    close(at(0.25, 0.2, -0.6, -0.8), (0.1876 - m) / 0.8);
+    // Mostly along x: the x walls limit it.
+    close(at(0.25, 0.2, 0.8, 0.6), (0.5 - m - 0.2624) / 0.8);
+    close(at(0.25, 0.2, -0.8, -0.6), (0.2376 - m) / 0.8);
+}
+
+#[test]
+fn footprint_room_is_the_travel_to_the_first_wall_margin() {
+    // A 4 cm square centred at (0.25, 0.2): faces at x 0.23, 0.27 and y 0.18, 0.22.
+    let s = scene(&[square(0.25, 0.2, 0.02, 0.04)]);
+    let f = &s.footprints()[0];
+    let m = 0.003;
+    let room = |dx: f32, dy: f32| footprint_room(&BIN, f, V2::new(dx, dy), m);
+    let close = |t: f32, want: f32| assert!((t - want).abs() < 1e-6, "{t} != {want}");
+    close(room(1.0, 0.0), 0.5 - m - 0.27);
+    close(room(-1.0, 0.0), 0.23 - m);
+    close(room(0.0, 1.0), 0.4 - m - 0.22);
+    close(room(0.0, -1.0), 0.18 - m);
+    // Diagonals: the nearer wall along the direction, divided by that component.
+    close(room(0.6, 0.8), (0.4 - m - 0.22) / 0.8);
+    close(room(-0.6, -0.8), (0.18 - m) / 0.8);
+    close(room(0.8, -0.6), (0.5 - m - 0.27) / 0.8);
+    close(room(-0.8, 0.6), (0.23 - m) / 0.8);
+    // Already inside the margin of a wall: negative.
+    let at_wall = scene(&[square(0.021, 0.2, 0.02, 0.04)]);
+    close(
+        footprint_room(&BIN, &at_wall.footprints()[0], V2::new(-1.0, 0.0), m),
+        0.001 - m,
+    );
+}
+
+#[test]
+fn max_travel_stops_at_the_wall() {
+    let p = Pusher::default();
+    let t = max_travel(&BIN, &p, V2::new(0.1, 0.2), V2::new(1.0, 0.0), 0.003);
+    assert!((t - (0.5 - 0.003 - 0.008 - 0.1)).abs() < 1e-6, "{t}");
+}
+
+/// A 4 x 4 cm block 6 cm tall over x 0.22..0.26, y 0.18..0.22, with a flange 5 mm high
+/// reaching 8 cm toward -x (to x 0.14) under the fingers of a push at 3 cm.
+fn flanged() -> [[f32; 3]; 8] {
+    [
+        [0.22, 0.18, 0.06],
+        [0.26, 0.18, 0.06],
+        [0.26, 0.22, 0.06],
+        [0.22, 0.22, 0.06],
+        [0.14, 0.18, 0.005],
+        [0.14, 0.22, 0.005],
+        [0.26, 0.18, 0.0],
+        [0.26, 0.22, 0.0],
+    ]
+}
+
+fn flanged_scene(neighbour: Option<[[f32; 3]; 4]>) -> Scene<4, 16> {
+    let mut s = Scene::new(BIN, Pusher::default()).unwrap();
+    s.add_cluster(&flanged()).unwrap();
+    if let Some(n) = neighbour {
+        s.add_cluster(&n).unwrap();
+    }
+    s
+}
+
+#[test]
+fn the_target_is_met_where_the_fingers_meet_it_not_over_its_low_flange() {
+    let s = flanged_scene(None);
+    let c = Config::default();
+    let f = &s.footprints()[0];
+    assert_eq!(push_height(f, &c), Some(0.03));
+    assert_eq!(f.contact_height, 0.03);
+    // The contact part is the block's top; the footprint reaches the flange's edge.
+    assert_eq!(f.contact.support(-V2::x()), -0.22);
+    assert_eq!(f.hull.support(-V2::x()), -0.14);
+    // Fingers lowered 1 cm behind the flange (front face at 0.13) meet the block at 0.22.
+    let (start, end) = ([0.122, 0.2, 0.03], [0.232, 0.2, 0.03]);
+    let contact = check(&s, &c, 0, start, end, Strictness::Full).unwrap();
+    assert!(
+        (contact.travel_to_contact - 0.09).abs() < 1e-5,
+        "{contact:?}"
+    );
+    assert!(
+        (contact.travel_past_contact - 0.02).abs() < 1e-5,
+        "{contact:?}"
+    );
+    // 5 mm past the block is too short, though 9 cm past the flange's edge.
+    let short = [0.217, 0.2, 0.03];
+    assert_eq!(
+        check(&s, &c, 0, start, short, Strictness::Full),
+        Err(Inadmissible::TooShort)
+    );
+}
+
+#[test]
+fn a_neighbour_over_the_targets_flange_is_met_first() {
+    // A tall neighbour standing over the flange, in the swept band, before the block.
+    let neighbour = square(0.185, 0.205, 0.01, 0.06);
+    let s = flanged_scene(Some(neighbour));
+    let c = Config::default();
+    let (start, end) = ([0.122, 0.2, 0.03], [0.30, 0.2, 0.03]);
+    assert_eq!(
+        check(&s, &c, 0, start, end, Strictness::Full),
+        Err(Inadmissible::FirstContact { cluster: 1 })
+    );
+    // The baseline's executable check does not ask for first contact.
+    assert!(check(&s, &c, 0, start, end, Strictness::Executable).is_ok());
+}
+
+#[test]
+fn a_push_above_the_scenes_push_height_is_met_on_the_whole_footprint() {
+    let s = flanged_scene(None);
+    let c = Config::default();
+    let (start, end) = ([0.122, 0.2, 0.035], [0.232, 0.2, 0.035]);
+    let contact = check(&s, &c, 0, start, end, Strictness::Full).unwrap();
+    assert!(
+        (contact.travel_to_contact - 0.01).abs() < 1e-5,
+        "{contact:?}"
+    );
+    // Built for the planner's configuration, the scene's contact part is for 3.5 cm.
+    let high = Config {
+        push_height_fraction: 35.0 / 60.0,
+        ..c
+    };
+    let mut built = Scene::<4, 16>::with_config(BIN, Pusher::default(), &high).unwrap();
+    built.add_cluster(&flanged()).unwrap();
+    let z = push_height(&built.footprints()[0], &high).unwrap();
+    assert!((z - 0.035).abs() < 1e-6, "{z}");
+    let (start, end) = ([0.122, 0.2, z], [0.232, 0.2, z]);
+    let contact = check(&built, &high, 0, start, end, Strictness::Full).unwrap();
+    assert!(
+        (contact.travel_to_contact - 0.09).abs() < 1e-5,
+        "{contact:?}"
+    );
+}
