@@ -303,10 +303,18 @@ type TimedTopic<'a> = (&'a str, &'a str, &'a str, Vec<(u64, Vec<u8>)>);
 
 /// Writes an MCAP bag of timed topics, rosbag2's profile.
 fn write_bag_at(compression: Option<mcap::Compression>, topics: &[TimedTopic<'_>]) -> Vec<u8> {
-    let mut w = mcap::WriteOptions::new()
+    write_bag_with(
+        mcap::WriteOptions::new()
+            .compression(compression)
+            .chunk_size(Some(64 << 10)),
+        topics,
+    )
+}
+
+/// Writes an MCAP bag of timed topics with the writer's options, rosbag2's profile.
+fn write_bag_with(options: mcap::WriteOptions, topics: &[TimedTopic<'_>]) -> Vec<u8> {
+    let mut w = options
         .profile("ros2")
-        .compression(compression)
-        .chunk_size(Some(64 << 10))
         .create(Cursor::new(Vec::new()))
         .unwrap();
     for (topic, schema, def, messages) in topics {
@@ -738,6 +746,143 @@ fn bad_bags_name_the_file_the_topic_and_the_message() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("x.mcap: not an MCAP file"), "{e}");
+}
+
+/// The top-level records of an MCAP file: (offset, opcode, body range).
+fn top_level_records(b: &[u8]) -> Vec<(usize, u8, core::ops::Range<usize>)> {
+    let mut at = 8;
+    let mut out = Vec::new();
+    while at + 9 <= b.len() {
+        let len = u64::from_le_bytes(b[at + 1..at + 9].try_into().unwrap()) as usize;
+        out.push((at, b[at], at + 9..at + 9 + len));
+        at += 9 + len;
+    }
+    out
+}
+
+/// Three clouds, each in its own zstd chunk, for the compressed-chunk tests.
+fn three_zstd_clouds(s: &SyntheticScan) -> Vec<u8> {
+    write_bag(
+        Some(mcap::Compression::Zstd),
+        &[(
+            "/pc",
+            "sensor_msgs/msg/PointCloud2",
+            POINT_CLOUD2_DEF,
+            vec![point_cloud2(&s.cloud, PLAIN); 3],
+        )],
+    )
+}
+
+/// A compressed chunk is decompressed only when one of its messages is read: the clouds
+/// are listed from the message indexes after their chunks, so a bag whose middle chunk is
+/// damaged still gives the first and the last cloud, and reading the middle one names the
+/// file, the topic, the message and the chunk.
+#[test]
+fn only_the_chunk_of_the_message_read_is_decompressed() {
+    let s = scan();
+    let mut bytes = three_zstd_clouds(&s);
+    let chunks: Vec<_> = top_level_records(&bytes)
+        .into_iter()
+        .filter(|r| r.1 == 0x06)
+        .collect();
+    assert_eq!(chunks.len(), 3, "one chunk per cloud");
+    // The middle chunk's records start with the zstd frame magic: break it.
+    let (at, _, body) = chunks[1].clone();
+    let name_len = u32::from_le_bytes(bytes[body.start + 28..body.start + 32].try_into().unwrap());
+    let stored = body.start + 40 + name_len as usize;
+    assert_eq!(bytes[stored..stored + 4], [0x28, 0xb5, 0x2f, 0xfd]);
+    bytes[stored..stored + 4].copy_from_slice(b"BAD!");
+    let bag = open(bytes);
+    for i in [0, 2] {
+        let (cloud, _, _) = bag
+            .point_cloud("/pc", Selection::Index(i), Units::Auto)
+            .unwrap();
+        assert_same_points(&cloud, &s.cloud, 0.0);
+    }
+    let e = bag
+        .point_cloud("/pc", Selection::Index(1), Units::Auto)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with(&format!(
+            "test.mcap: topic `/pc` message 1: malformed MCAP: the chunk at byte {at} does not decompress: zstd:"
+        )),
+        "{e}"
+    );
+}
+
+/// A message index that points past its message is refused when the message is read,
+/// naming the chunk, the channel and the offset; the other messages still read.
+#[test]
+fn a_message_index_pointing_at_no_message_is_refused() {
+    let s = scan();
+    let mut bytes = three_zstd_clouds(&s);
+    let records = top_level_records(&bytes);
+    let last_chunk = records.iter().rposition(|r| r.1 == 0x06).unwrap();
+    let (_, opcode, index) = records[last_chunk + 1].clone();
+    assert_eq!(opcode, 0x07, "a message index follows its chunk");
+    // Channel ID, byte length, then (log time, offset): move the offset by one byte.
+    let offset_at = index.start + 6 + 8;
+    let offset = u64::from_le_bytes(bytes[offset_at..offset_at + 8].try_into().unwrap());
+    bytes[offset_at..offset_at + 8].copy_from_slice(&(offset + 1).to_le_bytes());
+    let bag = open(bytes);
+    assert!(bag
+        .point_cloud("/pc", Selection::Index(1), Units::Auto)
+        .is_ok());
+    let e = bag
+        .point_cloud("/pc", Selection::Index(2), Units::Auto)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains(&format!(
+            "message 2: malformed MCAP: the message index of the chunk at byte {} lists a message of channel 1 at offset {}, which holds none",
+            records[last_chunk].0,
+            offset + 1
+        )),
+        "{e}"
+    );
+}
+
+/// Bags written without message indexes or summary (a recorder that died, or a writer that
+/// writes none): each compressed chunk is decompressed while listing, its channels read from
+/// inside it; the clouds and the topic list are the same as from the indexed bag.
+#[test]
+fn compressed_bags_without_indexes_list_their_chunks_by_decompressing() {
+    let s = scan();
+    for compression in [mcap::Compression::Zstd, mcap::Compression::Lz4] {
+        let topics = [(
+            "/pc",
+            "sensor_msgs/msg/PointCloud2",
+            POINT_CLOUD2_DEF,
+            vec![
+                (1, point_cloud2(&s.cloud, PLAIN)),
+                (2, point_cloud2(&s.cloud, PLAIN)),
+            ],
+        )];
+        let plain = write_bag_with(
+            mcap::WriteOptions::new()
+                .compression(Some(compression))
+                .chunk_size(Some(64 << 10))
+                .emit_message_indexes(false)
+                .emit_summary_records(false)
+                .emit_summary_offsets(false),
+            &topics,
+        );
+        let ids = top_level_records(&plain);
+        assert!(
+            ids.iter().all(|r| r.1 != 0x07 && r.1 != 0x04),
+            "no index, no summary channel"
+        );
+        let bag = open(plain);
+        let info = bag.info().unwrap();
+        assert_eq!(info.len(), 1);
+        assert_eq!(info[0].count, 2);
+        let (cloud, _, logged) = bag
+            .point_cloud("/pc", Selection::Index(1), Units::Auto)
+            .unwrap();
+        assert_eq!(logged, 2);
+        assert_same_points(&cloud, &s.cloud, 0.0);
+    }
 }
 
 /// The fuzz target's first finding (`fuzz/seeds/bag/zstd-record-claims-exabytes.mcap`): a
