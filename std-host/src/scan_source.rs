@@ -5,10 +5,10 @@
 use std::path::{Path, PathBuf};
 
 use crate::cloud::{CameraToBin, Cloud};
-use crate::io::bag::{attach_intrinsics, Bag, BagError, Selection};
+use crate::io::bag::{Bag, BagError, Selection};
 use crate::io::config::{read_extrinsics_file, read_intrinsics_file, ConfigError};
 use crate::io::tiff::Pinhole;
-use crate::io::{read_scan, FileError, ScanOptions, Units};
+use crate::io::{attach_intrinsics, read_scan, FileError, ScanOptions, Units};
 
 /// Where the intrinsics of a bag's cloud come from.
 #[derive(Clone, Debug, PartialEq)]

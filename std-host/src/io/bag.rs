@@ -13,7 +13,7 @@ use super::ros::{
 };
 use super::tiff::{Distortion, Pinhole};
 use super::{ReadError, Units};
-use crate::cloud::{CameraToBin, Cloud, Intrinsics};
+use crate::cloud::{CameraToBin, Cloud};
 
 /// The rosbag2 schema names and encodings the reader expects.
 pub const POINT_CLOUD2: &str = "sensor_msgs/msg/PointCloud2";
@@ -636,20 +636,6 @@ pub struct TopicInfo {
     pub first_time_ns: u64,
     /// Last log time, ns.
     pub last_time_ns: u64,
-}
-
-/// Attaches a pinhole's intrinsics to an organised cloud of the same size.
-pub fn attach_intrinsics(cloud: &mut Cloud, k: &Pinhole) {
-    if cloud.is_organised() {
-        cloud.intrinsics = Some(Intrinsics {
-            width: u32::try_from(cloud.width).unwrap_or(u32::MAX),
-            height: u32::try_from(cloud.height).unwrap_or(u32::MAX),
-            fx: k.fx,
-            fy: k.fy,
-            cx: k.cx,
-            cy: k.cy,
-        });
-    }
 }
 
 /// Reads one point cloud from bag bytes (one MCAP file), for the fuzz target: every input

@@ -242,6 +242,21 @@ fn message_header(bytes: &[u8], body: Range<usize>) -> Option<(u16, u32, u64, Ra
     (b.len() >= 22).then_some((u16_at(b, 0)?, u32_at(b, 2)?, u64_at(b, 6)?, data))
 }
 
+/// The message record at `at` with its body at `body` of `bytes`, as found by the walk.
+fn found_message(bytes: &[u8], at: usize, body: Range<usize>) -> Result<Found, StreamError> {
+    let (channel, sequence, log_time, data) =
+        message_header(bytes, body).ok_or(StreamError::Short {
+            record: "message",
+            at,
+        })?;
+    Ok(Found::Message {
+        channel,
+        sequence,
+        log_time,
+        data,
+    })
+}
+
 /// One chunk record: where it is and how its records are stored.
 #[derive(Clone, Debug)]
 struct Chunk {
@@ -527,19 +542,7 @@ fn walk(
         match opcode {
             op::FOOTER => return Ok(()),
             op::SCHEMA | op::CHANNEL => add_definition(channels, opcode, &bytes[body.clone()])?,
-            op::MESSAGE => {
-                let (channel, sequence, log_time, data) = message_header(bytes, body.clone())
-                    .ok_or(StreamError::Short {
-                        record: "message",
-                        at,
-                    })?;
-                found.push(Found::Message {
-                    channel,
-                    sequence,
-                    log_time,
-                    data,
-                });
-            }
+            op::MESSAGE => found.push(found_message(bytes, at, body.clone())?),
             op::CHUNK => {
                 let c = chunk_of(bytes, at, body.clone())
                     .filter(|c| c.stored.end <= body.end)
@@ -625,19 +628,7 @@ fn list_plain(
         })?;
         match opcode {
             op::SCHEMA | op::CHANNEL => add_definition(channels, opcode, &bytes[body])?,
-            op::MESSAGE => {
-                let (channel, sequence, log_time, data) =
-                    message_header(bytes, body).ok_or(StreamError::Short {
-                        record: "message",
-                        at,
-                    })?;
-                found.push(Found::Message {
-                    channel,
-                    sequence,
-                    log_time,
-                    data,
-                });
-            }
+            op::MESSAGE => found.push(found_message(bytes, at, body)?),
             _ => {}
         }
     }

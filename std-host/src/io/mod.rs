@@ -331,6 +331,40 @@ pub(crate) fn to_metres(raw: [f32; 3], scale: f32) -> Option<[f32; 3]> {
     Some([raw[0] * scale, raw[1] * scale, raw[2] * scale])
 }
 
+/// Attaches a pinhole's intrinsics to an organised cloud of the same size (an unorganised
+/// cloud has no raster for them).
+pub fn attach_intrinsics(cloud: &mut Cloud, k: &Pinhole) {
+    if cloud.is_organised() {
+        cloud.intrinsics = Some(Intrinsics {
+            width: u32::try_from(cloud.width).unwrap_or(u32::MAX),
+            height: u32::try_from(cloud.height).unwrap_or(u32::MAX),
+            fx: k.fx,
+            fy: k.fy,
+            cx: k.cx,
+            cy: k.cy,
+        });
+    }
+}
+
+/// The `u32` sides of a `width` x `height` raster of `values` samples, for the image
+/// writers; refused when the count does not match or a side does not fit.
+pub(crate) fn raster_sides(
+    values: usize,
+    width: usize,
+    height: usize,
+) -> std::io::Result<(u32, u32)> {
+    if values != width * height {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            format!("{values} values for a {width} x {height} raster"),
+        ));
+    }
+    Ok((
+        u32::try_from(width).map_err(std::io::Error::other)?,
+        u32::try_from(height).map_err(std::io::Error::other)?,
+    ))
+}
+
 /// Drops missing points from an unorganised cloud (its contract: no `None` entries).
 pub(crate) fn compact_unorganised(cloud: &mut Cloud) {
     if cloud.height > 1 {
@@ -428,15 +462,8 @@ fn finish_scan(
         (Err(e), _) => return Err(e),
     };
     if !matches!(format, ScanFormat::DepthTiff | ScanFormat::DepthPng) {
-        if let (Some(k), true) = (&options.pinhole, cloud.is_organised()) {
-            cloud.intrinsics = Some(Intrinsics {
-                width: u32::try_from(cloud.width).unwrap_or(u32::MAX),
-                height: u32::try_from(cloud.height).unwrap_or(u32::MAX),
-                fx: k.fx,
-                fy: k.fy,
-                cx: k.cx,
-                cy: k.cy,
-            });
+        if let Some(k) = &options.pinhole {
+            attach_intrinsics(&mut cloud, k);
         }
     }
     Ok(cloud)

@@ -87,16 +87,7 @@ pub fn write_gray16_png<W: std::io::Write>(
     height: usize,
     values: &[u16],
 ) -> std::io::Result<()> {
-    if values.len() != width * height {
-        return Err(std::io::Error::new(
-            std::io::ErrorKind::InvalidInput,
-            format!("{} values for a {width} x {height} raster", values.len()),
-        ));
-    }
-    let (w32, h32) = (
-        u32::try_from(width).map_err(std::io::Error::other)?,
-        u32::try_from(height).map_err(std::io::Error::other)?,
-    );
+    let (w32, h32) = super::raster_sides(values.len(), width, height)?;
     let mut enc = png::Encoder::new(w, w32, h32);
     enc.set_color(png::ColorType::Grayscale);
     enc.set_depth(png::BitDepth::Sixteen);

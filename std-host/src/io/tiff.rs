@@ -273,16 +273,7 @@ pub fn write_gray_f32_tiff<W: Write + Seek>(
     height: usize,
     values: &[f32],
 ) -> std::io::Result<()> {
-    if values.len() != width * height {
-        return Err(std::io::Error::new(
-            std::io::ErrorKind::InvalidInput,
-            format!("{} values for a {width} x {height} raster", values.len()),
-        ));
-    }
-    let (w32, h32) = (
-        u32::try_from(width).map_err(std::io::Error::other)?,
-        u32::try_from(height).map_err(std::io::Error::other)?,
-    );
+    let (w32, h32) = super::raster_sides(values.len(), width, height)?;
     let mut enc = TiffEncoder::new(w).map_err(io_err)?;
     enc.write_image::<colortype::Gray32Float>(w32, h32, values)
         .map_err(io_err)
