@@ -75,6 +75,8 @@ impl Hull<CONTACT_CAPACITY> {
     /// ([`wrap_candidates`]), and the extremes only those; with more than 64 of them the
     /// extremes of all are taken. Work: at most `points * (CONTACT_CAPACITY + 3) + 64 * (2 *
     /// CONTACT_CAPACITY + 1)` point visits.
+    // Not inlined into the footprint build: its buffers take stack only while it runs.
+    #[inline(never)]
     pub(crate) fn inner_of_points_above(points: &[[f32; 3]], height: f32) -> Option<Self> {
         let above = points.iter().filter(move |p| p[2] >= height);
         let mut start = [f32::INFINITY; 2];
@@ -99,6 +101,8 @@ impl Hull<CONTACT_CAPACITY> {
     /// merged. It lies inside their exact hull, by at most `r * (1 - cos(pi / 16))` (1.9 %)
     /// on a circle of radius `r`; on points that are extreme along none of the directions
     /// the gap is wider (at most `2 sin(pi / 32) d`, 0.2 d, for a part of diameter `d`).
+    // Not inlined into the footprint build: its buffers take stack only while it runs.
+    #[inline(never)]
     fn extremes(points: impl Iterator<Item = [f32; 2]>) -> Option<Self> {
         let step = core::f32::consts::TAU / CONTACT_CAPACITY as f32;
         let mut normals = [V2::zeros(); CONTACT_CAPACITY];
@@ -200,6 +204,8 @@ impl Hull {
     }
 
     /// Enclosing polygon of [`HULL_CAPACITY`] supporting lines at uniform angles.
+    // Not inlined into the footprint build: its buffers take stack only while it runs.
+    #[inline(never)]
     fn support_polygon(points: &[[f32; 3]]) -> Self {
         let step = core::f32::consts::TAU / HULL_CAPACITY as f32;
         // Line k + 1 of the last corner is at angle `step * HULL_CAPACITY`, not bitwise line 0
@@ -297,7 +303,10 @@ fn wrap_candidates_of<'a>(
 #[derive(Clone, Copy, Debug)]
 struct Octagon {
     best: [f32; 8],
-    corners: [[f32; 2]; 8],
+    // The corners' x and y apart, and updated without branches below, so that the host
+    // compiler can keep all eight lanes in vector registers.
+    corner_x: [f32; 8],
+    corner_y: [f32; 8],
 }
 
 impl Octagon {
@@ -311,16 +320,22 @@ impl Octagon {
     fn of(first: &[f32; 3]) -> Self {
         Self {
             best: Self::extents(first),
-            corners: [[first[0], first[1]]; 8],
+            corner_x: [first[0]; 8],
+            corner_y: [first[1]; 8],
         }
     }
 
     fn add(&mut self, p: &[f32; 3]) {
-        let corners = self.corners.iter_mut();
-        for ((b, c), e) in self.best.iter_mut().zip(corners).zip(Self::extents(p)) {
-            if e > *b {
-                (*b, *c) = (e, [p[0], p[1]]);
-            }
+        let lanes = self
+            .best
+            .iter_mut()
+            .zip(&mut self.corner_x)
+            .zip(&mut self.corner_y);
+        for (((b, x), y), e) in lanes.zip(Self::extents(p)) {
+            let better = e > *b;
+            *b = if better { e } else { *b };
+            *x = if better { p[0] } else { *x };
+            *y = if better { p[1] } else { *y };
         }
     }
 
@@ -337,7 +352,12 @@ impl Octagon {
             dx * dx + dy * dy > CANDIDATE_MARGIN * CANDIDATE_MARGIN
         };
         let mut octagon: heapless::Vec<[f32; 2], 8> = heapless::Vec::new();
-        for c in self.corners {
+        for c in self
+            .corner_x
+            .into_iter()
+            .zip(self.corner_y)
+            .map(|(x, y)| [x, y])
+        {
             if octagon.last().is_none_or(|last| apart(last, &c)) {
                 let _ = octagon.push(c);
             }
@@ -354,24 +374,67 @@ impl Octagon {
         // length: p is inside by the margin when n . (p - a) > depth. Measured from a, not the
         // origin, so the rounding is relative to the cluster's extent (at most 3.5e-6 |n| over
         // a 10 m bin diagonal), not to the coordinates' magnitude.
-        let mut edges: heapless::Vec<([f32; 2], [f32; 2], f32), 8> = heapless::Vec::new();
+        // Eight edges always, by lanes as the corners; missing ones (merged corners) have a
+        // zero normal and a negative depth, so every point is inside them.
+        let mut edges = Edges {
+            from_x: [0.0; 8],
+            from_y: [0.0; 8],
+            normal_x: [0.0; 8],
+            normal_y: [0.0; 8],
+            depth: [-1.0; 8],
+        };
         let ends = octagon.iter().skip(1).chain(octagon.first());
-        for (a, b) in octagon.iter().zip(ends) {
+        for (k, (a, b)) in octagon.iter().zip(ends).enumerate().take(8) {
             let n = [a[1] - b[1], b[0] - a[0]];
             let length = libm::sqrtf(n[0] * n[0] + n[1] * n[1]);
-            // As many edges as corners, so this push cannot fail.
-            let _ = edges.push((*a, n, CANDIDATE_MARGIN * length));
+            edges.set(k, *a, n, CANDIDATE_MARGIN * length);
         }
         let mut candidates = heapless::Vec::new();
         for p in points {
-            let inside = edges
-                .iter()
-                .all(|(a, n, depth)| n[0] * (p[0] - a[0]) + n[1] * (p[1] - a[1]) > *depth);
-            if !inside {
+            if !edges.inside(p) {
                 candidates.push([p[0], p[1]]).ok()?;
             }
         }
         Some(candidates)
+    }
+}
+
+/// The octagon's edges `a -> b` as lanes: start `a`, left normal `n` (of length `|b - a|`)
+/// and the margin times that length.
+struct Edges {
+    from_x: [f32; 8],
+    from_y: [f32; 8],
+    normal_x: [f32; 8],
+    normal_y: [f32; 8],
+    depth: [f32; 8],
+}
+
+impl Edges {
+    fn set(&mut self, k: usize, a: [f32; 2], n: [f32; 2], depth: f32) {
+        let lanes = [
+            (&mut self.from_x, a[0]),
+            (&mut self.from_y, a[1]),
+            (&mut self.normal_x, n[0]),
+            (&mut self.normal_y, n[1]),
+            (&mut self.depth, depth),
+        ];
+        for (lane, v) in lanes {
+            if let Some(x) = lane.get_mut(k) {
+                *x = v;
+            }
+        }
+    }
+
+    /// Whether `p` is inside every edge by its depth: `n . (p - a) > depth`. All eight
+    /// tested, no early exit: the loop has no branch, so the host vectorises it.
+    fn inside(&self, p: &[f32; 3]) -> bool {
+        let mut inside = true;
+        for k in 0..8 {
+            let along = self.normal_x[k] * (p[0] - self.from_x[k])
+                + self.normal_y[k] * (p[1] - self.from_y[k]);
+            inside &= along > self.depth[k];
+        }
+        inside
     }
 }
 
