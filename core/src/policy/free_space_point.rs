@@ -4,7 +4,7 @@
 use super::Context;
 use crate::clearance;
 use crate::config::Proximity;
-use crate::geometry::{clamp, norm, shift, V2};
+use crate::geometry::{clamp, norm, shift, LENGTH_EPS, V2};
 
 impl<const K: usize, const P: usize> Context<'_, K, P> {
     /// §V: the free-space point p_i of cluster `i`, maximising the minimum distance from the
@@ -85,7 +85,9 @@ impl<const K: usize, const P: usize> Context<'_, K, P> {
     /// object is at most the distance between the centroids (each lies in its hull), so the
     /// nearest centroid bounds the score from above before any GJK; and a GJK is skipped when
     /// the bounding circles or the axis-aligned boxes already keep the gap at or above the
-    /// clearance. The nearest object is measured first, as it lowers the clearance most.
+    /// clearance, or when the two hulls' separation along the line between their centres
+    /// does (a GJK gap is the distance between two points of the shapes, never below any
+    /// separation). The nearest object is measured first, as it lowers the clearance most.
     fn free_space_score(&self, i: usize, p: V2, bar: f32) -> f32 {
         let fs = self.scene.footprints();
         let Some(f) = fs.get(i) else {
@@ -156,6 +158,17 @@ impl<const K: usize, const P: usize> Context<'_, K, P> {
                 .max(moved[2] - o_hi_y);
             if box_gap - PRUNE_SLACK >= clear {
                 continue;
+            }
+            // And their separation along the line between the centres, exact for the
+            // hulls: nearly the gap itself for round footprints, where circles and boxes
+            // leave every GJK of a stacked heap to run.
+            if between > LENGTH_EPS {
+                let axis = (o.centre() - p) / between;
+                let front = f.hull.support(axis) + axis.dot(&offset);
+                let rear = -o.hull.support(-axis);
+                if rear - front - PRUNE_SLACK >= clear {
+                    continue;
+                }
             }
             clear = clear.min(clearance::gap(&shift(-offset), &f.hull, &o.hull));
         }
