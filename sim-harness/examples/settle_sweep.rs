@@ -4,7 +4,7 @@
 //! ```sh
 //! cargo run --release -p budge-sim --example settle_sweep -- heaps [--assets DIR] [--heaps N] [--from SEED] [--objects K]
 //! cargo run --release -p budge-sim --example settle_sweep -- drops [--assets DIR] [--drops N]
-//! cargo run --release -p budge-sim --example settle_sweep -- contacts [--contact-hz HZ] [--contact-damping RATIO]
+//! cargo run --release -p budge-sim --example settle_sweep -- contacts [--contact-hz HZ] [--contact-damping RATIO] [--floor-stiffening F]
 //! ```
 //! `contacts` measures what the contacts' softness trades: how far a 5 g tile under a 100 g
 //! cube rests inside the floor (settled, and after the cube is pushed into the wall it stands
@@ -14,12 +14,14 @@
 //! of boxes and cylinders (seeds 0-9) settle before the cap.
 //! `--still-tolerance M`, `--still-angle DEGREES` and `--still-window STEPS` change the still-window rest rule
 //! (`--still-window 0` turns it off); `--contact-hz HZ` the contacts' natural frequency and
-//! `--contact-damping RATIO` their damping ratio; `--substeps N` the solver's substeps per step
+//! `--contact-damping RATIO` their damping ratio; `--floor-stiffening F` the largest factor by
+//! which a loaded body's floor contacts are stiffened (`SimParams::floor_max_stiffening`);
+//! `--substeps N` the solver's substeps per step
 //! and `--pgs N` its Gauss-Seidel passes in each (drops and pushes alike); `--back-off` backs
 //! a stalled pusher off before it is raised (`PushParams::back_off_on_stall`).
 //! Prints one line per unsettled heap or push and a summary with the process CPU seconds.
 //! `--diagnose` also prints, for each object named as still moving, what it is (mesh, convex
-//! pieces), what it touches, and its speeds and displacement over one more rest window
+//! pieces, mass), what it touches, and its speeds and displacement over one more rest window
 //! stepped on from the state at the cap (a fresh world, so without the contacts' warm start).
 //! `--stalls` prints one line per stalled push: while lowering or while pushing, how far above
 //! the push height or how far along the push it stopped, what the pusher touched, and for a
@@ -90,10 +92,11 @@ fn diagnose(state: &HeapState, shapes: &[ObjectShape], ids: &[u32], sim: SimPara
         let dot: f32 = (0..4).map(|i| q0[i] * q1[i]).sum::<f32>().abs().min(1.0);
         let turn = 2.0 * dot.acos().to_degrees();
         println!(
-            "  #{} {}: {} pieces, lowest {:.1} mm, touches [{}]; over {} steps peak {:.1} mm/s \
-             {:.2} rad/s, centre moved {:.2} mm, turned {:.2} deg",
+            "  #{} {}: {:.1} g, {} pieces, lowest {:.1} mm, touches [{}]; over {} steps peak \
+             {:.1} mm/s {:.2} rad/s, centre moved {:.2} mm, turned {:.2} deg",
             o0.id,
             o0.shape.label(),
+            world.mass_properties(o0.id).map_or(0.0, |(m, _)| m * 1e3),
             shapes.get(k).map_or(0, |s| s.parts.len()),
             a0.mins.z * 1e3,
             touches[k],
@@ -267,7 +270,11 @@ fn tilt_deg(o: &budge_sim::state::ObjectState) -> f32 {
 }
 
 /// The `contacts` subcommand (see the module doc).
-fn contacts(lib: &Library, params: &PushParams) -> Result<(), Box<dyn core::error::Error>> {
+fn contacts(
+    lib: &Library,
+    params: &PushParams,
+    diagnosing: bool,
+) -> Result<(), Box<dyn core::error::Error>> {
     use budge_sim::heap::SINK_TOLERANCE;
     use budge_sim::push::{execute_push, Segment};
     use budge_sim::state::BinSpec;
@@ -279,10 +286,11 @@ fn contacts(lib: &Library, params: &PushParams) -> Result<(), Box<dyn core::erro
         Ok(w.object_states()[0].1.mins.z)
     };
     println!(
-        "contacts {} Hz, damping ratio {}, dt {:.5} s, {} substeps of {} PGS passes, back-off \
-         on stall {}",
+        "contacts {} Hz, damping ratio {}, floor stiffening <= {}, dt {:.5} s, \
+         {} substeps of {} PGS passes, back-off on stall {}",
         sim.contact_frequency,
         sim.contact_damping_ratio,
+        sim.floor_max_stiffening,
         sim.dt,
         sim.solver_iterations,
         sim.pgs_iterations,
@@ -358,7 +366,7 @@ fn contacts(lib: &Library, params: &PushParams) -> Result<(), Box<dyn core::erro
         sim,
         ..HeapParams::default()
     };
-    let settled = settled_heaps(lib, &cylinder, 6, "cylinder")?;
+    let settled = settled_heaps(lib, &cylinder, 6, "cylinder", diagnosing)?;
     println!("  the bundled cylinder dropped alone: {settled} of 6 settled");
     let procedural = HeapParams {
         count: Some(8),
@@ -366,7 +374,7 @@ fn contacts(lib: &Library, params: &PushParams) -> Result<(), Box<dyn core::erro
         sim,
         ..HeapParams::default()
     };
-    let settled = settled_heaps(lib, &procedural, 10, "procedural heap")?;
+    let settled = settled_heaps(lib, &procedural, 10, "procedural heap", diagnosing)?;
     println!("  procedural 8-object heaps: {settled} of 10 settled");
     Ok(())
 }
@@ -378,6 +386,7 @@ fn settled_heaps(
     params: &HeapParams,
     seeds: u64,
     label: &str,
+    diagnosing: bool,
 ) -> Result<usize, Box<dyn core::error::Error>> {
     let mut settled = 0;
     for seed in 0..seeds {
@@ -386,6 +395,9 @@ fn settled_heaps(
             settled += 1;
         } else {
             println!("  {label} seed {seed}: {}", h.report);
+            if diagnosing {
+                diagnose(&h.state, &h.shapes, &h.report.moving, params.sim);
+            }
         }
     }
     Ok(settled)
@@ -414,6 +426,9 @@ fn main() -> Result<(), Box<dyn core::error::Error>> {
     if let Some(n) = value("--pgs") {
         sim.pgs_iterations = n.parse()?;
     }
+    if let Some(f) = value("--floor-stiffening") {
+        sim.floor_max_stiffening = f.parse()?;
+    }
     if let Some(z) = value("--contact-damping") {
         sim.contact_damping_ratio = z.parse()?;
     }
@@ -434,7 +449,7 @@ fn main() -> Result<(), Box<dyn core::error::Error>> {
         None => Library::bundled()?,
     };
     match args.first().map(String::as_str) {
-        Some("contacts") => contacts(&lib, &push)?,
+        Some("contacts") => contacts(&lib, &push, diagnosing)?,
         Some("drops") => {
             let drops: u64 = value("--drops").map_or(Ok(3), |v| v.parse())?;
             let (mut total, mut unsettled, mut stilled) = (0, 0, 0);

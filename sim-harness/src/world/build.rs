@@ -3,6 +3,7 @@
 
 use rapier3d::prelude::*;
 
+use super::floor::FloorContacts;
 use super::{BinPart, SimParams, World};
 use crate::error::SimError;
 use crate::objects::ObjectShape;
@@ -31,14 +32,24 @@ impl World {
             objects: Vec::new(),
             mesh_source: None,
             bin_colliders: Vec::with_capacity(BinPart::ALL.len()),
+            floor_contacts: FloorContacts::new(
+                ColliderHandle::invalid(),
+                params.allowed_linear_error,
+                params.floor_max_stiffening,
+            ),
             steps: 0,
         };
         for ((iso, half), part) in bin_boxes(&bin).into_iter().zip(BinPart::ALL) {
-            let c = ColliderBuilder::cuboid(half[0], half[1], half[2])
+            let mut c = ColliderBuilder::cuboid(half[0], half[1], half[2])
                 .position(iso)
-                .friction(params.bin_friction)
-                .build();
-            let h = w.colliders.insert(c);
+                .friction(params.bin_friction);
+            if part == BinPart::Floor && params.floor_max_stiffening > 1.0 {
+                c = c.active_hooks(ActiveHooks::MODIFY_SOLVER_CONTACTS);
+            }
+            let h = w.colliders.insert(c.build());
+            if part == BinPart::Floor {
+                w.floor_contacts.floor = h;
+            }
             w.bin_colliders.push((h, part));
         }
         Ok(w)

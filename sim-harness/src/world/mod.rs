@@ -19,6 +19,7 @@ use crate::state::{BinSpec, MeshSource, ObjectState};
 
 mod build;
 mod contacts;
+mod floor;
 mod params;
 mod poses;
 mod settle;
@@ -53,6 +54,8 @@ pub struct World {
     mesh_source: Option<MeshSource>,
     /// The floor's and the walls' colliders, in [`bin_boxes`] order.
     bin_colliders: Vec<(ColliderHandle, BinPart)>,
+    /// The hook stiffening light bodies' floor contacts.
+    floor_contacts: floor::FloorContacts,
     steps: usize,
 }
 

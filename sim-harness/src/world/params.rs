@@ -20,6 +20,11 @@ pub struct SimParams {
     pub contact_frequency: f32,
     /// Damping ratio of the contacts' softness (rapier's default 5).
     pub contact_damping_ratio: f32,
+    /// A body's floor contacts are 1 + load / weight times stiffer, the load being what other
+    /// bodies press it down with, up to this factor, so a light object carrying a heavy one
+    /// sinks about as deep as under its own weight (`world::floor`); 1 leaves rapier's
+    /// mass-relative softness.
+    pub floor_max_stiffening: f32,
     /// Gravity along -z, m/s^2.
     pub gravity: f32,
     /// Friction of floor and walls (combined with an object's by averaging).
@@ -62,6 +67,7 @@ impl Default for SimParams {
             // 4x as many (README, "Contact stiffness and sinking").
             contact_frequency: 30.0,
             contact_damping_ratio: 5.0,
+            floor_max_stiffening: 1.0,
             gravity: 9.81,
             bin_friction: 0.5,
             rest_linear_speed: 1e-2,
@@ -93,6 +99,8 @@ impl SimParams {
             && pos(self.allowed_linear_error)
             && pos(self.contact_frequency)
             && pos(self.contact_damping_ratio)
+            && self.floor_max_stiffening.is_finite()
+            && self.floor_max_stiffening >= 1.0
             && self.gravity.is_finite()
             && self.bin_friction.is_finite()
             && self.bin_friction >= 0.0
@@ -105,7 +113,8 @@ impl SimParams {
             Ok(())
         } else {
             Err(SimError::InvalidParameter(format!(
-                "{self:?}: dt must be in (0, 0.05] s, iterations >= 1, thresholds and sleep time > 0"
+                "{self:?}: dt must be in (0, 0.05] s, iterations >= 1, thresholds and sleep time > 0, \
+                 floor stiffening >= 1"
             )))
         }
     }

@@ -106,6 +106,13 @@ impl World {
     /// One time step.
     pub fn step(&mut self) {
         let gravity = vector![0.0, 0.0, -self.params.gravity];
+        self.floor_contacts.update(
+            &self.narrow_phase,
+            &self.colliders,
+            &self.bodies,
+            self.params.dt,
+            self.params.gravity,
+        );
         self.pipeline.step(
             &gravity,
             &self.integration,
@@ -117,7 +124,7 @@ impl World {
             &mut self.impulse_joints,
             &mut self.multibody_joints,
             &mut self.ccd,
-            &(),
+            &self.floor_contacts,
             &(),
         );
         self.steps += 1;
