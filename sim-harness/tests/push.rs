@@ -357,6 +357,58 @@ fn a_light_object_under_a_pushed_one_is_not_driven_through_the_floor() {
     let (settled, pushed, stalled) = tile_under_pushed_cube(stiff);
     assert!(stalled.is_some(), "the push should stall at the wall");
     assert!(settled > -1e-3 && pushed > -1e-3, "{settled} {pushed}");
+    // Floor contacts stiffened by the load (`SimParams::floor_max_stiffening`): the tile rests
+    // about as deep as under its own weight, at the default 30 Hz.
+    let loaded = SimParams {
+        floor_max_stiffening: 30.0,
+        ..SimParams::default()
+    };
+    let (settled, pushed, stalled) = tile_under_pushed_cube(loaded);
+    assert!(stalled.is_some(), "the push should stall at the wall");
+    assert!(settled > -1e-3 && pushed > -1e-3, "{settled} {pushed}");
+}
+
+/// The floor's stiffening acts only on loaded bodies: a box alone on the floor, pushed along it,
+/// carries (nearly) nothing, and ends within 0.1 mm and 0.1 degrees of where it ends without
+/// the stiffening.
+#[test]
+fn floor_stiffening_leaves_a_box_alone_on_the_floor_as_it_was() {
+    let lib = Library::bundled().unwrap();
+    let (state, shapes) = cube_at(&lib, 0.15);
+    let pusher = budge::Pusher::default();
+    let seg = Segment {
+        start: [0.05, 0.2, 0.01],
+        end: [0.27, 0.2, 0.01],
+    };
+    let run = |floor_max_stiffening: f32| {
+        let params = PushParams {
+            sim: SimParams {
+                floor_max_stiffening,
+                ..SimParams::default()
+            },
+            ..PushParams::default()
+        };
+        execute_push(&state, &shapes, seg, &pusher, &params)
+            .unwrap()
+            .state
+    };
+    let (plain, stiffened) = (run(1.0), run(30.0));
+    let (a, b) = (&plain.objects[0], &stiffened.objects[0]);
+    let moved = a.translation[0] - state.objects[0].translation[0];
+    assert!(moved > 0.05, "the box moved {moved} m");
+    let apart: f32 = (0..3)
+        .map(|i| (a.translation[i] - b.translation[i]).powi(2))
+        .sum::<f32>()
+        .sqrt();
+    let turned = (0..4)
+        .map(|i| a.rotation[i] * b.rotation[i])
+        .sum::<f32>()
+        .abs()
+        .min(1.0)
+        .acos()
+        .to_degrees()
+        * 2.0;
+    assert!(apart < 1e-4 && turned < 0.1, "{a:?} against {b:?}");
 }
 
 /// Stiffer contacts and the back-off: at 120 Hz a 4 cm box stalled against a wall at 1 cm height
