@@ -1,0 +1,147 @@
+//! The convex polygon type of every footprint and contact part, and a footprint's hull: the
+//! exact one by gift wrapping, or the enclosing support polygon when that does not fit.
+
+use nalgebra::{Point2, Vector2};
+use parry2d::shape::SupportMap;
+
+use super::wrap::{wrap, CANDIDATE_CAPACITY};
+use super::{Survey, HULL_CAPACITY};
+use crate::geometry::{P2, V2};
+
+/// Convex polygon in the floor plane, bin frame, metres; vertices counter-clockwise. At most
+/// `N` vertices: [`HULL_CAPACITY`] for a footprint,
+/// [`CONTACT_CAPACITY`](super::CONTACT_CAPACITY) for its contact part.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct Hull<const N: usize = HULL_CAPACITY> {
+    pub(super) vertices: heapless::Vec<[f32; 2], N>,
+}
+
+impl<const N: usize> Hull<N> {
+    /// The vertices, counter-clockwise, at least one (a contact part may be a point) and at
+    /// most `N`; a footprint's hull has at least two (a segment).
+    pub fn vertices(&self) -> &[[f32; 2]] {
+        &self.vertices
+    }
+
+    /// Signed area (m²), positive for counter-clockwise vertices; zero for a segment.
+    pub fn area(&self) -> f32 {
+        let next = self.vertices.iter().cycle().skip(1);
+        let twice: f32 = self
+            .vertices
+            .iter()
+            .zip(next)
+            .map(|(a, b)| a[0] * b[1] - b[0] * a[1])
+            .sum();
+        0.5 * twice
+    }
+
+    /// Support value `max_v v · dir` (m), the hull's extent along `dir`.
+    pub(crate) fn support(&self, dir: V2) -> f32 {
+        self.vertices
+            .iter()
+            .map(|v| v[0] * dir.x + v[1] * dir.y)
+            .fold(f32::NEG_INFINITY, f32::max)
+    }
+}
+
+impl Hull {
+    /// Builds the hull of `points` projected on the floor by gift wrapping (Jarvis march).
+    ///
+    /// Gift wrapping needs no buffer beyond the output and no sort, and is output-sensitive:
+    /// at most `HULL_CAPACITY + 1` wrapping steps of `points.len()` each. If the exact hull
+    /// does not close within that bound (more vertices, or rounding cycling on nearly
+    /// collinear points) the enclosing support polygon is used instead; see [`HULL_CAPACITY`].
+    /// Returns `None` when all points project within `1e-6` m of one another.
+    #[cfg(test)]
+    pub(crate) fn from_points(points: &[[f32; 3]]) -> Option<Self> {
+        Self::from_survey(points, &Survey::of(points)?).map(|built| built.hull)
+    }
+
+    /// [`Self::from_points`] given the survey of `points` (its lowest-x point and octagon),
+    /// keeping how the hull was built for the contact part.
+    pub(super) fn from_survey(points: &[[f32; 3]], survey: &Survey) -> Option<HullBuild> {
+        let start = survey.start;
+        let far = points.iter().any(|p| {
+            let (dx, dy) = (p[0] - start[0], p[1] - start[1]);
+            dx * dx + dy * dy > 1.0e-12
+        });
+        if !far {
+            return None;
+        }
+        let candidates = survey.octagon.candidates(points.iter());
+        let wrapped = match &candidates {
+            Some(c) => Self::wrap(c.iter().copied(), start),
+            None => Self::wrap(points.iter().map(|p| [p[0], p[1]]), start),
+        };
+        let exact = wrapped.is_some();
+        let hull = wrapped.unwrap_or_else(|| Self::support_polygon(points));
+        Some(HullBuild {
+            hull,
+            exact,
+            candidates,
+        })
+    }
+
+    pub(super) fn wrap(
+        points: impl Iterator<Item = [f32; 2]> + Clone,
+        start: [f32; 2],
+    ) -> Option<Self> {
+        wrap(points, start)
+    }
+
+    /// Enclosing polygon of [`HULL_CAPACITY`] supporting lines at uniform angles.
+    // Not inlined into the footprint build: its buffers take stack only while it runs.
+    #[inline(never)]
+    pub(super) fn support_polygon(points: &[[f32; 3]]) -> Self {
+        let step = core::f32::consts::TAU / HULL_CAPACITY as f32;
+        // Line k + 1 of the last corner is at angle `step * HULL_CAPACITY`, not bitwise line 0
+        // (f32 TAU is not 2 pi): HULL_CAPACITY + 1 lines, each support computed once.
+        let mut normals = [V2::zeros(); HULL_CAPACITY + 1];
+        let mut supports = [f32::NEG_INFINITY; HULL_CAPACITY + 1];
+        for (k, n) in normals.iter_mut().enumerate() {
+            *n = crate::geometry::direction(step * k as f32);
+        }
+        for p in points {
+            for (n, s) in normals.iter().zip(supports.iter_mut()) {
+                *s = s.max(p[0] * n.x + p[1] * n.y);
+            }
+        }
+        let det = libm::sinf(step);
+        let mut vertices = heapless::Vec::new();
+        for k in 0..HULL_CAPACITY {
+            let (a, b) = (normals[k], normals[k + 1]);
+            let (sa, sb) = (supports[k], supports[k + 1]);
+            // Corner where supporting lines k and k+1 meet: solve [a; b] v = [sa; sb].
+            let v = [(sa * b.y - a.y * sb) / det, (a.x * sb - b.x * sa) / det];
+            // Capacity equals the loop bound, so this push cannot fail.
+            let _ = vertices.push(v);
+        }
+        Self { vertices }
+    }
+}
+
+/// A footprint's hull and how it was built, which its contact part reuses when every point
+/// reaches the push height.
+pub(super) struct HullBuild {
+    pub(super) hull: Hull,
+    /// Whether `hull` is the exact hull (the wrap closed), not the support polygon.
+    pub(super) exact: bool,
+    /// The octagon filter's candidates the wrap ran over; `None`: it ran over every point.
+    pub(super) candidates: Option<heapless::Vec<[f32; 2], CANDIDATE_CAPACITY>>,
+}
+
+impl<const N: usize> SupportMap for Hull<N> {
+    fn local_support_point(&self, dir: &Vector2<f32>) -> Point2<f32> {
+        let mut best = P2::origin();
+        let mut best_dot = f32::NEG_INFINITY;
+        for v in &self.vertices {
+            let d = v[0] * dir.x + v[1] * dir.y;
+            if d > best_dot {
+                best_dot = d;
+                best = P2::new(v[0], v[1]);
+            }
+        }
+        best
+    }
+}
