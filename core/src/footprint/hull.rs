@@ -4,8 +4,8 @@
 use nalgebra::{Point2, Vector2};
 use parry2d::shape::SupportMap;
 
-use super::wrap::{wrap, CANDIDATE_CAPACITY};
-use super::{Survey, HULL_CAPACITY};
+use super::wrap::wrap;
+use super::{Survey, CONTACT_CAPACITY, HULL_CAPACITY};
 use crate::geometry::{P2, V2};
 
 /// Convex polygon in the floor plane, bin frame, metres; vertices counter-clockwise. At most
@@ -55,12 +55,22 @@ impl Hull {
     /// Returns `None` when all points project within `1e-6` m of one another.
     #[cfg(test)]
     pub(crate) fn from_points(points: &[[f32; 3]]) -> Option<Self> {
-        Self::from_survey(points, &Survey::of(points)?).map(|built| built.hull)
+        Self::from_survey(points, &Survey::of(points)?, false).map(|(hull, _)| hull)
     }
 
-    /// [`Self::from_points`] given the survey of `points` (its lowest-x point and octagon),
-    /// keeping how the hull was built for the contact part.
-    pub(super) fn from_survey(points: &[[f32; 3]], survey: &Survey) -> Option<HullBuild> {
+    /// [`Self::from_points`] given the survey of `points` (its lowest-x point and octagon).
+    /// With `contact`, every point reaches the push height, and the contact part is taken
+    /// from this build: the contact part's points are the hull's, so what
+    /// [`Hull::inner_of_points_above`] would compute again is at hand: the same filter,
+    /// start and wrap, whose first `CONTACT_CAPACITY + 1` steps are the hull's.
+    // Not inlined into the footprint build: the filter's candidates take stack only while it
+    // runs, not while the contact part is built apart.
+    #[inline(never)]
+    pub(super) fn from_survey(
+        points: &[[f32; 3]],
+        survey: &Survey,
+        contact: bool,
+    ) -> Option<(Self, Option<Hull<CONTACT_CAPACITY>>)> {
         let start = survey.start;
         let far = points.iter().any(|p| {
             let (dx, dy) = (p[0] - start[0], p[1] - start[1]);
@@ -69,18 +79,25 @@ impl Hull {
         if !far {
             return None;
         }
-        let candidates = survey.octagon.candidates(points.iter());
-        let wrapped = match &candidates {
-            Some(c) => Self::wrap(c.iter().copied(), start),
-            None => Self::wrap(points.iter().map(|p| [p[0], p[1]]), start),
+        let mut kept = heapless::Vec::new();
+        let filtered = survey.octagon.candidates_into(points.iter(), &mut kept);
+        let wrapped = if filtered {
+            Self::wrap(kept.iter().copied(), start)
+        } else {
+            Self::wrap(points.iter().map(|p| [p[0], p[1]]), start)
         };
         let exact = wrapped.is_some();
         let hull = wrapped.unwrap_or_else(|| Self::support_polygon(points));
-        Some(HullBuild {
-            hull,
-            exact,
-            candidates,
-        })
+        let part = if !contact {
+            None
+        } else if filtered && exact && hull.vertices.len() <= CONTACT_CAPACITY {
+            Hull::<CONTACT_CAPACITY>::narrowed(&hull)
+        } else if filtered {
+            Hull::extremes(kept.iter().copied())
+        } else {
+            Hull::extremes(points.iter().map(|p| [p[0], p[1]]))
+        };
+        Some((hull, part))
     }
 
     pub(super) fn wrap(
@@ -119,16 +136,6 @@ impl Hull {
         }
         Self { vertices }
     }
-}
-
-/// A footprint's hull and how it was built, which its contact part reuses when every point
-/// reaches the push height.
-pub(super) struct HullBuild {
-    pub(super) hull: Hull,
-    /// Whether `hull` is the exact hull (the wrap closed), not the support polygon.
-    pub(super) exact: bool,
-    /// The octagon filter's candidates the wrap ran over; `None`: it ran over every point.
-    pub(super) candidates: Option<heapless::Vec<[f32; 2], CANDIDATE_CAPACITY>>,
 }
 
 impl<const N: usize> SupportMap for Hull<N> {

@@ -118,33 +118,21 @@ impl Footprint {
     /// `O(points * (HULL_CAPACITY + CONTACT_CAPACITY))`.
     pub(crate) fn from_points(points: &[[f32; 3]], config: &Config) -> Option<Self> {
         let survey = Survey::of(points)?;
-        let built = Hull::from_survey(points, &survey)?;
         let (sum, bottom, top) = (survey.sum, survey.bottom, survey.top);
+        let contact_height = crate::clearance::height_for_top(top, config).unwrap_or(top);
+        let (hull, shared) = Hull::from_survey(points, &survey, bottom >= contact_height)?;
         let n = points.len() as f32;
         let centroid = [sum[0] / n, sum[1] / n, sum[2] / n];
-        let hull = built.hull;
         let radius = hull
             .vertices()
             .iter()
             .map(|v| crate::geometry::norm(V2::new(v[0] - centroid[0], v[1] - centroid[1])))
             .fold(0.0, f32::max);
-        let contact_height = crate::clearance::height_for_top(top, config).unwrap_or(top);
-        let contact = if bottom >= contact_height {
-            // Every point reaches the push height (a top face, the usual segment): the
-            // contact part's points are the hull's, so what `inner_of_points_above` would
-            // compute again is at hand: the same filter, start and wrap, whose first
-            // `CONTACT_CAPACITY + 1` steps are the hull's.
-            match &built.candidates {
-                Some(_) if built.exact && hull.vertices.len() <= CONTACT_CAPACITY => {
-                    Hull::<CONTACT_CAPACITY>::narrowed(&hull)
-                }
-                Some(c) => Hull::extremes(c.iter().copied()),
-                None => Hull::extremes(points.iter().map(|p| [p[0], p[1]])),
-            }
-        } else {
+        let contact = match shared {
+            Some(part) => part,
             // The highest point is at or above `contact_height` (at most `top`), so it exists.
-            Hull::inner_of_points_above(points, contact_height)
-        }?;
+            None => Hull::inner_of_points_above(points, contact_height)?,
+        };
         Some(Self {
             centroid,
             bottom_height: bottom,

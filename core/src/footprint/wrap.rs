@@ -5,6 +5,8 @@ use super::Hull;
 
 /// Gift wrapping from the hull vertex `start`: the exact hull of `points` when it closes
 /// within `N` vertices, else `None`. At most `N + 1` passes over `points`.
+// Not inlined into the footprint build: its output buffer takes stack only while it runs.
+#[inline(never)]
 pub(super) fn wrap<const N: usize>(
     points: impl Iterator<Item = [f32; 2]> + Clone,
     start: [f32; 2],
@@ -116,6 +118,18 @@ impl Octagon {
         &self,
         points: impl Iterator<Item = &'a [f32; 3]>,
     ) -> Option<heapless::Vec<[f32; 2], CANDIDATE_CAPACITY>> {
+        let mut kept = heapless::Vec::new();
+        self.candidates_into(points, &mut kept).then_some(kept)
+    }
+
+    /// [`Self::candidates`] written into `kept` (emptied first), which the caller owns, so
+    /// the 512-byte list is not copied out: false when the filter gives up.
+    pub(super) fn candidates_into<'a>(
+        &self,
+        points: impl Iterator<Item = &'a [f32; 3]>,
+        kept: &mut heapless::Vec<[f32; 2], CANDIDATE_CAPACITY>,
+    ) -> bool {
+        kept.clear();
         // An edge shorter than the margin has no direction to measure depth by: merge its
         // ends.
         let apart = |a: &[f32; 2], b: &[f32; 2]| {
@@ -139,7 +153,7 @@ impl Octagon {
             octagon.pop();
         }
         if octagon.len() < 3 {
-            return None;
+            return false;
         }
         // Edge a -> b by its left normal n (its length |b - a|) and the margin times that
         // length: p is inside by the margin when n . (p - a) > depth. Measured from a, not the
@@ -160,13 +174,12 @@ impl Octagon {
             let length = libm::sqrtf(n[0] * n[0] + n[1] * n[1]);
             edges.set(k, *a, n, CANDIDATE_MARGIN * length);
         }
-        let mut candidates = heapless::Vec::new();
         for p in points {
-            if !edges.inside(p) {
-                candidates.push([p[0], p[1]]).ok()?;
+            if !edges.inside(p) && kept.push([p[0], p[1]]).is_err() {
+                return false;
             }
         }
-        Some(candidates)
+        true
     }
 }
 
