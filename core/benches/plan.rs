@@ -115,7 +115,7 @@ fn build_full_capacity_scene(bencher: divan::Bencher) {
     bencher.bench(|| full_heap(divan::black_box(&points)));
 }
 
-/// The firmware corpus' full-capacity scenes in generator order (`firmware/corpus/src/generate.rs`,
+/// The firmware corpus' full-capacity scenes in generator order (`firmware/corpus/src/generate/`,
 /// `full_capacity`): five adversarial cases, then random full heaps.
 const CORPUS_FULL: [&str; 12] = [
     "stacked_boxes",

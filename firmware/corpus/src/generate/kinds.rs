@@ -1,253 +1,15 @@
-//! The deterministic generator of the committed corpus (`firmware/corpus/scenes.bin`).
-//!
-//! Scenes are boxes and cylinders sampled as a depth camera sees them (top face grid plus two
-//! rings down the sides, 1 mm noise), in bins of assorted sizes and origins. The generator
-//! uses only integer PCG draws and `+ - * /` plus `libm` on f32, so it writes the same bytes
-//! on every host; a test in `tests/` checks the committed file against it.
+//! One generator per scene kind: the clutter, spacing, wall contact, packing, degeneracies,
+//! capacity limits and invalid inputs the corpus covers.
 
 use budge::{Bin, Pusher};
-use rand_core::{RngCore, SeedableRng};
+use rand_core::SeedableRng;
 use rand_pcg::Pcg32;
 
-use crate::format::Writer;
-use crate::{Kind, K, MAX_CLUSTERS, MAX_POINTS, P};
+use super::sample::{dense_box, dense_disc, place_inside, random_object, Heap, Object, NOISE};
+use super::Gen;
+use crate::{K, MAX_CLUSTERS, MAX_POINTS, P};
 
-/// Scenes per kind, in file order: cluttered, sparse, edge of bin, packed, degenerate,
-/// invalid, full capacity (appended last, so the earlier scenes keep their indices and seeds).
-pub const PLAN: [(Kind, u32); 7] = [
-    (Kind::Cluttered, 80),
-    (Kind::Sparse, 40),
-    (Kind::EdgeOfBin, 40),
-    (Kind::Packed, 20),
-    (Kind::Degenerate, 40),
-    (Kind::Invalid, 20),
-    (Kind::FullCapacity, 12),
-];
-
-/// Total scenes the generator writes.
-pub const SCENES: u32 = {
-    let mut n = 0;
-    let mut i = 0;
-    while i < PLAN.len() {
-        n += PLAN[i].1;
-        i += 1;
-    }
-    n
-};
-
-struct Gen(Pcg32);
-
-impl Gen {
-    /// Uniform in [0, 1) with 24 random bits: exact in f32.
-    fn unit(&mut self) -> f32 {
-        (self.0.next_u32() >> 8) as f32 * (1.0 / 16_777_216.0)
-    }
-
-    fn range(&mut self, lo: f32, hi: f32) -> f32 {
-        lo + (hi - lo) * self.unit()
-    }
-
-    /// Uniform integer in `lo..=hi`.
-    fn int(&mut self, lo: u32, hi: u32) -> u32 {
-        lo + self.0.next_u32() % (hi - lo + 1)
-    }
-
-    fn chance(&mut self, p: f32) -> bool {
-        self.unit() < p
-    }
-}
-
-/// Clusters under construction, in fixed arrays (the generator allocates nothing either).
-struct Heap {
-    points: [[[f32; 3]; MAX_POINTS]; MAX_CLUSTERS],
-    lens: [usize; MAX_CLUSTERS],
-    count: usize,
-}
-
-impl Heap {
-    fn new() -> Self {
-        Self {
-            points: [[[0.0; 3]; MAX_POINTS]; MAX_CLUSTERS],
-            lens: [0; MAX_CLUSTERS],
-            count: 0,
-        }
-    }
-
-    /// Opens a new cluster; false when [`MAX_CLUSTERS`] are open.
-    fn open(&mut self) -> bool {
-        if self.count < MAX_CLUSTERS {
-            self.count += 1;
-            true
-        } else {
-            false
-        }
-    }
-
-    /// Appends to the open cluster (silently full at [`MAX_POINTS`]).
-    fn point(&mut self, p: [f32; 3]) {
-        if let Some(c) = self.count.checked_sub(1) {
-            if self.lens[c] < MAX_POINTS {
-                self.points[c][self.lens[c]] = p;
-                self.lens[c] += 1;
-            }
-        }
-    }
-
-    fn write<F: FnMut(&[u8])>(
-        &self,
-        w: &mut Writer<F>,
-        kind: Kind,
-        seed: u64,
-        bin: &Bin,
-        pusher: &Pusher,
-    ) {
-        let slices: [&[[f32; 3]]; MAX_CLUSTERS] =
-            core::array::from_fn(|i| &self.points[i][..self.lens[i]]);
-        w.scene(kind, seed, bin, pusher, &slices[..self.count]);
-    }
-}
-
-/// A box or cylinder standing on `z0` (bin frame, metres).
-#[derive(Clone, Copy)]
-struct Object {
-    centre: [f32; 2],
-    /// Half extents of a box, or `[r, r]` of a cylinder (m).
-    half: [f32; 2],
-    yaw: f32,
-    z0: f32,
-    height: f32,
-    cylinder: bool,
-    /// Top-face grid resolution (2..=6).
-    grid: u32,
-}
-
-impl Object {
-    /// Distance from the centre to the farthest floor point, noise included (m).
-    fn reach(&self) -> f32 {
-        let r = if self.cylinder {
-            self.half[0]
-        } else {
-            libm::sqrtf(self.half[0] * self.half[0] + self.half[1] * self.half[1])
-        };
-        r + NOISE
-    }
-
-    fn emit(&self, g: &mut Gen, heap: &mut Heap) {
-        if !heap.open() {
-            return;
-        }
-        let (s, c) = (libm::sinf(self.yaw), libm::cosf(self.yaw));
-        let mut put = |g: &mut Gen, u: f32, v: f32, z: f32| {
-            let x = self.centre[0] + c * u - s * v + g.range(-NOISE, NOISE);
-            let y = self.centre[1] + s * u + c * v + g.range(-NOISE, NOISE);
-            heap.point([x, y, z + g.range(-NOISE, NOISE)]);
-        };
-        let top = self.z0 + self.height;
-        let [a, b] = self.half;
-        let n = self.grid;
-        if self.cylinder {
-            // Top disc: centre plus rings; sides: two rings.
-            put(g, 0.0, 0.0, top);
-            let ring = 4 * n;
-            for k in 0..ring {
-                let t = 2.0 * core::f32::consts::PI * k as f32 / ring as f32;
-                let (st, ct) = (libm::sinf(t), libm::cosf(t));
-                put(g, 0.5 * a * ct, 0.5 * a * st, top);
-                put(g, a * ct, a * st, top);
-                put(g, a * ct, a * st, self.z0 + 0.4 * self.height);
-            }
-        } else {
-            for i in 0..n {
-                for j in 0..n {
-                    let u = -a + 2.0 * a * i as f32 / (n - 1) as f32;
-                    let v = -b + 2.0 * b * j as f32 / (n - 1) as f32;
-                    put(g, u, v, top);
-                }
-            }
-            for level in [0.3f32, 0.7] {
-                let z = self.z0 + level * self.height;
-                for (u, v) in [
-                    (-a, -b),
-                    (0.0, -b),
-                    (a, -b),
-                    (a, 0.0),
-                    (a, b),
-                    (0.0, b),
-                    (-a, b),
-                    (-a, 0.0),
-                ] {
-                    put(g, u, v, z);
-                }
-            }
-        }
-    }
-}
-
-/// Sensor noise on every coordinate (m).
-const NOISE: f32 = 0.001;
-
-fn random_object(g: &mut Gen, lo: f32, hi: f32) -> Object {
-    let cylinder = g.chance(0.25);
-    let a = g.range(lo, hi);
-    Object {
-        centre: [0.0, 0.0],
-        half: if cylinder {
-            [a, a]
-        } else {
-            [a, g.range(lo, hi)]
-        },
-        yaw: g.range(0.0, core::f32::consts::PI),
-        z0: 0.0,
-        height: g.range(0.01, 0.08),
-        cylinder,
-        grid: g.int(2, 6),
-    }
-}
-
-/// Places `o` uniformly where its whole footprint is inside the bin.
-fn place_inside(g: &mut Gen, o: &mut Object, bin: &Bin) {
-    let r = o.reach();
-    let span = |lo: f32, hi: f32, g: &mut Gen| {
-        if hi - lo > 2.0 * r {
-            g.range(lo + r, hi - r)
-        } else {
-            0.5 * (lo + hi)
-        }
-    };
-    o.centre = [
-        span(bin.min[0], bin.max[0], g),
-        span(bin.min[1], bin.max[1], g),
-    ];
-}
-
-fn random_bin(g: &mut Gen, i: u32) -> Bin {
-    let sx = g.range(0.30, 0.60);
-    let sy = g.range(0.25, 0.45);
-    let min = match i % 3 {
-        0 => [0.0, 0.0],
-        1 => [-0.5 * sx, -0.5 * sy],
-        _ => [g.range(-2.0, 2.0), g.range(-2.0, 2.0)],
-    };
-    Bin {
-        min,
-        max: [min[0] + sx, min[1] + sy],
-        wall_height: g.range(0.10, 0.25),
-    }
-}
-
-fn random_pusher(g: &mut Gen) -> Pusher {
-    if g.chance(0.5) {
-        Pusher::default()
-    } else {
-        Pusher {
-            width: g.range(0.010, 0.030),
-            thickness: g.range(0.008, 0.020),
-            height: g.range(0.030, 0.060),
-        }
-    }
-}
-
-fn cluttered(g: &mut Gen, heap: &mut Heap, bin: &Bin) {
+pub(super) fn cluttered(g: &mut Gen, heap: &mut Heap, bin: &Bin) {
     let n = g.int(6, 14);
     for _ in 0..n {
         let mut o = random_object(g, 0.015, 0.06);
@@ -260,7 +22,7 @@ fn cluttered(g: &mut Gen, heap: &mut Heap, bin: &Bin) {
     }
 }
 
-fn sparse(g: &mut Gen, heap: &mut Heap, bin: &Bin) {
+pub(super) fn sparse(g: &mut Gen, heap: &mut Heap, bin: &Bin) {
     // One object per cell of a 3 x 2 grid, so objects stand apart.
     let n = g.int(2, 5);
     let [sx, sy] = bin.size();
@@ -286,7 +48,7 @@ fn sparse(g: &mut Gen, heap: &mut Heap, bin: &Bin) {
     }
 }
 
-fn edge_of_bin(g: &mut Gen, heap: &mut Heap, bin: &Bin) {
+pub(super) fn edge_of_bin(g: &mut Gen, heap: &mut Heap, bin: &Bin) {
     let n = g.int(1, 6);
     for _ in 0..n {
         let mut o = random_object(g, 0.015, 0.05);
@@ -311,7 +73,7 @@ fn edge_of_bin(g: &mut Gen, heap: &mut Heap, bin: &Bin) {
     }
 }
 
-fn packed(g: &mut Gen, heap: &mut Heap, bin: &Bin) {
+pub(super) fn packed(g: &mut Gen, heap: &mut Heap, bin: &Bin) {
     let (cols, rows) = (g.int(2, 4), g.int(2, 4));
     let half = g.range(0.02, 0.035);
     let gap = g.range(0.0, 0.002);
@@ -334,7 +96,7 @@ fn packed(g: &mut Gen, heap: &mut Heap, bin: &Bin) {
     }
 }
 
-fn degenerate(g: &mut Gen, heap: &mut Heap, bin: &mut Bin, variant: u32) {
+pub(super) fn degenerate(g: &mut Gen, heap: &mut Heap, bin: &mut Bin, variant: u32) {
     let some = |g: &mut Gen, heap: &mut Heap, bin: &Bin, lo: f32, hi: f32| {
         let mut o = random_object(g, lo, hi);
         place_inside(g, &mut o, bin);
@@ -440,52 +202,7 @@ fn degenerate(g: &mut Gen, heap: &mut Heap, bin: &mut Bin, variant: u32) {
         }
     }
 }
-
-/// A box of exactly [`P`] points as a depth camera sees it densely: a 16 x 16 top grid.
-fn dense_box(g: &mut Gen, heap: &mut Heap, centre: [f32; 2], half: [f32; 2], yaw: f32, top: f32) {
-    const SIDE: usize = 16;
-    const { assert!(SIDE * SIDE == P) };
-    if !heap.open() {
-        return;
-    }
-    let (s, c) = (libm::sinf(yaw), libm::cosf(yaw));
-    for i in 0..SIDE {
-        for j in 0..SIDE {
-            let u = -half[0] + 2.0 * half[0] * i as f32 / (SIDE - 1) as f32;
-            let v = -half[1] + 2.0 * half[1] * j as f32 / (SIDE - 1) as f32;
-            heap.point([
-                centre[0] + c * u - s * v + g.range(-NOISE, NOISE),
-                centre[1] + s * u + c * v + g.range(-NOISE, NOISE),
-                top + g.range(-NOISE, NOISE),
-            ]);
-        }
-    }
-}
-
-/// A disc of exactly [`P`] points: 8 rings of 32, the outer one on the rim, so the hull of
-/// the floor projection has more than `HULL_CAPACITY` vertices and hits the cap.
-fn dense_disc(g: &mut Gen, heap: &mut Heap, centre: [f32; 2], r: f32, top: f32) {
-    const RINGS: usize = 8;
-    const PER_RING: usize = 32;
-    const { assert!(RINGS * PER_RING == P) };
-    if !heap.open() {
-        return;
-    }
-    for ring in 0..RINGS {
-        let radius = r * (ring + 1) as f32 / RINGS as f32;
-        for k in 0..PER_RING {
-            // Rings rotated against each other: the points do not line up radially.
-            let t = 2.0 * core::f32::consts::PI * (k as f32 + 0.37 * ring as f32) / PER_RING as f32;
-            heap.point([
-                centre[0] + radius * libm::cosf(t) + g.range(-NOISE, NOISE),
-                centre[1] + radius * libm::sinf(t) + g.range(-NOISE, NOISE),
-                top + g.range(-NOISE, NOISE),
-            ]);
-        }
-    }
-}
-
-fn full_capacity(g: &mut Gen, heap: &mut Heap, bin: &Bin, variant: u32) {
+pub(super) fn full_capacity(g: &mut Gen, heap: &mut Heap, bin: &Bin, variant: u32) {
     let mid = [
         0.5 * (bin.min[0] + bin.max[0]),
         0.5 * (bin.min[1] + bin.max[1]),
@@ -567,7 +284,13 @@ fn full_capacity(g: &mut Gen, heap: &mut Heap, bin: &Bin, variant: u32) {
     }
 }
 
-fn invalid(g: &mut Gen, heap: &mut Heap, bin: &mut Bin, pusher: &mut Pusher, variant: u32) {
+pub(super) fn invalid(
+    g: &mut Gen,
+    heap: &mut Heap,
+    bin: &mut Bin,
+    pusher: &mut Pusher,
+    variant: u32,
+) {
     let some = |g: &mut Gen, heap: &mut Heap, bin: &Bin| {
         let mut o = random_object(g, 0.015, 0.04);
         place_inside(g, &mut o, bin);
@@ -646,42 +369,6 @@ fn invalid(g: &mut Gen, heap: &mut Heap, bin: &mut Bin, pusher: &mut Pusher, var
             bad_point(heap, [bin.max[0] + 0.1, bin.min[1] + 0.1, 0.02]);
             some(g, heap, bin);
             bad_point(heap, [bin.min[0] + 0.1, bin.min[1] + 0.1, -0.02]);
-        }
-    }
-}
-
-/// Writes the whole corpus, format version 1, through `out` (called once per field).
-pub fn generate(out: impl FnMut(&[u8])) {
-    let mut w = Writer::new(out, SCENES);
-    // About 55 KB of point arrays: boxed on the host by the caller's stack, never on firmware.
-    let mut heap = Heap::new();
-    let mut index = 0u32;
-    for (kind, count) in PLAN {
-        for variant in 0..count {
-            let mut g = Gen(Pcg32::seed_from_u64(0x0B0D_6E00 + u64::from(index)));
-            heap.count = 0;
-            heap.lens = [0; MAX_CLUSTERS];
-            let mut bin = random_bin(&mut g, index);
-            let mut pusher = random_pusher(&mut g);
-            match kind {
-                Kind::Cluttered => cluttered(&mut g, &mut heap, &bin),
-                Kind::Sparse => sparse(&mut g, &mut heap, &bin),
-                Kind::EdgeOfBin => {
-                    if variant % 4 == 3 {
-                        // A corridor barely wider than the pusher.
-                        bin.max[1] =
-                            bin.min[1] + pusher.width.max(pusher.thickness) * g.range(1.5, 4.0);
-                    }
-                    edge_of_bin(&mut g, &mut heap, &bin)
-                }
-                Kind::Packed => packed(&mut g, &mut heap, &bin),
-                Kind::Degenerate => degenerate(&mut g, &mut heap, &mut bin, variant % 10),
-                Kind::Invalid => invalid(&mut g, &mut heap, &mut bin, &mut pusher, variant % 10),
-                Kind::FullCapacity => full_capacity(&mut g, &mut heap, &bin, variant),
-            }
-            let seed = u64::from(g.0.next_u32()) << 32 | u64::from(g.0.next_u32());
-            heap.write(&mut w, kind, seed, &bin, &pusher);
-            index += 1;
         }
     }
 }
