@@ -355,3 +355,79 @@ fn a_footprints_contact_part_is_for_its_push_height() {
     assert_eq!(f.contact_height, 0.01);
     assert_eq!(f.contact.vertices(), &[[0.2, 0.1], [0.2, 0.2]]);
 }
+
+#[test]
+fn the_contact_part_starts_at_its_lowest_leftmost_point_in_any_input_order() {
+    // A 5 x 5 grid, 1 cm spacing, every point above the height: the contact part is the
+    // square of its corners, counter-clockwise from the lowest of the leftmost points (a
+    // point, not an arbitrary one of the column), whichever order the points come in.
+    let at = |a: usize, b: usize| [0.1 + 0.01 * a as f32, 0.2 + 0.01 * b as f32];
+    let mut pts: heapless::Vec<[f32; 3], 25> = heapless::Vec::new();
+    for b in 0..5 {
+        for a in 0..5 {
+            let [x, y] = at(a, b);
+            let _ = pts.push([x, y, 0.03]);
+        }
+    }
+    let square = [at(0, 0), at(4, 0), at(4, 4), at(0, 4)];
+    let forward = Hull::inner_of_points_above(&pts, 0.02).unwrap();
+    assert_eq!(forward.vertices(), &square);
+    pts.reverse();
+    let backward = Hull::inner_of_points_above(&pts, 0.02).unwrap();
+    assert_eq!(backward.vertices(), &square);
+}
+
+#[test]
+fn a_contact_part_of_more_than_its_capacity_is_counter_clockwise() {
+    // 24 points on a circle, all above the height: more vertices than CONTACT_CAPACITY, so
+    // the extremes along 16 directions, taken in counter-clockwise order: a positive area,
+    // that of the regular 16-gon inscribed (within 2 %: the corners are the circle's points
+    // nearest the directions).
+    let mut pts: heapless::Vec<[f32; 3], 24> = heapless::Vec::new();
+    for k in 0..24 {
+        let t = k as f32 * core::f32::consts::TAU / 24.0;
+        let _ = pts.push([0.2 + 0.05 * libm::cosf(t), 0.2 + 0.05 * libm::sinf(t), 0.03]);
+    }
+    let part = Hull::inner_of_points_above(&pts, 0.02).unwrap();
+    assert_eq!(part.vertices().len(), CONTACT_CAPACITY);
+    let sixteen_gon = 8.0 * 0.05 * 0.05 * libm::sinf(core::f32::consts::TAU / 16.0);
+    assert!(
+        (part.area() - sixteen_gon).abs() < 0.02 * sixteen_gon,
+        "{}",
+        part.area()
+    );
+}
+
+#[test]
+fn points_within_a_micrometre_of_one_another_have_no_footprint() {
+    // 1 µm apart (1e-6 squared is 1e-12 in f32 as well) and 0.5 µm apart: one floor
+    // location, no hull; 1.1 µm apart: a segment.
+    let config = Config::default();
+    for d in [1.0e-6, 5.0e-7] {
+        let pts = [[0.0, 0.0, 0.0], [d, 0.0, 0.05]];
+        assert!(Footprint::from_points(&pts, &config).is_none(), "{d}");
+    }
+    let pts = [[0.0, 0.0, 0.0], [1.1e-6, 0.0, 0.05]];
+    assert!(Footprint::from_points(&pts, &config).is_some());
+}
+
+#[test]
+fn a_hull_starts_at_its_lowest_leftmost_point_in_any_input_order() {
+    // As the contact part's case above, for the footprint's hull: the 5 x 5 grid's corners,
+    // counter-clockwise from the lowest of the leftmost points, in either input order.
+    let at = |a: usize, b: usize| [0.1 + 0.01 * a as f32, 0.2 + 0.01 * b as f32];
+    let mut pts: heapless::Vec<[f32; 3], 25> = heapless::Vec::new();
+    for b in 0..5 {
+        for a in 0..5 {
+            let [x, y] = at(a, b);
+            let _ = pts.push([x, y, 0.03]);
+        }
+    }
+    let square = [at(0, 0), at(4, 0), at(4, 4), at(0, 4)];
+    let config = Config::default();
+    let forward = Footprint::from_points(&pts, &config).unwrap();
+    assert_eq!(forward.hull.vertices(), &square);
+    pts.reverse();
+    let backward = Footprint::from_points(&pts, &config).unwrap();
+    assert_eq!(backward.hull.vertices(), &square);
+}
