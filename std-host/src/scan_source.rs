@@ -30,7 +30,8 @@ pub enum TransformFrom {
     Identity,
     /// An extrinsics file (4x4 matrix, or translation + quaternion).
     File(PathBuf),
-    /// The chain in a bag's /tf_static from the cloud's frame to this bin frame.
+    /// The chain in a bag's /tf_static and /tf (at the cloud's log time) from the cloud's
+    /// frame to this bin frame.
     BagFrame(String),
 }
 
@@ -130,7 +131,7 @@ impl ScanSource {
                     attach_intrinsics(&mut cloud, k);
                 }
                 let camera_to_bin = match transform {
-                    TransformFrom::BagFrame(name) => bag.static_transform(&frame, name)?,
+                    TransformFrom::BagFrame(name) => bag.transform(&frame, name, logged)?,
                     TransformFrom::File(p) => read_extrinsics_file(p)?,
                     TransformFrom::Identity => CameraToBin::IDENTITY,
                 };

@@ -195,6 +195,12 @@ fn point_cloud2(cloud: &Cloud, layout: Layout) -> Vec<u8> {
 /// The camera's pose in the bin frame as a /tf_static message: bin -> phoxi_camera, through
 /// an intermediate `bin_corner` frame so the chain has two links.
 fn tf_static(s: &SyntheticScan) -> Vec<u8> {
+    tf_message(s, 0.0)
+}
+
+/// [`tf_static`]'s transforms with `bin_corner` moved `dx` m along the bin's x axis (the
+/// camera's pose in the bin moves with it).
+fn tf_message(s: &SyntheticScan, dx: f64) -> Vec<u8> {
     let m = s.camera_to_bin.matrix;
     // Rotation matrix to quaternion (the synthetic camera looks straight down: trace path
     // or the x-dominant path suffice for these matrices).
@@ -224,7 +230,7 @@ fn tf_static(s: &SyntheticScan) -> Vec<u8> {
                 header: header("bin"),
                 child_frame_id: "bin_corner".into(),
                 translation: Vector3 {
-                    x: 0.1,
+                    x: 0.1 + dx,
                     y: -0.05,
                     z: 0.0,
                 },
@@ -517,6 +523,84 @@ fn camera_info_is_the_message_logged_nearest_the_cloud() {
     assert_eq!(k.fx, 280.0);
 }
 
+fn assert_near(t: &budge_host::cloud::CameraToBin, want: &[[f64; 4]; 4]) {
+    for r in 0..4 {
+        for c in 0..4 {
+            assert!(
+                (t.matrix[r][c] - want[r][c]).abs() < 1e-9,
+                "{t:?} vs {want:?}"
+            );
+        }
+    }
+}
+
+/// `/tf` gives the frames `/tf_static` does not, each from the message logged nearest the
+/// cloud; a frame in both is `/tf_static`'s.
+#[test]
+fn tf_gives_the_transform_logged_nearest_the_cloud() {
+    let s = scan();
+    let tf = |t: u64, dx: f64| (t * 100_000_000, tf_message(&s, dx));
+    let bytes = write_bag_at(
+        None,
+        &[(
+            "/tf",
+            "tf2_msgs/msg/TFMessage",
+            TF_DEF,
+            vec![tf(10, 0.2), tf(30, 0.0), tf(50, -0.1)],
+        )],
+    );
+    let bag = open(bytes);
+    let moved = |dx: f64| {
+        let mut m = s.camera_to_bin.matrix;
+        m[0][3] += dx;
+        m
+    };
+    assert_near(
+        &bag.transform("phoxi_camera", "bin", 2_900_000_000).unwrap(),
+        &moved(0.0),
+    );
+    assert_near(
+        &bag.transform("phoxi_camera", "bin", 1_200_000_000).unwrap(),
+        &moved(0.2),
+    );
+    // Of two as near, the earlier; past the last, the last.
+    assert_near(
+        &bag.transform("phoxi_camera", "bin", 2_000_000_000).unwrap(),
+        &moved(0.2),
+    );
+    assert_near(
+        &bag.transform("phoxi_camera", "bin", 9_000_000_000).unwrap(),
+        &moved(-0.1),
+    );
+    let e = bag
+        .static_transform("phoxi_camera", "bin")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("no chain of transforms in /tf_static from"),
+        "{e}"
+    );
+    // With /tf_static holding the frames too, its transforms are taken.
+    let both = open(write_bag_at(
+        None,
+        &[
+            (
+                "/tf_static",
+                "tf2_msgs/msg/TFMessage",
+                TF_DEF,
+                vec![(1, tf_static(&s))],
+            ),
+            ("/tf", "tf2_msgs/msg/TFMessage", TF_DEF, vec![tf(30, 0.3)]),
+        ],
+    ));
+    assert_near(
+        &both
+            .transform("phoxi_camera", "bin", 3_000_000_000)
+            .unwrap(),
+        &moved(0.0),
+    );
+}
+
 #[test]
 fn tf_static_and_camera_info_give_the_extrinsics_and_intrinsics() {
     let s = scan();
@@ -664,8 +748,38 @@ fn plan_from_a_bag_finds_the_clusters_the_ply_gives() {
         plan.contains("free_space") && plan.contains("cluster 0"),
         "{plan}"
     );
-    // bag-info lists the topics with counts, sizes and frames.
+    // bag-info lists the topics with counts, sizes, frames and log times, which --stamp takes.
     let (info, _) = budge(&["bag-info", &bag]).unwrap();
+    let logged = info
+        .lines()
+        .find(|l| l.contains("/phoxi_camera/pointcloud"))
+        .and_then(|l| l.split("logged ").nth(1))
+        .and_then(|l| l.split(' ').next())
+        .unwrap();
+    assert_eq!(logged, "0.300000000", "{info}");
+    let (at_stamp, _) = budge(&[
+        "plan",
+        "--bag",
+        &bag,
+        "--topic",
+        "/phoxi_camera/pointcloud",
+        "--stamp",
+        "0.31",
+        "--bin",
+        &p("bin.toml"),
+        "--extrinsics",
+        &p("t.toml"),
+        "--policy",
+        "free_space",
+    ])
+    .unwrap();
+    let untimed = |s: &str| -> String {
+        s.lines()
+            .filter(|l| !l.starts_with("time (ms)"))
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
+    assert_eq!(untimed(&at_stamp), untimed(&plan));
     assert!(
         info.contains("/phoxi_camera/pointcloud (sensor_msgs/msg/PointCloud2, cdr): 1 messages"),
         "{info}"

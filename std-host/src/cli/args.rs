@@ -39,6 +39,10 @@ pub struct ScanArgs {
     /// With --bag: the first message logged at least T seconds after the bag's first message.
     #[arg(long, value_name = "T", requires = "bag")]
     pub time: Option<f64>,
+    /// With --bag: the message logged nearest this absolute time, seconds since the epoch
+    /// with up to 9 decimals (as `budge bag-info` prints log times, `SECONDS.NANOSECONDS`).
+    #[arg(long, value_name = "SECONDS", value_parser = parse_stamp, requires = "bag", conflicts_with_all = ["time", "index"])]
+    pub stamp: Option<u64>,
     /// With --bag: a sensor_msgs/msg/CameraInfo topic giving the intrinsics (k, d): its
     /// message logged nearest the cloud.
     #[arg(long, value_name = "TOPIC", requires = "bag", conflicts_with_all = ["intrinsics", "camera"])]
@@ -123,4 +127,47 @@ pub struct SegmentArgs {
     /// Scene JSON to write; standard output if absent.
     #[arg(long, value_name = "SCENE.json")]
     pub out: Option<PathBuf>,
+}
+
+/// An absolute time `SECONDS[.FRACTION]` (up to 9 fraction digits) as nanoseconds, exactly
+/// (no float rounding of a 19-digit stamp).
+pub fn parse_stamp(text: &str) -> Result<u64, String> {
+    let bad = || format!("`{text}` is not a time in seconds like 1703372400.123456789");
+    let (whole, fraction) = text.split_once('.').unwrap_or((text, ""));
+    let digits = |s: &str| !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit());
+    if !digits(whole) || !(fraction.is_empty() || digits(fraction)) || fraction.len() > 9 {
+        return Err(bad());
+    }
+    let seconds: u64 = whole.parse().map_err(|_| bad())?;
+    let nanos: u64 = format!("{fraction:0<9}").parse().map_err(|_| bad())?;
+    seconds
+        .checked_mul(1_000_000_000)
+        .and_then(|ns| ns.checked_add(nanos))
+        .ok_or_else(bad)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::parse_stamp;
+
+    #[test]
+    fn stamps_parse_exactly_to_nanoseconds() {
+        assert_eq!(
+            parse_stamp("1703372400.123456789"),
+            Ok(1_703_372_400_123_456_789)
+        );
+        assert_eq!(parse_stamp("1703372400.5"), Ok(1_703_372_400_500_000_000));
+        assert_eq!(parse_stamp("12"), Ok(12_000_000_000));
+        for bad in [
+            "",
+            ".5",
+            "1.2.3",
+            "-1",
+            "1e9",
+            "1.1234567891",
+            "18446744074",
+        ] {
+            assert!(parse_stamp(bad).is_err(), "{bad}");
+        }
+    }
 }

@@ -42,9 +42,10 @@ impl ScanArgs {
                 .topic
                 .clone()
                 .ok_or_else(|| CliError::Usage("--bag needs --topic TOPIC".into()))?;
-            let selection = match (self.index, self.time) {
-                (_, Some(t)) => Selection::Time(t),
-                (i, None) => Selection::Index(i.unwrap_or(0)),
+            let selection = match (self.index, self.time, self.stamp) {
+                (_, _, Some(ns)) => Selection::Nearest(ns),
+                (_, Some(t), None) => Selection::Time(t),
+                (i, None, None) => Selection::Index(i.unwrap_or(0)),
             };
             let intrinsics = match (&self.camera_info, &self.intrinsics, camera) {
                 (Some(info), _, _) => IntrinsicsFrom::CameraInfo(info.clone()),
