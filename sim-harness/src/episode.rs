@@ -125,6 +125,8 @@ pub struct PolicyRun {
     pub policy: budge::Policy,
     /// The push as planned, with the target's object id.
     pub push: PushFile,
+    /// Index of the target's cluster among the clusters planned on.
+    pub target_cluster: usize,
     /// The outcome.
     pub outcome: PushOutcome,
 }
@@ -181,6 +183,7 @@ pub fn plan_and_push_on(
             score: action.score,
             executed,
         },
+        target_cluster: action.target,
         outcome,
     })
 }

@@ -80,7 +80,8 @@ fn every_case_of_the_corpus_replays_as_its_status_says() {
         let state = HeapState::load(&heap).unwrap();
         let lib = Library::for_state(None, &state).unwrap();
         let shapes = build_shapes(&lib, &state).unwrap();
-        let (clusters, _) = clusters_seen(&state, &shapes, case.perception, state.seed).unwrap();
+        let (clusters, objects) =
+            clusters_seen(&state, &shapes, case.perception, state.seed).unwrap();
         let policy = budge::Policy::from_name(&case.policy).unwrap();
         let config = ValidateConfig::new(ValidateSettings {
             seed: 0,
@@ -89,7 +90,10 @@ fn every_case_of_the_corpus_replays_as_its_status_says() {
             objects: "corpus".into(),
         });
         let baseline = seed_for(state.seed, Stream::Baseline, 0);
-        let checked = check_push(&state, &shapes, &clusters, policy, &config, baseline).unwrap();
+        let checked = check_push(
+            &state, &shapes, &clusters, &objects, policy, &config, baseline,
+        )
+        .unwrap();
         let broken = checked
             .check
             .verdicts

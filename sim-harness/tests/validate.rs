@@ -62,7 +62,7 @@ fn an_unbroken_lone_cube_keeps_every_promise() {
     let clusters = vertex_clusters(&state, &shapes);
     let mut pushed = 0;
     for policy in Policy::ALL {
-        let c = check_push(&state, &shapes, &clusters, policy, &config(), 7).unwrap();
+        let c = check_push(&state, &shapes, &clusters, &[], policy, &config(), 7).unwrap();
         // Boundary shear needs a neighbour to shear from.
         let Some(v) = c.check.verdicts else { continue };
         pushed += 1;
@@ -96,7 +96,7 @@ fn a_footprint_shrunk_by_hand_breaks_the_lowered_clear_promise() {
         .collect();
     let mut pushed = 0;
     for policy in Policy::ALL {
-        let c = check_push(&state, &shapes, &shrunk, policy, &config(), 7).unwrap();
+        let c = check_push(&state, &shapes, &shrunk, &[], policy, &config(), 7).unwrap();
         let Some(v) = c.check.verdicts else { continue };
         pushed += 1;
         let b = broken(&v);
@@ -120,7 +120,7 @@ fn a_hidden_object_in_the_path_breaks_the_first_contact_promise() {
     let mut checked = 0;
     for policy in Policy::ALL {
         let clusters = vertex_clusters(&alone, &alone_shapes);
-        let plan = check_push(&alone, &alone_shapes, &clusters, policy, &config(), 7).unwrap();
+        let plan = check_push(&alone, &alone_shapes, &clusters, &[], policy, &config(), 7).unwrap();
         let (Some(start), Some(end)) = (plan.check.start, plan.check.end) else {
             continue;
         };
@@ -140,7 +140,7 @@ fn a_hidden_object_in_the_path_breaks_the_first_contact_promise() {
             .into_iter()
             .filter(|c| c.id == 0)
             .collect();
-        let c = check_push(&state, &shapes, &seen, policy, &config(), 7).unwrap();
+        let c = check_push(&state, &shapes, &seen, &[], policy, &config(), 7).unwrap();
         let v = c.check.verdicts.expect("the same push is planned");
         let b = broken(&v);
         if policy == Policy::QuasiRandom {
@@ -162,6 +162,19 @@ fn a_hidden_object_in_the_path_breaks_the_first_contact_promise() {
             budge_sim::world::Touched::Object(1),
             "{policy:?}"
         );
+        // The same cluster labelled as a scan's merge of both objects (the plate holds a
+        // third of its points): the plate is one of the pushed cluster's objects, so meeting
+        // it first keeps the promise; a plate with under a tenth of the points does not.
+        for (plate_points, kept) in [(50, true), (5, false)] {
+            let merged = [vec![(0, 100), (1, plate_points)]];
+            let c = check_push(&state, &shapes, &seen, &merged, policy, &config(), 7).unwrap();
+            let v = c.check.verdicts.expect("the same push is planned");
+            assert_eq!(
+                !v.get(Promise::FirstContactTarget).is_broken(),
+                kept,
+                "{policy:?}, plate {plate_points} points: {v:?}"
+            );
+        }
     }
     assert!(checked >= 2, "{checked} policies checked");
 }
@@ -180,7 +193,7 @@ fn a_wall_margin_of_zero_breaks_the_wall_margin_promise() {
     zero.planner.collision_margin = 0.0;
     let mut broke = 0;
     for policy in Policy::ALL {
-        let c = check_push(&state, &shapes, &clusters, policy, &zero, 7).unwrap();
+        let c = check_push(&state, &shapes, &clusters, &[], policy, &zero, 7).unwrap();
         let Some(v) = c.check.verdicts else { continue };
         let b = broken(&v);
         assert!(
@@ -195,13 +208,13 @@ fn a_wall_margin_of_zero_breaks_the_wall_margin_promise() {
         // Checked against the margin it was planned with, the push keeps every promise.
         let mut same = zero.clone();
         same.promised = zero.planner;
-        let again = check_push(&state, &shapes, &clusters, policy, &same, 7).unwrap();
+        let again = check_push(&state, &shapes, &clusters, &[], policy, &same, 7).unwrap();
         assert!(again.check.verdicts.unwrap().all_held(), "{policy:?}");
     }
     assert!(broke >= 1, "no push came within 3 mm of the wall");
     // With the default margin no push breaks it.
     for policy in Policy::ALL {
-        let c = check_push(&state, &shapes, &clusters, policy, &config(), 7).unwrap();
+        let c = check_push(&state, &shapes, &clusters, &[], policy, &config(), 7).unwrap();
         if let Some(v) = c.check.verdicts {
             assert!(v.all_held(), "{policy:?}: {v:?}");
         }

@@ -170,9 +170,27 @@ fn object_id(t: Touched) -> Option<u32> {
 /// Checks `run` (planned with push height `run.push.start[2]`) against every promise, with the
 /// margins of `promised` (the configuration whose promises are checked; the planner's own may
 /// differ, as in the tests that break a promise on purpose).
-pub fn classify(run: &PolicyRun, promised: &budge::Config) -> Verdicts {
+///
+/// `members` are the objects the pushed cluster shows (see [`cluster_members`]): one on
+/// ground truth, several when a scan's segmentation merged touching objects into one cluster.
+/// The planner's promise is about its cluster, so the first contact with any member is the
+/// target's, and the target whose travel is checked is the member the pusher met first (the
+/// cluster's majority object, `run.push.target_id`, when it met none).
+pub fn classify(run: &PolicyRun, promised: &budge::Config, members: &[u32]) -> Verdicts {
     let out = &run.outcome;
-    let target = Touched::Object(run.push.target_id);
+    let is_member = |b: Touched| match b {
+        Touched::Object(id) => id == run.push.target_id || members.contains(&id),
+        Touched::Bin(_) => false,
+    };
+    let target_id = out
+        .contacts
+        .iter()
+        .find(|c| c.phase != Phase::Raising && is_member(c.body))
+        .map_or(run.push.target_id, |c| match c.body {
+            Touched::Object(id) => id,
+            Touched::Bin(_) => run.push.target_id,
+        });
+    let target = Touched::Object(target_id);
     let z = run.push.start[2];
     let is_object = |c: &&PushContact| matches!(c.body, Touched::Object(_));
 
@@ -205,7 +223,7 @@ pub fn classify(run: &PolicyRun, promised: &budge::Config) -> Verdicts {
             .filter(|c| c.phase != Phase::Raising);
         match (first, target_contact) {
             (None, _) => Verdict::Held,
-            (Some(f), _) if f.body == target => Verdict::Held,
+            (Some(f), _) if is_member(f.body) => Verdict::Held,
             // Met in the same step as the target: within the contact's resolution.
             (Some(f), Some(t)) if t.travel <= f.travel => Verdict::Held,
             (Some(f), t) => Verdict::Broken {
@@ -265,7 +283,7 @@ pub fn classify(run: &PolicyRun, promised: &budge::Config) -> Verdicts {
             format!("{s}pusher stalled at the force limit after {}", mm(travel))
         })
     };
-    let target_travel = match out.motion_of(run.push.target_id) {
+    let target_travel = match out.motion_of(target_id) {
         None => Verdict::Broken {
             shortfall: promised.min_push_travel,
             detail: format!("target left the bin{}", stalled("; ")),
@@ -300,4 +318,24 @@ pub fn classify(run: &PolicyRun, promised: &budge::Config) -> Verdicts {
         wall_margin,
         target_travel,
     }
+}
+
+/// Share of a cluster's points an object must hold to count as one of the cluster's members
+/// (a few points of a neighbour at a cluster's edge are labelling, not merging).
+pub const MERGED_SHARE: f64 = 0.1;
+
+/// The members of a cluster showing `objects` (object id and its point count, most first):
+/// every object with at least [`MERGED_SHARE`] of the points, the first always.
+pub fn cluster_members(objects: &[(u32, usize)]) -> Vec<u32> {
+    let total: usize = objects.iter().map(|&(_, n)| n).sum();
+    objects
+        .iter()
+        .enumerate()
+        .filter(|&(i, &(_, n))| {
+            #[allow(clippy::cast_precision_loss)]
+            let share = n as f64 / total.max(1) as f64;
+            i == 0 || share >= MERGED_SHARE
+        })
+        .map(|(_, &(id, _))| id)
+        .collect()
 }

@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use super::promise::{Promise, Verdict};
+use super::promise::{cluster_members, Promise, Verdict};
 use super::run::{HeapChecks, PushCheck, ValidateSettings};
 use crate::episode::PushFile;
 use crate::error::SimError;
@@ -92,6 +92,51 @@ pub struct ValidateReport {
     /// [`ScanCause::ALL`] order; empty on ground truth.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub scan_causes: Vec<CauseTally>,
+    /// With scan perception, how often the segmentation merged objects into one cluster and
+    /// how the pushes planned on merged clusters fared; `None` on ground truth.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub merges: Option<MergeTally>,
+}
+
+/// The segmentation's merges over a scan run: clusters showing more than one object (each
+/// with at least [`MERGED_SHARE`] of its points), and the pushes planned on them, which are
+/// judged against every object of their cluster.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct MergeTally {
+    /// Clusters over every heap.
+    pub clusters: usize,
+    /// ... of which merged.
+    pub merged: usize,
+    /// `merged / clusters`.
+    pub merge_rate: f64,
+    /// Pushes planned on a merged cluster.
+    pub pushes: usize,
+    /// ... of which kept every promise.
+    pub kept_all: usize,
+}
+
+fn merges(lines: &[HeapChecks]) -> Option<MergeTally> {
+    if lines.iter().all(|l| l.cluster_objects.is_empty()) {
+        return None;
+    }
+    let merged = |c: &[(u32, usize)]| cluster_members(c).len() > 1;
+    let mut t = MergeTally::default();
+    for l in lines {
+        t.clusters += l.cluster_objects.len();
+        t.merged += l.cluster_objects.iter().filter(|c| merged(c)).count();
+        for p in &l.pushes {
+            let on_merged = p
+                .target_cluster
+                .and_then(|i| l.cluster_objects.get(i))
+                .is_some_and(|c| merged(c));
+            if let (true, Some(v)) = (on_merged, &p.verdicts) {
+                t.pushes += 1;
+                t.kept_all += usize::from(v.all_held());
+            }
+        }
+    }
+    t.merge_rate = rate(t.merged, t.clusters);
+    Some(t)
 }
 
 /// Why a push planned on a scan broke a promise, as far as the scan's labels tell. Each broken
@@ -116,8 +161,7 @@ pub enum ScanCause {
     AsOnTruth,
 }
 
-/// Share of a cluster's points on a second object that makes it a merged cluster.
-pub const MERGED_SHARE: f64 = 0.1;
+pub use super::promise::MERGED_SHARE;
 
 impl ScanCause {
     /// Every cause, in the order they are tried.
@@ -309,6 +353,7 @@ pub fn analyse(settings: ValidateSettings, lines: &[HeapChecks]) -> ValidateRepo
         policies,
         worst,
         scan_causes: scan_causes(&lines),
+        merges: merges(&lines),
     }
 }
 
@@ -372,6 +417,22 @@ pub fn report_markdown(r: &ValidateReport) -> String {
         for c in &r.scan_causes {
             let _ = writeln!(m, "| {} | {} |", c.cause, c.pushes);
         }
+    }
+    if let Some(t) = &r.merges {
+        let _ = writeln!(
+            m,
+            "\n## Merged clusters (scan)\n\nThe segmentation merged {} of {} clusters ({}): \
+             each shows more than one object with at least {} % of its points. {} pushes were \
+             planned on a merged cluster, judged against every object in it (the first \
+             contact with any is the target's; the travel is that of the object met first); \
+             {} of them kept every promise.",
+            t.merged,
+            t.clusters,
+            pct(t.merge_rate),
+            100.0 * MERGED_SHARE,
+            t.pushes,
+            t.kept_all
+        );
     }
     let _ = writeln!(m, "\n## Worst cases\n");
     if r.worst.is_empty() {

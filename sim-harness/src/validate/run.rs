@@ -10,7 +10,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use super::promise::{classify, Verdicts};
+use super::promise::{classify, cluster_members, Verdicts};
 use crate::episode::{plan_and_push_on, ExecutedPush, PolicyRun};
 use crate::error::SimError;
 use crate::heap::{sample_heap, HeapParams};
@@ -134,6 +134,9 @@ pub struct PushCheck {
     /// Id of the pushed object (with scan perception: the object with most of the cluster's
     /// points).
     pub target_id: Option<u32>,
+    /// Index of the pushed cluster among the heap's clusters.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub target_cluster: Option<usize>,
     /// Fingertips lowered here, bin frame, metres.
     pub start: Option<[f32; 3]>,
     /// Fingertips planned to stop here, bin frame, metres.
@@ -182,12 +185,15 @@ pub struct CheckedPush {
 }
 
 /// Plans `policy` on `clusters` of `state` with `config.planner`, executes its push from
-/// `state` and checks it against the promises of `config.promised`. `baseline_seed` seeds the
-/// quasi-random baseline.
+/// `state` and checks it against the promises of `config.promised`. `cluster_objects` are the
+/// objects each cluster shows, most points first (a scan's; empty on ground truth, where each
+/// cluster is its own object): the push is judged against every member of its cluster
+/// ([`classify`]). `baseline_seed` seeds the quasi-random baseline.
 pub fn check_push(
     state: &HeapState,
     shapes: &[ObjectShape],
     clusters: &[TruthCluster],
+    cluster_objects: &[Vec<(u32, usize)>],
     policy: budge::Policy,
     config: &ValidateConfig,
     baseline_seed: u64,
@@ -207,10 +213,17 @@ pub fn check_push(
                 policy: policy.name().into(),
                 no_push_reason: None,
                 target_id: Some(run.push.target_id),
+                target_cluster: Some(run.target_cluster),
                 start: Some(run.push.start),
                 end: Some(run.push.end),
                 executed: run.push.executed.clone(),
-                verdicts: Some(classify(&run, &config.promised)),
+                verdicts: Some(classify(
+                    &run,
+                    &config.promised,
+                    &cluster_objects
+                        .get(run.target_cluster)
+                        .map_or_else(Vec::new, |c| cluster_members(c)),
+                )),
             },
             run: Some(run),
         },
@@ -219,6 +232,7 @@ pub fn check_push(
                 policy: policy.name().into(),
                 no_push_reason: Some(reason),
                 target_id: None,
+                target_cluster: None,
                 start: None,
                 end: None,
                 executed: None,
@@ -235,12 +249,23 @@ pub fn check_pushes(
     state: &HeapState,
     shapes: &[ObjectShape],
     clusters: &[TruthCluster],
+    cluster_objects: &[Vec<(u32, usize)>],
     config: &ValidateConfig,
     baseline_seed: u64,
 ) -> Result<Vec<CheckedPush>, SimError> {
     budge::Policy::ALL
         .into_iter()
-        .map(|policy| check_push(state, shapes, clusters, policy, config, baseline_seed))
+        .map(|policy| {
+            check_push(
+                state,
+                shapes,
+                clusters,
+                cluster_objects,
+                policy,
+                config,
+                baseline_seed,
+            )
+        })
         .collect()
 }
 
@@ -287,7 +312,14 @@ pub fn check_heap(
     let (clusters, cluster_objects) =
         clusters_seen(&heap.state, &heap.shapes, config.settings.perception, seed)?;
     let baseline = seed_for(seed, Stream::Baseline, 0);
-    let checked = check_pushes(&heap.state, &heap.shapes, &clusters, config, baseline)?;
+    let checked = check_pushes(
+        &heap.state,
+        &heap.shapes,
+        &clusters,
+        &cluster_objects,
+        config,
+        baseline,
+    )?;
     let line = HeapChecks {
         heap_index,
         seed,
