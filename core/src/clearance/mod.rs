@@ -59,7 +59,8 @@ pub enum Inadmissible {
     NoSuchTarget,
     /// Start and end differ in height, are non-finite, or coincide.
     NotALinearPush,
-    /// The push height is not below the target's top, or below `min_push_height`.
+    /// The push height is not 6 mm below the target's top (fingers reaching only its top edge
+    /// pass over it), or below `min_push_height`.
     TargetTooLow,
     /// The lowered pusher is not inside the bin by `collision_margin`.
     StartOutsideBin,
@@ -91,7 +92,7 @@ impl fmt::Display for Inadmissible {
             Self::NotALinearPush => {
                 f.write_str("start and end are not distinct points at one height")
             }
-            Self::TargetTooLow => f.write_str("the push height is not below the target's top"),
+            Self::TargetTooLow => f.write_str("the push height is not 6 mm below the target's top"),
             Self::StartOutsideBin => f.write_str("the lowered pusher is not inside the bin"),
             Self::EndOutsideBin => f.write_str("the pusher leaves the bin"),
             Self::StartOverlaps { cluster } => {

@@ -191,12 +191,13 @@ fn low_objects_pass_under_the_fingers() {
 }
 
 #[test]
-fn push_height_keeps_two_millimetres_of_finger_overlap() {
+fn push_height_keeps_six_millimetres_of_finger_overlap() {
     let c = Config::default();
     let top = |h: f32| scene(&[square(0.25, 0.2, 0.02, h)]).footprints()[0].clone();
-    // Half of 1.1 cm is under the 1 cm floor, and at 1 cm the fingers overlap 1 mm only.
-    assert_eq!(push_height(&top(0.011), &c), None);
-    assert_eq!(push_height(&top(0.0125), &c), Some(0.01));
+    // Half of 1.55 cm is under the 1 cm floor, and at 1 cm the fingers overlap 5.5 mm only:
+    // they would meet the object's top edge and pass over it.
+    assert_eq!(push_height(&top(0.0155), &c), None);
+    assert_eq!(push_height(&top(0.0165), &c), Some(0.01));
     assert_eq!(push_height(&top(0.08), &c), Some(0.04));
     assert_eq!(push_height(&top(0.2), &c), Some(0.05));
 }
@@ -208,7 +209,8 @@ fn the_lowest_push_height_is_admissible_and_below_it_is_not() {
     let at = |z: f32| check(&s, &c, 0, [0.15, 0.2, z], [0.25, 0.2, z], Strictness::Full);
     assert!(at(c.min_push_height).is_ok());
     assert_eq!(at(0.009), Err(Inadmissible::TargetTooLow));
-    assert!(at(0.037).is_ok());
+    assert!(at(0.033).is_ok());
+    assert_eq!(at(0.035), Err(Inadmissible::TargetTooLow));
     // The highest: exactly the finger overlap under the top.
     assert!(at(0.04 - MIN_FINGER_OVERLAP).is_ok());
 }
