@@ -431,3 +431,30 @@ fn a_hull_starts_at_its_lowest_leftmost_point_in_any_input_order() {
     let backward = Footprint::from_points(&pts, &config).unwrap();
     assert_eq!(backward.hull.vertices(), &square);
 }
+
+#[test]
+fn a_contact_part_of_collinear_points_is_the_one_built_from_its_points() {
+    // Points in a row at one height: the octagon filter has no inside and the hull is a
+    // segment; the contact part the hull build hands back is the one built from the points
+    // (their extremes), not the segment as wrapped.
+    let pts: [[f32; 3]; 5] = core::array::from_fn(|k| [0.1 + 0.01 * k as f32, 0.2, 0.03]);
+    let f = Footprint::from_points(&pts, &Config::default()).unwrap();
+    let built = Hull::inner_of_points_above(&pts, f.contact_height).unwrap();
+    assert_eq!(f.contact, built);
+}
+
+#[test]
+fn a_triangles_contact_part_is_the_triangle() {
+    // A right triangle of points (corners and one inside), all at one height: its octagon
+    // has three corners, enough to filter by, so the contact part is the exact hull,
+    // counter-clockwise from the lowest leftmost corner.
+    let pts = [
+        [0.1, 0.1, 0.03],
+        [0.2, 0.1, 0.03],
+        [0.1, 0.2, 0.03],
+        [0.12, 0.12, 0.03],
+    ];
+    let f = Footprint::from_points(&pts, &Config::default()).unwrap();
+    assert_eq!(f.contact.vertices(), &[[0.1, 0.1], [0.2, 0.1], [0.1, 0.2]]);
+    assert_eq!(f.hull.vertices(), f.contact.vertices());
+}
