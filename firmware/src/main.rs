@@ -15,45 +15,21 @@
 #![no_main]
 #![deny(unsafe_code)]
 
-use core::sync::atomic::{AtomicU32, Ordering};
+mod counter;
+mod stack;
+#[cfg(feature = "unit-costs")]
+mod units;
 
 use budge::{Config, Planner, Policy};
 use budge_corpus::{record::Line, Corpus, Event, Observer, K, MAX_POINTS, P, SCENES_BIN};
-use cortex_m::peripheral::{syst::SystClkSource, SYST};
-use cortex_m_rt::{entry, exception};
+use cortex_m::peripheral::syst::SystClkSource;
+use cortex_m_rt::entry;
 use cortex_m_semihosting::{debug, hio};
 
-/// Instructions per SysTick tick: 1 GHz virtual instruction clock over the 25 MHz SYSCLK.
-const INSN_PER_TICK: u64 = 40;
-/// SysTick reload: the full 24-bit range; wraps are counted by the exception handler.
-const RELOAD: u32 = 0x00FF_FFFF;
-/// Iterations of the calibration loop.
-const CALIBRATION_LOOPS: u32 = 100_000;
-/// Fill pattern of the painted stack.
-const PAINT: u32 = 0xDEAD_BEEF;
-/// Stack repainted below the call site before each measured call (bytes): four times the
-/// 4 KiB per call the core promises, so a call that outgrows the promise still shows.
-const CALL_WINDOW: u32 = 16 * 1024;
-
-static WRAPS: AtomicU32 = AtomicU32::new(0);
-
-#[exception]
-fn SysTick() {
-    WRAPS.fetch_add(1, Ordering::Relaxed);
-}
-
-/// Ticks since the counter started (25 MHz).
-fn ticks() -> u64 {
-    loop {
-        let before = WRAPS.load(Ordering::Relaxed);
-        let current = SYST::get_current();
-        let after = WRAPS.load(Ordering::Relaxed);
-        // A wrap between the two loads: read again.
-        if before == after {
-            return u64::from(before) * (u64::from(RELOAD) + 1) + u64::from(RELOAD - current);
-        }
-    }
-}
+use counter::{ticks, CALIBRATION_LOOPS, INSN_PER_TICK, RELOAD};
+use stack::{paint_stack, paint_window, stack_bounds, stack_low_water, window_low_water};
+#[cfg(feature = "unit-costs")]
+use units::unit_costs;
 
 /// Semihosting stdout; output is best effort, the exit code carries the verdict.
 struct Out(Option<hio::HostStream>);
@@ -154,80 +130,6 @@ impl Observer for Runner {
         l.bytes(line).str(" | insn ").dec(self.insn);
         self.out.line(&l);
     }
-}
-
-/// Addresses of the stack region from cortex-m-rt's linker script: `_stack_end` (lowest,
-/// end of static data) and `_stack_start` (initial stack pointer).
-fn stack_bounds() -> (u32, u32) {
-    extern "C" {
-        static _stack_end: u32;
-        static _stack_start: u32;
-    }
-    let lo = core::ptr::addr_of!(_stack_end) as u32;
-    let hi = core::ptr::addr_of!(_stack_start) as u32;
-    (lo, hi)
-}
-
-/// Paints the free stack below the current stack pointer (minus a 256-byte guard for this
-/// function's own frame) with [`PAINT`]; returns the painted range.
-#[allow(unsafe_code)]
-#[inline(never)]
-fn paint_stack() -> (u32, u32) {
-    let (lo, _) = stack_bounds();
-    let top = (cortex_m::register::msp::read() - 256) & !3;
-    let mut a = lo;
-    while a < top {
-        // SAFETY: [lo, top) is RAM between the end of static data and the live stack, which
-        // nothing else uses; word aligned (cortex-m-rt asserts `_stack_end % 4 == 0`).
-        unsafe { core::ptr::write_volatile(a as *mut u32, PAINT) };
-        a += 4;
-    }
-    (lo, top)
-}
-
-/// Paints [`CALL_WINDOW`] bytes below `sp` with [`PAINT`]. Runs in `begin`, whose frame
-/// (and this one's) lies below `sp`, so those frames are repainted too.
-#[allow(unsafe_code)]
-#[inline(never)]
-fn paint_window(sp: u32) {
-    let (lo, _) = stack_bounds();
-    let here = cortex_m::register::msp::read();
-    let mut a = (sp - CALL_WINDOW).max(lo) & !3;
-    // Up to 64 bytes below this function's stack pointer: its own frame stays intact.
-    while a < here - 64 {
-        // SAFETY: free stack below the live frames, word aligned, within [lo, sp).
-        unsafe { core::ptr::write_volatile(a as *mut u32, PAINT) };
-        a += 4;
-    }
-}
-
-/// Lowest address in the window below `sp` whose paint was overwritten.
-#[allow(unsafe_code)]
-fn window_low_water(sp: u32) -> u32 {
-    let (lo, _) = stack_bounds();
-    let mut a = (sp - CALL_WINDOW).max(lo) & !3;
-    while a < sp {
-        // SAFETY: the window `paint_window` painted, word aligned, reads only.
-        if unsafe { core::ptr::read_volatile(a as *const u32) } != PAINT {
-            return a;
-        }
-        a += 4;
-    }
-    sp
-}
-
-/// Lowest address whose paint was overwritten: the stack's high-water mark.
-#[allow(unsafe_code)]
-fn stack_low_water(lo: u32, top: u32) -> u32 {
-    let mut a = lo;
-    while a < top {
-        // SAFETY: same painted region as `paint_stack`, word aligned, reads only.
-        if unsafe { core::ptr::read_volatile(a as *const u32) } != PAINT {
-            return a;
-        }
-        a += 4;
-    }
-    top
 }
 
 fn exit_failure(out: &mut Out, why: &[u8]) -> ! {
@@ -402,124 +304,6 @@ fn run(
     runner.begin();
     runner.end(Event::Build);
     runner.line(l.as_bytes());
-}
-
-/// Largest instruction count of `f` over `cases` calls (`f(k)` for k in 0..cases).
-#[cfg(feature = "unit-costs")]
-fn largest(cases: u32, mut f: impl FnMut(u32)) -> u64 {
-    let mut worst = 0;
-    for k in 0..cases {
-        let start = ticks();
-        f(k);
-        worst = worst.max((ticks() - start) * INSN_PER_TICK);
-    }
-    worst
-}
-
-/// `P` points on a circle of radius `r` around `centre`, top at `top`: the footprint hull
-/// exceeds the 32-vertex cap, so it is the 32-vertex enclosing polygon, the largest a
-/// footprint gets.
-#[cfg(feature = "unit-costs")]
-fn disc(centre: [f32; 2], r: f32, top: f32) -> [[f32; 3]; P] {
-    let mut points = [[0.0; 3]; P];
-    for (k, p) in points.iter_mut().enumerate() {
-        let a = k as f32 * core::f32::consts::TAU / P as f32;
-        *p = [
-            centre[0] + r * libm::cosf(a),
-            centre[1] + r * libm::sinf(a),
-            top,
-        ];
-    }
-    points
-}
-
-/// The unit costs behind the README's analytic bounds: the largest instruction count of one
-/// GJK gap and one GJK sweep between two 32-vertex footprints (near, touching, overlapping
-/// and far poses in 64 directions each), of one clearance check in a one-cluster scene, and
-/// of one free-space search in a one-cluster scene (default config).
-#[cfg(feature = "unit-costs")]
-fn unit_costs(out: &mut Out, planner: &Planner) {
-    use budge::{clearance, unit, Bin, Pusher, Scene};
-    use core::hint::black_box;
-    let direction = |k: u32, of: u32| {
-        let a = k as f32 * core::f32::consts::TAU / of as f32;
-        [libm::cosf(a), libm::sinf(a)]
-    };
-    let (r, a, b) = (0.03, [0.15, 0.2], [0.3, 0.2]);
-    let mut pair: Scene<2, P> = match Scene::new(Bin::TOTE, Pusher::default()) {
-        Ok(s) => s,
-        Err(_) => exit_failure(out, b"unit scene refused"),
-    };
-    if pair.add_cluster(&disc(a, r, 0.04)).is_err() || pair.add_cluster(&disc(b, r, 0.04)).is_err()
-    {
-        exit_failure(out, b"unit cluster refused");
-    }
-    // Distances between centres: overlapping, touching, near, far.
-    let spans = [0.03, 0.06, 0.061, 0.07, 0.1, 0.2];
-    let gap = largest(64 * spans.len() as u32, |k| {
-        let d = direction(k % 64, 64);
-        let span = spans[(k / 64) as usize % spans.len()];
-        let offset = [b[0] - a[0] + span * d[0], b[1] - a[1] + span * d[1]];
-        black_box(unit::gap(black_box(&pair), 0, 1, offset));
-    });
-    let sweep = largest(256, |k| {
-        black_box(unit::time_of_impact(
-            black_box(&pair),
-            0,
-            1,
-            direction(k, 256),
-        ));
-    });
-    let mut single: Scene<1, P> = match Scene::new(Bin::TOTE, Pusher::default()) {
-        Ok(s) => s,
-        Err(_) => exit_failure(out, b"unit scene refused"),
-    };
-    let c = [0.25, 0.2];
-    if single.add_cluster(&disc(c, r, 0.04)).is_err() {
-        exit_failure(out, b"unit cluster refused");
-    }
-    let config = planner.config();
-    let check = largest(64, |k| {
-        let d = direction(k, 64);
-        let back = r + 0.02;
-        let start = [c[0] - back * d[0], c[1] - back * d[1], 0.02];
-        let end = [c[0] + 0.05 * d[0], c[1] + 0.05 * d[1], 0.02];
-        let full = clearance::Strictness::Full;
-        black_box(clearance::check(
-            black_box(&single),
-            config,
-            0,
-            start,
-            end,
-            full,
-        ))
-        .ok();
-    });
-    let search = largest(1, |_| {
-        black_box(unit::free_space_point(black_box(&single), config, 0));
-    });
-    let mut l = Line::new();
-    l.str("unit gap ")
-        .dec(gap)
-        .str(" sweep ")
-        .dec(sweep)
-        .str(" check ")
-        .dec(check)
-        .str(" search ")
-        .dec(search);
-    out.line(&l);
-    l.clear();
-    l.str("config grid ")
-        .dec(u64::from(config.free_space_grid))
-        .str(" refinements ")
-        .dec(u64::from(config.free_space_refinements))
-        .str(" clearance_directions ")
-        .dec(u64::from(config.clearance_directions))
-        .str(" search_directions ")
-        .dec(u64::from(config.search_directions))
-        .str(" attempts ")
-        .dec(u64::from(config.quasi_random_attempts));
-    out.line(&l);
 }
 
 /// Allocation is a bug on this path: report it and fail the run.
