@@ -1,21 +1,16 @@
-//! Charts of the study: means and standard errors per policy and metric (paper Fig. 2 and 3).
-//!
-//! Drawn with plotters into an RGB buffer and encoded with the `png` crate the harness already
-//! uses (plotters' own encoder would pull in the `image` crate and a second `png`). Text uses
-//! DejaVu Sans embedded in the binary (assets/fonts, Bitstream Vera licence), so a chart looks
-//! the same on every machine, with or without system fonts.
+//! A grouped bar chart with error bars, drawn with plotters into an RGB buffer and encoded
+//! as PNG; the study's and the episodes' figures are both of this kind.
 
 use std::path::Path;
 use std::sync::OnceLock;
 
 use plotters::backend::{BitMapBackend, RGBPixel};
-use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use super::analysis::{Metric, StudyReport};
-use super::stats::Summary;
+use super::axis::{tick_decimals, tick_text, y_range};
+use crate::study::stats::Summary;
 use crate::SimError;
 
 /// One chart: groups of bars (one group per metric, one bar per policy) with SEM error bars.
@@ -40,7 +35,7 @@ const MAX_SIDE: u32 = 8192;
 const Y_TICKS: usize = 8;
 /// Name under which the embedded font is registered: plotters' default sans-serif family.
 pub(crate) const FONT: &str = "sans-serif";
-static DEJAVU_SANS: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+static DEJAVU_SANS: &[u8] = include_bytes!("../../../assets/fonts/DejaVuSans.ttf");
 
 /// Tableau 10: distinguishable, and readable in greyscale print order.
 pub(crate) const PALETTE: [RGBColor; 10] = [
@@ -111,76 +106,6 @@ fn check(chart: &BarChart<'_>, width: u32, height: u32) -> Result<(), SimError> 
         }
     }
     Ok(())
-}
-
-/// Value-axis range covering every bar, every error bar and zero, with a margin.
-fn y_range(summaries: &[Vec<Summary>]) -> (f64, f64) {
-    let (mut lo, mut hi) = (0.0_f64, 0.0_f64);
-    for s in summaries.iter().flatten() {
-        lo = lo.min(s.mean - s.sem);
-        hi = hi.max(s.mean + s.sem);
-    }
-    if hi - lo <= f64::EPSILON {
-        hi = lo + 1.0;
-    }
-    let pad = 0.08 * (hi - lo);
-    (if lo < 0.0 { lo - pad } else { lo }, hi + pad)
-}
-
-/// Decimals that print every value-axis tick exactly: plotters places `count` ticks on
-/// [lo, hi] at multiples of 1, 2 or 5 × 10^k, and its default format mixes "0.0" with "0.05".
-fn tick_decimals(lo: f64, hi: f64, count: usize) -> usize {
-    let coord: RangedCoordf64 = (lo..hi).into();
-    let points = coord.key_points(count);
-    let step = points
-        .windows(2)
-        .map(|w| w[1] - w[0])
-        .fold(f64::INFINITY, f64::min);
-    if !step.is_finite() || step <= 0.0 {
-        return 2;
-    }
-    (0..=6)
-        .find(|&d| {
-            let unit = 10_f64.powi(d);
-            points
-                .iter()
-                .all(|p| ((p * unit).round() - p * unit).abs() <= 1e-6 * step * unit)
-        })
-        .unwrap_or(6) as usize
-}
-
-/// A value-axis tick with `decimals` decimals; a value that rounds to zero prints as zero, never
-/// as "-0.00".
-fn tick_text(v: f64, decimals: usize) -> String {
-    let t = format!("{v:.decimals$}");
-    match t.strip_prefix('-') {
-        Some(rest) if rest.chars().all(|c| c == '0' || c == '.') => rest.to_string(),
-        _ => t,
-    }
-}
-
-/// The name a chart shows for policy `index` of `Policy::ALL`: words capitalised, the
-/// quasi-random baseline (index 0) marked as such.
-pub fn policy_display_name(index: usize, name: &str) -> String {
-    let mut words: Vec<String> = name
-        .split('_')
-        .map(|w| {
-            let mut c = w.chars();
-            c.next()
-                .map_or(String::new(), |f| f.to_uppercase().chain(c).collect())
-        })
-        .collect();
-    for w in words.iter_mut().skip(1) {
-        *w = w.to_lowercase();
-    }
-    let mut out = words.join(" ");
-    if out == "Quasi random" {
-        out = "Quasi-random".into();
-    }
-    if index == 0 {
-        out.push_str(" (baseline)");
-    }
-    out
 }
 
 /// Greedy word wrap to lines no wider than `max_px` (a single long word stays on its line).
@@ -399,79 +324,4 @@ fn draw(chart: &BarChart<'_>, pixels: &mut [u8], width: u32, height: u32) -> Dra
     }
     root.present()?;
     Ok(())
-}
-
-/// Writes `fig2.png` (ΔD and ΔQ*_o per policy) and `fig3.png` (ΔQ*_j and ΔQ*_s) into `dir`;
-/// a chart whose summaries are missing is skipped and named in the returned list.
-pub fn write_figures(report: &StudyReport, dir: &Path) -> Result<Vec<String>, SimError> {
-    let display: Vec<String> = report
-        .policies
-        .iter()
-        .enumerate()
-        .map(|(i, p)| policy_display_name(i, p))
-        .collect();
-    let names: Vec<&str> = display.iter().map(String::as_str).collect();
-    let n = report.counts.improvable;
-    let mut skipped = Vec::new();
-    let charts = [
-        (
-            "fig2.png",
-            format!("Separation and overall grasp quality gain, n = {n} heaps"),
-            [Metric::SeparationGain, Metric::OverallGain],
-        ),
-        (
-            "fig3.png",
-            format!("Parallel-jaw and suction grasp quality gain, n = {n} heaps"),
-            [Metric::JawGain, Metric::SuctionGain],
-        ),
-    ];
-    for (file, title, metrics) in charts {
-        let found: Option<Vec<Vec<Summary>>> = metrics
-            .iter()
-            .map(|m| {
-                report
-                    .metrics
-                    .iter()
-                    .find(|r| r.metric == *m)
-                    .and_then(|r| r.summaries.clone())
-            })
-            .collect();
-        let Some(summaries) = found else {
-            skipped.push(file.to_string());
-            continue;
-        };
-        let labels: Vec<&str> = metrics.iter().map(|m| m.label()).collect();
-        let chart = BarChart {
-            title: &title,
-            metrics: &labels,
-            policies: &names,
-            summaries: &summaries,
-            y_label: "gain (mean ± SEM over improvable heaps)",
-        };
-        write_bar_chart(&chart, &dir.join(file), 1000, 600)?;
-    }
-    Ok(skipped)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn ticks_never_read_minus_zero_and_names_mark_the_baseline() {
-        assert_eq!(tick_text(-0.0001, 2), "0.00");
-        assert_eq!(tick_text(-0.0, 1), "0.0");
-        assert_eq!(tick_text(-0.05, 2), "-0.05");
-        assert_eq!(tick_text(0.1, 1), "0.1");
-        let names: Vec<String> = budge::Policy::ALL
-            .iter()
-            .enumerate()
-            .map(|(i, p)| policy_display_name(i, p.name()))
-            .collect();
-        assert_eq!(names[0], "Quasi-random (baseline)");
-        assert_eq!(names[1], "Boundary shear");
-        assert!(names[1..]
-            .iter()
-            .all(|n| !n.contains("baseline") && !n.contains('_')));
-    }
 }
