@@ -32,16 +32,7 @@ fn tote() -> Scene<16, 256> {
     ];
     let mut scene = Scene::new(bin, Pusher::default()).unwrap();
     for (c, h, angle, top) in boxes {
-        let (s, co) = angle.sin_cos();
-        let mut pts = Vec::with_capacity(256);
-        for i in 0..16 {
-            for j in 0..16 {
-                let a = (i as f32 / 7.5 - 1.0) * h[0];
-                let b = (j as f32 / 7.5 - 1.0) * h[1];
-                pts.push([c[0] + co * a - s * b, c[1] + s * a + co * b, top]);
-            }
-        }
-        scene.add_cluster(&pts).unwrap();
+        scene.add_cluster(&box_grid(c, h, angle, top)).unwrap();
     }
     scene
 }
@@ -59,6 +50,21 @@ fn build_scene(bencher: divan::Bencher) {
     bencher.bench(tote);
 }
 
+/// A box's top face as a 16 x 16 grid (256 points): centre `c`, half-extents `h`, turned by
+/// `angle` (rad), at height `top`.
+fn box_grid(c: [f32; 2], h: [f32; 2], angle: f32, top: f32) -> Vec<[f32; 3]> {
+    let (s, co) = angle.sin_cos();
+    let mut pts = Vec::with_capacity(256);
+    for i in 0..16 {
+        for j in 0..16 {
+            let a = (i as f32 / 7.5 - 1.0) * h[0];
+            let b = (j as f32 / 7.5 - 1.0) * h[1];
+            pts.push([c[0] + co * a - s * b, c[1] + s * a + co * b, top]);
+        }
+    }
+    pts
+}
+
 /// A full-capacity heap: 16 boxes of 2-5 cm, each a 16 x 16 top grid (256 points), placed
 /// by a fixed xorshift stream anywhere in the tote, overlapping and touching.
 fn full_heap_points(seed: u32) -> Vec<Vec<[f32; 3]>> {
@@ -73,17 +79,9 @@ fn full_heap_points(seed: u32) -> Vec<Vec<[f32; 3]>> {
         .map(|_| {
             let h = [0.01 + 0.015 * unit(), 0.01 + 0.015 * unit()];
             let c = [0.04 + 0.42 * unit(), 0.04 + 0.32 * unit()];
-            let (s, co) = (3.0 * unit()).sin_cos();
+            let angle = 3.0 * unit();
             let top = 0.02 + 0.06 * unit();
-            let mut pts = Vec::with_capacity(256);
-            for i in 0..16 {
-                for j in 0..16 {
-                    let a = (i as f32 / 7.5 - 1.0) * h[0];
-                    let b = (j as f32 / 7.5 - 1.0) * h[1];
-                    pts.push([c[0] + co * a - s * b, c[1] + s * a + co * b, top]);
-                }
-            }
-            pts
+            box_grid(c, h, angle, top)
         })
         .collect()
 }
