@@ -403,55 +403,106 @@ fn settled_heaps(
     Ok(settled)
 }
 
+/// Settling on a mesh set (see the module doc).
+#[derive(clap::Parser)]
+#[command(name = "settle_sweep")]
+struct Args {
+    #[command(subcommand)]
+    command: Command,
+    /// Folder of OBJ meshes (subfolders optional); the bundled meshes when absent.
+    #[arg(long, global = true)]
+    assets: Option<PathBuf>,
+    /// Print each object left moving: mesh, pieces, mass, contacts, motion over one more window.
+    #[arg(long, global = true)]
+    diagnose: bool,
+    /// Print one line per stalled push.
+    #[arg(long, global = true)]
+    stalls: bool,
+    /// Back a stalled pusher off before it is raised (`PushParams::back_off_on_stall`).
+    #[arg(long, global = true)]
+    back_off: bool,
+    /// Still-window rule: largest centre displacement, metres.
+    #[arg(long, global = true)]
+    still_tolerance: Option<f32>,
+    /// Still-window rule: largest rotation, degrees.
+    #[arg(long, global = true)]
+    still_angle: Option<f32>,
+    /// Still-window rule: window length in steps (0 turns it off).
+    #[arg(long, global = true)]
+    still_window: Option<usize>,
+    /// Contacts' natural frequency, Hz.
+    #[arg(long, global = true)]
+    contact_hz: Option<f32>,
+    /// Contacts' damping ratio.
+    #[arg(long, global = true)]
+    contact_damping: Option<f32>,
+    /// Largest factor by which a loaded body's floor contacts are stiffened.
+    #[arg(long, global = true)]
+    floor_stiffening: Option<f32>,
+    /// Solver substeps per step.
+    #[arg(long, global = true)]
+    substeps: Option<usize>,
+    /// Gauss-Seidel passes in each substep.
+    #[arg(long, global = true)]
+    pgs: Option<usize>,
+}
+
+#[derive(clap::Subcommand)]
+enum Command {
+    /// Fresh heaps (drop and settle), then every policy's push on each heap.
+    Heaps {
+        /// Number of heaps.
+        #[arg(long, default_value_t = 100)]
+        heaps: u64,
+        /// First heap seed.
+        #[arg(long, default_value_t = 0)]
+        from: u64,
+        /// Objects per heap.
+        #[arg(long, default_value_t = 10)]
+        objects: usize,
+    },
+    /// Every mesh dropped alone on the bare floor.
+    Drops {
+        /// Drops (seeds) per mesh.
+        #[arg(long, default_value_t = 3)]
+        drops: u64,
+    },
+    /// What the contacts' softness trades (see the module doc).
+    Contacts,
+}
+
+impl Args {
+    /// The physics the flags ask for (the pushes run with the same physics as the drops).
+    fn sim(&self) -> SimParams {
+        let mut sim = SimParams::default();
+        sim.still_tolerance = self.still_tolerance.unwrap_or(sim.still_tolerance);
+        sim.still_angle = self.still_angle.map_or(sim.still_angle, f32::to_radians);
+        sim.still_window_steps = self.still_window.unwrap_or(sim.still_window_steps);
+        sim.contact_frequency = self.contact_hz.unwrap_or(sim.contact_frequency);
+        sim.contact_damping_ratio = self.contact_damping.unwrap_or(sim.contact_damping_ratio);
+        sim.floor_max_stiffening = self.floor_stiffening.unwrap_or(sim.floor_max_stiffening);
+        sim.solver_iterations = self.substeps.unwrap_or(sim.solver_iterations);
+        sim.pgs_iterations = self.pgs.unwrap_or(sim.pgs_iterations);
+        sim
+    }
+}
+
 fn main() -> Result<(), Box<dyn core::error::Error>> {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let value = |flag: &str| {
-        args.iter()
-            .position(|a| a == flag)
-            .and_then(|i| args.get(i + 1))
-            .cloned()
-    };
-    let mut sim = SimParams::default();
-    let diagnosing = args.iter().any(|a| a == "--diagnose");
-    let stalls = args.iter().any(|a| a == "--stalls");
-    if let Some(t) = value("--still-tolerance") {
-        sim.still_tolerance = t.parse()?;
-    }
-    if let Some(hz) = value("--contact-hz") {
-        sim.contact_frequency = hz.parse()?;
-    }
-    if let Some(n) = value("--substeps") {
-        sim.solver_iterations = n.parse()?;
-    }
-    if let Some(n) = value("--pgs") {
-        sim.pgs_iterations = n.parse()?;
-    }
-    if let Some(f) = value("--floor-stiffening") {
-        sim.floor_max_stiffening = f.parse()?;
-    }
-    if let Some(z) = value("--contact-damping") {
-        sim.contact_damping_ratio = z.parse()?;
-    }
-    if let Some(deg) = value("--still-angle") {
-        sim.still_angle = deg.parse::<f32>()?.to_radians();
-    }
-    if let Some(w) = value("--still-window") {
-        sim.still_window_steps = w.parse()?;
-    }
-    // The pushes run with the same physics as the drops.
+    let args = <Args as clap::Parser>::parse();
+    let sim = args.sim();
+    let (diagnosing, stalls) = (args.diagnose, args.stalls);
     let push = PushParams {
-        back_off_on_stall: args.iter().any(|a| a == "--back-off"),
+        back_off_on_stall: args.back_off,
         sim,
         ..PushParams::default()
     };
-    let lib = match value("--assets") {
-        Some(p) => Library::open(&PathBuf::from(p))?,
+    let lib = match &args.assets {
+        Some(p) => Library::open(p)?,
         None => Library::bundled()?,
     };
-    match args.first().map(String::as_str) {
-        Some("contacts") => contacts(&lib, &push, diagnosing)?,
-        Some("drops") => {
-            let drops: u64 = value("--drops").map_or(Ok(3), |v| v.parse())?;
+    match args.command {
+        Command::Contacts => contacts(&lib, &push, diagnosing)?,
+        Command::Drops { drops } => {
             let (mut total, mut unsettled, mut stilled) = (0, 0, 0);
             for name in lib.names() {
                 for seed in 0..drops {
@@ -480,13 +531,14 @@ fn main() -> Result<(), Box<dyn core::error::Error>> {
                 cpu_seconds()
             );
         }
-        Some("heaps") => {
-            let heaps: u64 = value("--heaps").map_or(Ok(100), |v| v.parse())?;
-            let objects: usize = value("--objects").map_or(Ok(10), |v| v.parse())?;
+        Command::Heaps {
+            heaps,
+            from,
+            objects,
+        } => {
             let (mut heaps_settled, mut heaps_stilled, mut lost_at_drop) = (0, 0, 0);
             let (mut pushes, mut pushes_settled, mut lost_in_push, mut crossed) = (0, 0, 0, 0);
             let (mut stalled, mut no_push) = (0, 0);
-            let from: u64 = value("--from").map_or(Ok(0), |v| v.parse())?;
             for seed in from..from + heaps {
                 let p = HeapParams {
                     count: Some(objects),
@@ -562,7 +614,6 @@ fn main() -> Result<(), Box<dyn core::error::Error>> {
                 cpu_seconds()
             );
         }
-        _ => return Err("usage: settle_sweep heaps|drops|contacts [--assets DIR] ...".into()),
     }
     Ok(())
 }
