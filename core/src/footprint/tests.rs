@@ -458,3 +458,25 @@ fn a_triangles_contact_part_is_the_triangle() {
     assert_eq!(f.contact.vertices(), &[[0.1, 0.1], [0.2, 0.1], [0.1, 0.2]]);
     assert_eq!(f.hull.vertices(), f.contact.vertices());
 }
+
+#[test]
+fn the_support_polygon_of_a_lopsided_cloud_encloses_it() {
+    // An eighth of a disc with its centre, symmetric about no supporting line's normal: every
+    // point lies inside the enclosing polygon along 64 directions.
+    let mut pts: heapless::Vec<[f32; 3], 64> = heapless::Vec::new();
+    let _ = pts.push([0.3, 0.2, 0.03]);
+    for k in 0..40 {
+        let t = k as f32 * 0.25 * core::f32::consts::PI / 39.0;
+        let _ = pts.push([0.3 + 0.05 * libm::cosf(t), 0.2 + 0.05 * libm::sinf(t), 0.03]);
+    }
+    let hull = Hull::support_polygon(&pts);
+    for p in &pts {
+        for k in 0..64 {
+            let n = crate::geometry::direction(k as f32 * 0.1);
+            assert!(
+                hull.support(n) >= p[0] * n.x + p[1] * n.y - 1e-6,
+                "{p:?} {k}"
+            );
+        }
+    }
+}
