@@ -480,3 +480,39 @@ fn the_support_polygon_of_a_lopsided_cloud_encloses_it() {
         }
     }
 }
+
+#[test]
+fn the_octagons_corners_are_the_extremes_along_the_eight_directions_wherever_the_cloud_lies() {
+    // 16 points on a 4 cm circle at multiples of 22.5°, 16 more at 0.91 of its radius
+    // halfway between them. The octagon of the extremes along multiples of 45° is inscribed
+    // in the circle, its edges 0.924 r from the centre, so it drops every inner point (at
+    // most 0.91 r cos 11.25° = 0.893 r out along any edge's normal) and keeps the rim. An
+    // octagon with a corner of another direction has an edge across 67.5° or more (at most
+    // 0.831 r from the centre), which leaves an inner point outside. The clouds lie in each
+    // quadrant and far out, where a wrong extent such as x * y or y / x picks another point.
+    let r = 0.04;
+    for centre in [
+        [0.3, 0.05],
+        [0.05, 0.3],
+        [-0.3, 0.05],
+        [-0.05, -0.3],
+        [0.3, -0.05],
+        [100.0, -20.0],
+    ] {
+        let mut pts: heapless::Vec<[f32; 3], 32> = heapless::Vec::new();
+        for (radius, phase) in [(r, 0.0), (0.91 * r, 0.5)] {
+            for k in 0..16 {
+                let t = (k as f32 + phase) * core::f32::consts::TAU / 16.0;
+                let p = [
+                    centre[0] + radius * libm::cosf(t),
+                    centre[1] + radius * libm::sinf(t),
+                    0.03,
+                ];
+                pts.push(p).unwrap();
+            }
+        }
+        let kept = wrap_candidates(&pts).unwrap();
+        let rim: heapless::Vec<[f32; 2], 16> = xy(&pts[..16]).collect();
+        assert_eq!(&kept[..], &rim[..], "cloud about {centre:?}");
+    }
+}

@@ -753,6 +753,11 @@ fn scene_in(bin: Bin, boxes: &[[[f32; 3]; 25]]) -> Scene<8, 32> {
     s
 }
 
+/// Cluster 0's free-space point under `config`.
+fn free_space_point_of(s: &Scene<8, 32>, config: &Config) -> V2 {
+    Context { scene: s, config }.free_space_point(0).unwrap()
+}
+
 #[test]
 fn an_object_on_its_free_space_point_is_pushed_away_from_its_neighbour_and_preferred() {
     // A 60 x 30 cm bin. The box at the middle (cluster 1) has 13 cm to the long walls and
@@ -881,11 +886,7 @@ fn the_free_space_point_of_a_lone_object_is_the_penalised_optimum() {
         proximity: Proximity::Centroid,
         ..Config::default()
     };
-    let ctx = Context {
-        scene: &s,
-        config: &config,
-    };
-    let p = ctx.free_space_point(0).unwrap();
+    let p = free_space_point_of(&s, &config);
     assert!((p - V2::new(0.2, 0.2)).norm() < 0.002, "{p:?}");
     let c = s.footprints()[0].centre();
     let score = p.x.min(0.5 - p.x).min(p.y).min(0.4 - p.y) - 0.5 * (p - c).norm_squared();
@@ -904,11 +905,7 @@ fn the_free_space_point_of_a_lone_footprint_is_the_penalised_optimum_in_a_bin_of
     };
     let s = scene_in(bin, &[box_points(-0.2, 0.3, 0.02, 0.02, 0.04)]);
     let config = Config::default();
-    let ctx = Context {
-        scene: &s,
-        config: &config,
-    };
-    let p = ctx.free_space_point(0).unwrap();
+    let p = free_space_point_of(&s, &config);
     assert!((p - V2::new(-0.1, 0.4)).norm() < 0.002, "{p:?}");
 }
 
@@ -926,11 +923,7 @@ fn the_papers_free_space_point_in_a_bin_off_the_origin() {
         proximity: Proximity::Centroid,
         ..Config::default()
     };
-    let ctx = Context {
-        scene: &s,
-        config: &config,
-    };
-    let p = ctx.free_space_point(0).unwrap();
+    let p = free_space_point_of(&s, &config);
     assert!((p - V2::new(-0.1, 0.4)).norm() < 0.002, "{p:?}");
 }
 
@@ -948,24 +941,14 @@ fn the_free_space_grid_is_the_centres_of_g_by_g_equal_cells() {
     };
     let s = scene(&[box_points(0.4, 0.32, 0.02, 0.02, 0.04)]);
     let config = grid(2);
-    let p = Context {
-        scene: &s,
-        config: &config,
-    }
-    .free_space_point(0)
-    .unwrap();
+    let p = free_space_point_of(&s, &config);
     assert!((p - V2::new(0.375, 0.3)).norm() < 1e-6, "{p:?}");
     // 16 x 16 (cells 3.125 x 2.5 cm), the object at (0.1, 0.1): the peak (0.2, 0.2) falls
     // between cells; the best centre is cell (6, 7), (0.203125, 0.1875), scoring 0.1784
     // (its neighbours (0.171875, 0.1875) 0.1655 and (0.203125, 0.2125) 0.1759).
     let s = scene(&[box_points(0.1, 0.1, 0.02, 0.02, 0.04)]);
     let config = grid(16);
-    let p = Context {
-        scene: &s,
-        config: &config,
-    }
-    .free_space_point(0)
-    .unwrap();
+    let p = free_space_point_of(&s, &config);
     assert!((p - V2::new(0.203125, 0.1875)).norm() < 1e-6, "{p:?}");
 }
 
@@ -990,12 +973,7 @@ fn of_equally_free_points_the_search_keeps_the_first_it_meets() {
         wall_height: 0.12,
     };
     let s = scene_in(wide, &[box_points(0.5, 0.03, 0.02, 0.02, 0.04)]);
-    let p = Context {
-        scene: &s,
-        config: &config,
-    }
-    .free_space_point(0)
-    .unwrap();
+    let p = free_space_point_of(&s, &config);
     assert!((p - V2::new(0.125, 0.1)).norm() < 1e-6, "{p:?}");
     let tall = Bin {
         min: [0.0, 0.0],
@@ -1003,12 +981,7 @@ fn of_equally_free_points_the_search_keeps_the_first_it_meets() {
         wall_height: 0.12,
     };
     let s = scene_in(tall, &[box_points(0.03, 0.5, 0.02, 0.02, 0.04)]);
-    let p = Context {
-        scene: &s,
-        config: &config,
-    }
-    .free_space_point(0)
-    .unwrap();
+    let p = free_space_point_of(&s, &config);
     assert!((p - V2::new(0.1, 0.125)).norm() < 1e-6, "{p:?}");
 }
 
@@ -1024,11 +997,7 @@ fn the_free_space_point_of_a_lone_footprint_near_the_far_walls_is_the_penalised_
     };
     let s = scene_in(bin, &[box_points(0.1, 0.3, 0.02, 0.02, 0.04)]);
     let config = Config::default();
-    let ctx = Context {
-        scene: &s,
-        config: &config,
-    };
-    let p = ctx.free_space_point(0).unwrap();
+    let p = free_space_point_of(&s, &config);
     assert!((p - V2::new(0.0, 0.4)).norm() < 0.002, "{p:?}");
 }
 
@@ -1043,11 +1012,7 @@ fn a_heavier_penalty_keeps_the_free_space_point_nearer_the_object() {
         free_space_lambda: 5.0,
         ..Config::default()
     };
-    let ctx = Context {
-        scene: &s,
-        config: &config,
-    };
-    let p = ctx.free_space_point(0).unwrap();
+    let p = free_space_point_of(&s, &config);
     assert!((p - V2::new(0.15, 0.15)).norm() < 0.003, "{p:?}");
 }
 
@@ -1063,15 +1028,51 @@ fn a_long_boxs_free_space_point_keeps_its_footprint_off_the_walls() {
             proximity,
             ..Config::default()
         };
-        Context {
-            scene: &s,
-            config: &config,
-        }
-        .free_space_point(0)
-        .unwrap()
+        free_space_point_of(&s, &config)
     };
     let p = point(Proximity::Footprint);
     assert!((p - V2::new(0.23, 0.2)).norm() < 0.003, "{p:?}");
     let p = point(Proximity::Centroid);
     assert!((p - V2::new(0.2, 0.2)).norm() < 0.003, "{p:?}");
+}
+
+#[test]
+fn an_object_exactly_a_millimetre_from_its_free_space_point_sits_on_it() {
+    // Dyadic numbers, so every value below is exact in f32. The paper's model, λ = 0, a
+    // 2 x 2 grid without refinement over a 50 cm bin from (-0.125, -0.125): cell centres at
+    // 0 and 0.25 on each axis. A 2 mm x 12.5 cm plate centred at (-d, 0) scores its least
+    // wall distance 0.125 - d; the cell (0, 0) scores 0.125, first of the three that tie, so
+    // the free-space point is (0, 0), exactly d from the centroid. At d = 1 mm the object
+    // sits on it (within 1 mm, inclusive); at 1.05 mm it is pushed toward +x.
+    let bin = Bin {
+        min: [-0.125, -0.125],
+        max: [0.375, 0.375],
+        wall_height: 0.12,
+    };
+    let config = Config {
+        proximity: Proximity::Centroid,
+        free_space_grid: 2,
+        free_space_refinements: 0,
+        free_space_lambda: 0.0,
+        ..Config::default()
+    };
+    let direction = |d: f32| {
+        let plate = [
+            [-2.0 * d, -0.0625, 0.04],
+            [0.0, -0.0625, 0.04],
+            [-2.0 * d, 0.0625, 0.04],
+            [0.0, 0.0625, 0.04],
+        ];
+        let mut s: Scene<8, 32> = Scene::new(bin, Pusher::default()).unwrap();
+        s.add_cluster(&plate).unwrap();
+        assert_eq!(s.footprints()[0].centre(), V2::new(-d, 0.0));
+        assert_eq!(free_space_point_of(&s, &config), V2::new(0.0, 0.0));
+        Context {
+            scene: &s,
+            config: &config,
+        }
+        .free_space_direction(0)
+    };
+    assert_eq!(direction(0.001), None);
+    assert_eq!(direction(0.00105), Some((V2::new(1.0, 0.0), 0.00105)));
 }
