@@ -4,7 +4,7 @@
 use nalgebra::{Point2, Vector2};
 use parry2d::shape::SupportMap;
 
-use super::wrap::wrap;
+use super::wrap::wrap_into;
 use super::{Survey, CONTACT_CAPACITY, HULL_CAPACITY};
 use crate::geometry::{P2, V2};
 
@@ -45,6 +45,13 @@ impl<const N: usize> Hull<N> {
     }
 }
 
+impl<const N: usize> Hull<N> {
+    /// No vertices: a slot for a build to write into.
+    pub(super) const EMPTY: Self = Self {
+        vertices: heapless::Vec::new(),
+    };
+}
+
 impl Hull {
     /// Builds the hull of `points` projected on the floor by gift wrapping (Jarvis march).
     ///
@@ -55,22 +62,31 @@ impl Hull {
     /// Returns `None` when all points project within `1e-6` m of one another.
     #[cfg(test)]
     pub(crate) fn from_points(points: &[[f32; 3]]) -> Option<Self> {
-        Self::from_survey(points, &Survey::of(points)?, false).map(|(hull, _)| hull)
+        let (mut hull, mut part) = (Self::EMPTY, Hull::EMPTY);
+        Self::from_survey_into(points, &Survey::of(points)?, false, &mut hull, &mut part)?;
+        Some(hull)
     }
 
-    /// [`Self::from_points`] given the survey of `points` (its lowest-x point and octagon).
-    /// With `contact`, every point reaches the push height, and the contact part is taken
-    /// from this build: the contact part's points are the hull's, so what
-    /// [`Hull::inner_of_points_above`] would compute again is at hand: the same filter,
-    /// start and wrap, whose first `CONTACT_CAPACITY + 1` steps are the hull's.
-    // Not inlined into the footprint build: the filter's candidates take stack only while it
-    // runs, not while the contact part is built apart.
+    /// [`Self::from_points`] given the survey of `points` (its lowest-x point and octagon),
+    /// written into `hull`; `None` when the points are all at one location. With `contact`,
+    /// every point reaches the push height, and the contact part is taken from this build
+    /// into `part` where it can be: the contact part's points are the hull's, so what
+    /// [`Hull::inner_of_points_above_into`] would compute again is at hand: the same filter,
+    /// start and wrap, whose first `CONTACT_CAPACITY + 1` steps are the hull's. Returns
+    /// whether `part` was written.
+    ///
+    /// Stack: the candidate list lives in [`Self::wrap_filtered`]'s frame, and the support
+    /// polygon (the fallback) runs after that frame is gone; both polygons are written in
+    /// place, never returned and copied.
+    // Not inlined into the footprint build: the frames below it take stack only while it runs.
     #[inline(never)]
-    pub(super) fn from_survey(
+    pub(super) fn from_survey_into(
         points: &[[f32; 3]],
         survey: &Survey,
         contact: bool,
-    ) -> Option<(Self, Option<Hull<CONTACT_CAPACITY>>)> {
+        hull: &mut Self,
+        part: &mut Hull<CONTACT_CAPACITY>,
+    ) -> Option<bool> {
         let start = survey.start;
         let far = points.iter().any(|p| {
             let (dx, dy) = (p[0] - start[0], p[1] - start[1]);
@@ -79,38 +95,65 @@ impl Hull {
         if !far {
             return None;
         }
+        let wrapped = Self::wrap_filtered(points, survey, contact, hull, part);
+        if !wrapped.exact {
+            Self::support_polygon_into(points, hull);
+        }
+        let taken = if !contact {
+            false
+        } else if wrapped.filtered && wrapped.exact && hull.vertices.len() <= CONTACT_CAPACITY {
+            Hull::<CONTACT_CAPACITY>::narrowed_into(hull, part)
+        } else if wrapped.filtered {
+            wrapped.part_taken
+        } else {
+            Hull::extremes_into(points.iter().map(|p| [p[0], p[1]]), part)
+        };
+        Some(taken)
+    }
+
+    /// The octagon filter and the wrap of its candidates (or of every point when it gives
+    /// up) into `hull`; with `contact`, when the wrap leaves no exact hull of at most
+    /// `CONTACT_CAPACITY` vertices, the extremes of the candidates into `part`, while the
+    /// list is at hand.
+    #[inline(never)]
+    fn wrap_filtered(
+        points: &[[f32; 3]],
+        survey: &Survey,
+        contact: bool,
+        hull: &mut Self,
+        part: &mut Hull<CONTACT_CAPACITY>,
+    ) -> Wrapped {
+        let start = survey.start;
         let mut kept = heapless::Vec::new();
         let filtered = survey.octagon.candidates_into(points.iter(), &mut kept);
-        let wrapped = if filtered {
-            Self::wrap(kept.iter().copied(), start)
+        let exact = if filtered {
+            wrap_into(kept.iter().copied(), start, hull)
         } else {
-            Self::wrap(points.iter().map(|p| [p[0], p[1]]), start)
+            wrap_into(points.iter().map(|p| [p[0], p[1]]), start, hull)
         };
-        let exact = wrapped.is_some();
-        let hull = wrapped.unwrap_or_else(|| Self::support_polygon(points));
-        let part = if !contact {
-            None
-        } else if filtered && exact && hull.vertices.len() <= CONTACT_CAPACITY {
-            Hull::<CONTACT_CAPACITY>::narrowed(&hull)
-        } else if filtered {
-            Hull::extremes(kept.iter().copied())
-        } else {
-            Hull::extremes(points.iter().map(|p| [p[0], p[1]]))
-        };
-        Some((hull, part))
+        let small = exact && hull.vertices.len() <= CONTACT_CAPACITY;
+        let part_taken =
+            contact && filtered && !small && Hull::extremes_into(kept.iter().copied(), part);
+        Wrapped {
+            filtered,
+            exact,
+            part_taken,
+        }
     }
 
-    pub(super) fn wrap(
-        points: impl Iterator<Item = [f32; 2]> + Clone,
-        start: [f32; 2],
-    ) -> Option<Self> {
-        wrap(points, start)
+    /// [`Self::support_polygon_into`] as a value.
+    #[cfg(test)]
+    pub(super) fn support_polygon(points: &[[f32; 3]]) -> Self {
+        let mut hull = Self::EMPTY;
+        Self::support_polygon_into(points, &mut hull);
+        hull
     }
 
-    /// Enclosing polygon of [`HULL_CAPACITY`] supporting lines at uniform angles.
+    /// Enclosing polygon of [`HULL_CAPACITY`] supporting lines at uniform angles, written
+    /// into `out`.
     // Not inlined into the footprint build: its buffers take stack only while it runs.
     #[inline(never)]
-    pub(super) fn support_polygon(points: &[[f32; 3]]) -> Self {
+    pub(super) fn support_polygon_into(points: &[[f32; 3]], out: &mut Self) {
         let step = core::f32::consts::TAU / HULL_CAPACITY as f32;
         // Line k + 1 of the last corner is at angle `step * HULL_CAPACITY`, not bitwise line 0
         // (f32 TAU is not 2 pi): HULL_CAPACITY + 1 lines, each support computed once.
@@ -125,7 +168,8 @@ impl Hull {
             }
         }
         let det = libm::sinf(step);
-        let mut vertices = heapless::Vec::new();
+        let vertices = &mut out.vertices;
+        vertices.clear();
         for k in 0..HULL_CAPACITY {
             let (a, b) = (normals[k], normals[k + 1]);
             let (sa, sb) = (supports[k], supports[k + 1]);
@@ -134,8 +178,26 @@ impl Hull {
             // Capacity equals the loop bound, so this push cannot fail.
             let _ = vertices.push(v);
         }
-        Self { vertices }
     }
+
+    /// [`wrap`](super::wrap::wrap) into a footprint's capacity.
+    #[cfg(test)]
+    pub(super) fn wrap(
+        points: impl Iterator<Item = [f32; 2]> + Clone,
+        start: [f32; 2],
+    ) -> Option<Self> {
+        super::wrap::wrap(points, start)
+    }
+}
+
+/// What [`Hull::wrap_filtered`] did.
+struct Wrapped {
+    /// The octagon filter kept its candidates (it did not give up).
+    filtered: bool,
+    /// The wrap closed: the hull is exact.
+    exact: bool,
+    /// The contact part was written from the candidates.
+    part_taken: bool,
 }
 
 impl<const N: usize> SupportMap for Hull<N> {

@@ -31,7 +31,7 @@ pub const HULL_CAPACITY: usize = 32;
 
 /// Most vertices a contact polygon ([`Footprint::contact`]) holds. The polygon is the exact
 /// hull of its points when that fits, else lies inside it (see
-/// [`Hull::inner_of_points_above`]): a contact found on it comes no earlier than on the exact
+/// [`Hull::inner_of_points_above_into`]): a contact found on it comes no earlier than on the exact
 /// hull.
 pub const CONTACT_CAPACITY: usize = 16;
 const _: () = assert!(
@@ -99,7 +99,7 @@ pub struct Footprint {
     /// configuration, or its top when it is too low to push.
     pub contact_height: f32,
     /// The contact part: a polygon inside the floor projection of the points at or above
-    /// `contact_height` ([`Hull::inner_of_points_above`]'s corners are points). Fingers with
+    /// `contact_height` ([`Hull::inner_of_points_above_into`]'s corners are points). Fingers with
     /// their tips at `contact_height` or lower meet the object no later than this polygon.
     pub contact: Hull<CONTACT_CAPACITY>,
     /// The hull's support values along -x, +x, -y, +y (m), kept because the wall distances
@@ -108,47 +108,76 @@ pub struct Footprint {
 }
 
 impl Footprint {
-    /// Reduces validated, finite points (at least two) to a footprint whose contact part is
-    /// for the push height `config` gives it; `None` if they all project to one floor
-    /// location. Work: one pass gathering sums, heights, the wrap's start and the octagon,
-    /// one filtering pass, the far-point test, and the wrap (at most `HULL_CAPACITY + 1`
-    /// passes over the filter's candidates, or over every point when it gives up); when every
-    /// point reaches the push height the contact part reuses them (at most 16 passes over
-    /// the candidates more), else [`Hull::inner_of_points_above`] passes again. At most
-    /// `O(points * (HULL_CAPACITY + CONTACT_CAPACITY))`.
+    /// A slot to build a footprint into ([`Self::build`]): zeros and no vertices.
+    pub(crate) const EMPTY: Self = Self {
+        centroid: [0.0; 3],
+        bottom_height: 0.0,
+        top_height: 0.0,
+        radius: 0.0,
+        point_count: 0,
+        hull: Hull::EMPTY,
+        contact_height: 0.0,
+        contact: Hull::EMPTY,
+        axis_support: [0.0; 4],
+    };
+
+    /// [`Self::build`] as a value.
+    #[cfg(test)]
     pub(crate) fn from_points(points: &[[f32; 3]], config: &Config) -> Option<Self> {
-        let survey = Survey::of(points)?;
+        let mut f = Self::EMPTY;
+        f.build(points, config).then_some(f)
+    }
+
+    /// Reduces validated, finite points (at least two) to a footprint whose contact part is
+    /// for the push height `config` gives it, written into `self` (the scene's slot, so the
+    /// footprint is built in place, never returned and copied); false, with `self` left
+    /// partly written, if they all project to one floor location. Work: one pass gathering
+    /// sums, heights, the wrap's start and the octagon, one filtering pass, the far-point
+    /// test, and the wrap (at most `HULL_CAPACITY + 1` passes over the filter's candidates,
+    /// or over every point when it gives up); when every point reaches the push height the
+    /// contact part reuses them (at most 16 passes over the candidates more), else
+    /// [`Hull::inner_of_points_above_into`] passes again. At most
+    /// `O(points * (HULL_CAPACITY + CONTACT_CAPACITY))`.
+    pub(crate) fn build(&mut self, points: &[[f32; 3]], config: &Config) -> bool {
+        let Some(survey) = Survey::of(points) else {
+            return false;
+        };
         let (sum, bottom, top) = (survey.sum, survey.bottom, survey.top);
         let contact_height = crate::clearance::height_for_top(top, config).unwrap_or(top);
-        let (hull, shared) = Hull::from_survey(points, &survey, bottom >= contact_height)?;
+        let all_reach = bottom >= contact_height;
+        let Some(shared) = Hull::from_survey_into(
+            points,
+            &survey,
+            all_reach,
+            &mut self.hull,
+            &mut self.contact,
+        ) else {
+            return false;
+        };
+        // The highest point is at or above `contact_height` (at most `top`), so it exists.
+        if !shared && !Hull::inner_of_points_above_into(points, contact_height, &mut self.contact) {
+            return false;
+        }
         let n = points.len() as f32;
         let centroid = [sum[0] / n, sum[1] / n, sum[2] / n];
-        let radius = hull
+        let hull = &self.hull;
+        self.radius = hull
             .vertices()
             .iter()
             .map(|v| crate::geometry::norm(V2::new(v[0] - centroid[0], v[1] - centroid[1])))
             .fold(0.0, f32::max);
-        let contact = match shared {
-            Some(part) => part,
-            // The highest point is at or above `contact_height` (at most `top`), so it exists.
-            None => Hull::inner_of_points_above(points, contact_height)?,
-        };
-        Some(Self {
-            centroid,
-            bottom_height: bottom,
-            top_height: top,
-            radius,
-            point_count: points.len() as u32,
-            contact_height,
-            contact,
-            axis_support: [
-                hull.support(V2::new(-1.0, 0.0)),
-                hull.support(V2::new(1.0, 0.0)),
-                hull.support(V2::new(0.0, -1.0)),
-                hull.support(V2::new(0.0, 1.0)),
-            ],
-            hull,
-        })
+        self.axis_support = [
+            hull.support(V2::new(-1.0, 0.0)),
+            hull.support(V2::new(1.0, 0.0)),
+            hull.support(V2::new(0.0, -1.0)),
+            hull.support(V2::new(0.0, 1.0)),
+        ];
+        self.centroid = centroid;
+        self.bottom_height = bottom;
+        self.top_height = top;
+        self.point_count = points.len() as u32;
+        self.contact_height = contact_height;
+        true
     }
 
     /// The hull's support values `[-x, +x, -y, +y]` (m): `-min x`, `max x`, `-min y`, `max y`.

@@ -3,22 +3,30 @@
 
 use super::Hull;
 
-/// Gift wrapping from the hull vertex `start`: the exact hull of `points` when it closes
-/// within `N` vertices, else `None`. At most `N + 1` passes over `points`.
-// Not inlined into the footprint build: its output buffer takes stack only while it runs.
+/// Gift wrapping from the hull vertex `start` into `out`: true when the exact hull of
+/// `points` closes within `N` vertices, else false (and `out` holds a partial wrap). At most
+/// `N + 1` passes over `points`. Written into the caller's hull, so no polygon is returned
+/// and copied.
+// Not inlined into the footprint build: its state takes stack only while it runs.
 #[inline(never)]
-pub(super) fn wrap<const N: usize>(
+pub(super) fn wrap_into<const N: usize>(
     points: impl Iterator<Item = [f32; 2]> + Clone,
     start: [f32; 2],
-) -> Option<Hull<N>> {
-    let mut vertices = heapless::Vec::new();
+    out: &mut Hull<N>,
+) -> bool {
+    let vertices = &mut out.vertices;
+    vertices.clear();
     let mut current = start;
     for _ in 0..=N {
-        vertices.push(current).ok()?;
+        if vertices.push(current).is_err() {
+            return false;
+        }
         // Next vertex: every other point lies to the left of current -> next; among
         // collinear candidates take the farthest so collinear points are skipped.
         let mut rest = points.clone();
-        let mut next = rest.by_ref().find(|&q| q != current)?;
+        let Some(mut next) = rest.by_ref().find(|&q| q != current) else {
+            return false;
+        };
         // `next - current`, kept rather than recomputed per point (the same values).
         let (mut ax, mut ay) = (next[0] - current[0], next[1] - current[1]);
         for q in rest {
@@ -31,11 +39,21 @@ pub(super) fn wrap<const N: usize>(
             }
         }
         if next == start {
-            return Some(Hull { vertices });
+            return true;
         }
         current = next;
     }
-    None
+    false
+}
+
+/// [`wrap_into`] as a value: the exact hull, or `None`.
+#[cfg(test)]
+pub(super) fn wrap<const N: usize>(
+    points: impl Iterator<Item = [f32; 2]> + Clone,
+    start: [f32; 2],
+) -> Option<Hull<N>> {
+    let mut hull = Hull::EMPTY;
+    wrap_into(points, start, &mut hull).then_some(hull)
 }
 
 /// Most points [`wrap_candidates`] keeps: 512 B of stack. A cluster with more points outside
@@ -61,6 +79,7 @@ pub(super) fn wrap_candidates(
 }
 
 /// [`wrap_candidates`] over any pass-again iterator of points (the contact part's filter).
+#[cfg(test)]
 pub(super) fn wrap_candidates_of<'a>(
     points: impl Iterator<Item = &'a [f32; 3]> + Clone,
 ) -> Option<heapless::Vec<[f32; 2], CANDIDATE_CAPACITY>> {
@@ -114,6 +133,7 @@ impl Octagon {
 
     /// The points of `points` (those the octagon was built from) not deeper than
     /// [`CANDIDATE_MARGIN`] inside it, in order: see [`wrap_candidates`]. One pass.
+    #[cfg(test)]
     pub(super) fn candidates<'a>(
         &self,
         points: impl Iterator<Item = &'a [f32; 3]>,

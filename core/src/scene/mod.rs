@@ -104,11 +104,19 @@ impl<const K: usize, const P: usize> Scene<K, P> {
                 return Err(SceneError::ClusterOutsideBin { cluster, point });
             }
         }
-        let footprint = Footprint::from_points(points, &self.config)
-            .ok_or(SceneError::DegenerateCluster { cluster })?;
+        // Built in its slot: a footprint is about 440 bytes, and a copy of it on this
+        // call's stack would be most of the build's stack.
         self.footprints
-            .push(footprint)
+            .push(Footprint::EMPTY)
             .map_err(|_| SceneError::TooManyClusters { capacity: K })?;
+        let built = match self.footprints.last_mut() {
+            Some(slot) => slot.build(points, &self.config),
+            None => false,
+        };
+        if !built {
+            self.footprints.truncate(cluster);
+            return Err(SceneError::DegenerateCluster { cluster });
+        }
         trace!("cluster {} added", cluster);
         Ok(cluster)
     }
