@@ -392,3 +392,14 @@ fn points_just_inside_the_tolerance_are_kept() {
     edge[1][0] = 0.5 + OUTSIDE_TOLERANCE * 0.5;
     assert_eq!(s.add_cluster(&edge), Ok(0));
 }
+
+#[test]
+fn a_scene_keeps_the_configuration_it_was_built_for() {
+    let config = Config {
+        push_height_fraction: 0.5,
+        collision_margin: 0.004,
+        ..Config::default()
+    };
+    let s = Scene::<2, 8>::with_config(BIN, Pusher::default(), &config).unwrap();
+    assert_eq!(s.config(), &config);
+}
