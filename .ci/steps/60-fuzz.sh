@@ -19,14 +19,17 @@ fi
 cd fuzz
 targets=(plan_bytes ply pcd tiff scene_json bag)
 build="${CARGO_TARGET_DIR:-target}"
+[[ $build == /* ]] || build="$PWD/$build"
 # Overflow checks on: an arithmetic overflow in a parser is a finding too.
 cargo +nightly fuzz build --debug-assertions
-# plan_bytes again without comparison tracing (-sanitizer-coverage-trace-compares), in a
-# target directory of its own: with it, 44 % of the time goes to the callbacks of the
-# planner's integer compares (loop bounds, option tags: nothing the input bytes steer); without
-# it the target runs 3 times as fast at the same coverage (measured in fuzz/README.md).
-cargo +nightly fuzz build --debug-assertions --no-trace-compares \
-  --target-dir "$build/no-trace-compares" plan_bytes
+# plan_bytes is the package in core/, which depends on budge alone, built without comparison
+# tracing (-sanitizer-coverage-trace-compares) in a target directory of its own: with it,
+# 44 % of the time goes to the callbacks of the planner's integer compares (loop bounds,
+# option tags: nothing the input bytes steer); without it the target runs 3 times as fast at
+# the same coverage (measured in fuzz/README.md). Its own package keeps this second build
+# to the core's few dependencies instead of the host's.
+cargo +nightly fuzz build --fuzz-dir core --debug-assertions --no-trace-compares \
+  --target-dir "$build/core" plan_bytes
 host="$(rustc +nightly -vV | sed -n 's/^host: //p')"
 summary=()
 for t in "${targets[@]}"; do
@@ -36,7 +39,7 @@ for t in "${targets[@]}"; do
   echo "--- fuzz $t for ${seconds}s"
   # The built libFuzzer binary directly: `cargo fuzz run` would re-check the build each time.
   binary="$build/$host/release/$t"
-  [[ $t == plan_bytes ]] && binary="$build/no-trace-compares/$host/release/$t"
+  [[ $t == plan_bytes ]] && binary="$build/core/$host/release/$t"
   if ! "$binary" "$work" "seeds/$t" -max_total_time="$seconds" -timeout=20 \
       -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="artifacts/$t/" >"$log" 2>&1; then
     tail -n 40 "$log" >&2

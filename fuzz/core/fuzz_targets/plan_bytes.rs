@@ -12,8 +12,12 @@
 #![no_main]
 
 use budge::{Bin, Config, Planner, Policy, Pusher};
-use budge_host::capacity::{HostScene, MAX_CLUSTERS};
 use libfuzzer_sys::fuzz_target;
+
+/// The host's capacities (`budge_host::capacity`: 16 clusters of up to 1024 points), the
+/// scenes every host entry point builds; written out so this target depends on `budge` alone.
+const MAX_CLUSTERS: usize = 16;
+type HostScene = budge::Scene<MAX_CLUSTERS, 1024>;
 
 struct Bytes<'a>(&'a [u8]);
 
