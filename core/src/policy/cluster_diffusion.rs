@@ -11,9 +11,10 @@
 
 use super::{footprint_gap, Best, Context, PlanError, Policy, PushAction};
 use crate::clearance::{self, Strictness};
-use crate::geometry::{cosine, unit, V2};
+use crate::geometry::{cosine, norm, unit, V2};
 
-/// Work: `n²/2` GJKs for the gaps, at most `n - 1` merge rounds of `n²/2` comparisons, at
+/// Work: at most `n²/2` GJKs for the gaps (pairs whose bounding circles or boxes keep them
+/// apart by the link gap need none), at most `n - 1` merge rounds of `n²/2` comparisons, at
 /// most `n` free-space searches, `n` candidates and checks. Stack: an `n x n` gap table of
 /// `K² f32`.
 pub(super) fn plan<const K: usize, const P: usize>(
@@ -22,12 +23,22 @@ pub(super) fn plan<const K: usize, const P: usize>(
     let fs = ctx.scene.footprints();
     let n = fs.len();
     let label = cluster_labels(ctx);
-    let labels = label.get(..n).unwrap_or(&[]);
-    let clustered = (0..n).any(|i| members(labels, at(labels, i)) > 1);
+    // Per cluster label (its smallest member index): member count and the sum of the
+    // members' centroids, added in index order (the order the mean is defined by).
+    let mut size = [0u16; K];
+    let mut sum = [V2::zeros(); K];
+    for (f, &l) in fs.iter().zip(&label) {
+        if let (Some(c), Some(m)) = (size.get_mut(l), sum.get_mut(l)) {
+            *c = c.saturating_add(1);
+            *m += f.centre();
+        }
+    }
+    let members = |l: usize| size.get(l).copied().unwrap_or(0);
+    let clustered = label.iter().take(n).any(|&l| members(l) > 1);
     let mut best = Best::new(Policy::ClusterDiffusion);
     for (i, f) in fs.iter().enumerate() {
-        let l = at(labels, i);
-        if clustered && members(labels, l) < 2 {
+        let l = at(&label, i);
+        if clustered && members(l) < 2 {
             continue;
         }
         if !clustered {
@@ -40,15 +51,8 @@ pub(super) fn plan<const K: usize, const P: usize>(
             continue;
         }
         // Step 1: the cluster's centroid m, mean of its members' centroids.
-        let mut m = V2::zeros();
-        let mut count = 0.0f32;
-        for (k, o) in fs.iter().enumerate() {
-            if at(labels, k) == l {
-                m += o.centre();
-                count += 1.0;
-            }
-        }
-        m /= count;
+        let Some(&total) = sum.get(l) else { continue };
+        let m = total / f32::from(members(l));
         // Step 2: m → c; skip an object sitting on its cluster's centroid.
         let Some(dir) = unit(f.centre() - m) else {
             continue;
@@ -75,24 +79,45 @@ pub(super) fn plan<const K: usize, const P: usize>(
     best.finish()
 }
 
+/// Slack (m) on the bounds that spare a gap's GJK: a pair is left unlinked without one only
+/// when its bounding circles or boxes are a millimetre farther apart than the link gap,
+/// far above the rounding of the bounds and of GJK's answer.
+const LINK_SLACK: f32 = 1.0e-3;
+
 /// Step 1: the cluster label of each object (the smallest member index), linking the pair
 /// at the smallest footprint gap under `cluster_link_gap` whose clusters together hold at
 /// most `max_cluster_size` objects, until no pair links. Entries past `n` are unused.
+///
+/// A GJK gap is the distance between two points of the hulls, so never below the gap of
+/// their bounding circles or axis-aligned boxes: a pair those keep beyond the link gap
+/// cannot link and needs no GJK (its gap is left infinite).
 pub(super) fn cluster_labels<const K: usize, const P: usize>(
     ctx: &Context<'_, K, P>,
 ) -> [usize; K] {
     let fs = ctx.scene.footprints();
     let n = fs.len();
+    let link = ctx.config.cluster_link_gap;
     let mut gaps = [[f32::INFINITY; K]; K];
     for (i, a) in fs.iter().enumerate() {
+        let [a_lo_x, a_hi_x, a_lo_y, a_hi_y] = a.axis_support();
         for (j, b) in fs.iter().enumerate().skip(i + 1) {
+            let circles = norm(a.centre() - b.centre()) - a.radius - b.radius;
+            let [b_lo_x, b_hi_x, b_lo_y, b_hi_y] = b.axis_support();
+            let boxes = (-b_lo_x - a_hi_x)
+                .max(-a_lo_x - b_hi_x)
+                .max(-b_lo_y - a_hi_y)
+                .max(-a_lo_y - b_hi_y);
+            if circles.max(boxes) - LINK_SLACK >= link {
+                continue;
+            }
             let g = footprint_gap(a, b);
             set(&mut gaps, i, j, g);
             set(&mut gaps, j, i, g);
         }
     }
-    // Cluster label of each object: the smallest member index.
+    // Cluster label of each object: the smallest member index; and each label's size.
     let mut label = [0usize; K];
+    let mut size = [1usize; K];
     for (i, l) in label.iter_mut().enumerate() {
         *l = i;
     }
@@ -101,22 +126,22 @@ pub(super) fn cluster_labels<const K: usize, const P: usize>(
         let mut merge: Option<(usize, usize, f32)> = None;
         for i in 0..n {
             for j in (i + 1)..n {
-                let (li, lj) = (at(&label, i), at(&label, j));
-                if li == lj {
+                // The cheap test first: most pairs are not below the link gap.
+                let g = get(&gaps, i, j);
+                if !(g < link && merge.is_none_or(|(_, _, best)| g < best)) {
                     continue;
                 }
-                let g = get(&gaps, i, j);
-                let live = label.get(..n).unwrap_or(&[]);
-                let size = members(live, li) + members(live, lj);
-                if g < ctx.config.cluster_link_gap
-                    && size <= max_size
-                    && merge.is_none_or(|(_, _, best)| g < best)
-                {
+                let (li, lj) = (at(&label, i), at(&label, j));
+                if li != lj && at(&size, li).saturating_add(at(&size, lj)) <= max_size {
                     merge = Some((li.min(lj), li.max(lj), g));
                 }
             }
         }
         let Some((keep, gone, _)) = merge else { break };
+        let joined = at(&size, keep).saturating_add(at(&size, gone));
+        if let Some(s) = size.get_mut(keep) {
+            *s = joined;
+        }
         for l in label.iter_mut().take(n) {
             if *l == gone {
                 *l = keep;
@@ -125,10 +150,6 @@ pub(super) fn cluster_labels<const K: usize, const P: usize>(
     }
 
     label
-}
-
-fn members(labels: &[usize], l: usize) -> usize {
-    labels.iter().filter(|&&x| x == l).count()
 }
 
 fn at(labels: &[usize], i: usize) -> usize {

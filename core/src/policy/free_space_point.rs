@@ -5,6 +5,7 @@ use super::Context;
 use crate::clearance;
 use crate::config::Proximity;
 use crate::geometry::{clamp, norm, shift, LENGTH_EPS, V2};
+use parry2d::shape::SupportMap;
 
 impl<const K: usize, const P: usize> Context<'_, K, P> {
     /// §V: the free-space point p_i of cluster `i`, maximising the minimum distance from the
@@ -159,15 +160,22 @@ impl<const K: usize, const P: usize> Context<'_, K, P> {
             if box_gap - PRUNE_SLACK >= clear {
                 continue;
             }
-            // And their separation along the line between the centres, exact for the
-            // hulls: nearly the gap itself for round footprints, where circles and boxes
-            // leave every GJK of a stacked heap to run.
+            // And the two hulls' extreme points along the line between the centres: their
+            // separation along it (exact for the hulls: nearly the gap itself for round
+            // footprints, where circles and boxes leave every GJK of a stacked heap to run)
+            // bounds the gap from below, and their distance from above (both are points of
+            // the shapes), so the score may fall to the bar without a GJK.
             if between > LENGTH_EPS {
                 let axis = (o.centre() - p) / between;
-                let front = f.hull.support(axis) + axis.dot(&offset);
-                let rear = -o.hull.support(-axis);
-                if rear - front - PRUNE_SLACK >= clear {
+                let front = f.hull.local_support_point(&axis).coords + offset;
+                let rear = o.hull.local_support_point(&-axis).coords;
+                let apart = rear - front;
+                if apart.dot(&axis) - PRUNE_SLACK >= clear {
                     continue;
+                }
+                let above = (norm(apart) * GJK_UPPER_FACTOR + PRUNE_SLACK).min(clear);
+                if above - penalty <= bar {
+                    return above - penalty;
                 }
             }
             clear = clear.min(clearance::gap(&shift(-offset), &f.hull, &o.hull));
