@@ -161,11 +161,7 @@ impl Camera {
             targets.push((iso, Box::new(c), PixelLabel::Bin, aabb));
         }
         for (o, s) in state.objects.iter().zip(shapes) {
-            let q = o.rotation;
-            let rot = rapier3d::na::UnitQuaternion::new_normalize(rapier3d::na::Quaternion::new(
-                q[3], q[0], q[1], q[2],
-            ));
-            let iso = Isometry::from_parts(o.translation.into(), rot);
+            let iso = o.pose();
             let aabb = s.shape.compute_aabb(&iso).loosened(1e-4);
             targets.push((iso, s.shape.clone_dyn(), PixelLabel::Object(o.id), aabb));
         }

@@ -162,6 +162,14 @@ impl ObjectState {
         }
     }
 
+    /// The object's pose, local to bin frame, as an isometry (the rotation normalised).
+    pub fn pose(&self) -> rapier3d::na::Isometry3<f32> {
+        let [x, y, z, w] = self.rotation;
+        let rot =
+            rapier3d::na::UnitQuaternion::new_normalize(rapier3d::na::Quaternion::new(w, x, y, z));
+        rapier3d::na::Isometry3::from_parts(self.translation.into(), rot)
+    }
+
     fn check(&self) -> Result<(), String> {
         let finite = self
             .translation

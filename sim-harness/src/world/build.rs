@@ -80,11 +80,7 @@ impl World {
 
     /// Adds a dynamic object at its saved pose and velocity.
     pub fn add_object(&mut self, o: ObjectState, shape: &ObjectShape) -> Result<(), SimError> {
-        let q = o.rotation;
-        let rot = rapier3d::na::UnitQuaternion::new_normalize(rapier3d::na::Quaternion::new(
-            q[3], q[0], q[1], q[2],
-        ));
-        let iso = Isometry::from_parts(o.translation.into(), rot);
+        let iso = o.pose();
         let mut body = RigidBodyBuilder::dynamic()
             .pose(iso)
             .linvel(o.linvel.into())
