@@ -8,7 +8,8 @@
 //! renders the heap as the overhead depth camera sees it (the host's [`budge_host::cloud::Cloud`] plus per-pixel ids);
 //! [`scan`] segments a render with the host's pipeline, as a real cell does;
 //! [`truth`] turns a heap into the core's clusters; [`picture`] draws states and pushes;
-//! [`geometry`] gives the grasp oracle per-object world-frame geometry; [`cli`] holds the
+//! [`geometry`] gives the grasp oracle per-object world-frame geometry; [`settle_sweep`] counts
+//! how heaps and pushes settle on a mesh set (the `settle_sweep` example); [`cli`] holds the
 //! subcommands as library functions.
 //!
 //! Frames and units: bin frame, metres, z up, floor at z = 0.
@@ -29,6 +30,7 @@ pub mod objects;
 pub mod picture;
 pub mod push;
 pub mod scan;
+pub mod settle_sweep;
 pub mod state;
 pub mod study;
 pub mod truth;
