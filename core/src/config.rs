@@ -23,6 +23,13 @@ pub enum TargetAtWall {
     /// `min_push_travel` past contact). The default: a push into a wall moves nothing and
     /// jams a real robot. The paper does not do this.
     Stop,
+    /// As [`TargetAtWall::Stop`], and every footprint the target pushes ahead of it (the
+    /// chain its carried hull meets, and theirs in turn) stops `collision_margin` short of
+    /// the walls too: a push into a neighbour that lies against a wall jams as well. Not the
+    /// default: it shortens one of the promise corpus' 75 stalled pushes (still stalled) and
+    /// refuses none, and it costs up to `n (n - 1)` more GJK sweeps per candidate (README, "What the
+    /// clearance checker promises").
+    StopChain,
     /// The paper's behaviour: a push is clipped only so that the pusher stays in the bin, and
     /// may drive its target into a wall.
     Ignore,

@@ -83,10 +83,12 @@ class Proximity(enum.Enum):
 
 class TargetAtWall(enum.Enum):
     """Whether a push stops its target short of the walls (STOP, the default) or may drive
-    it into them as in the paper (IGNORE)."""
+    it into them as in the paper (IGNORE); STOP_CHAIN also stops every footprint the target
+    pushes ahead of it."""
 
     STOP = 0
     IGNORE = 1
+    STOP_CHAIN = 2
 
 class Policy(enum.Enum):
     """The five push policies of §V, in the core's order."""

@@ -3,7 +3,7 @@
 
 use super::distance::{gap, pusher_shape, time_of_impact};
 use super::height::{is_obstacle, MIN_FINGER_OVERLAP};
-use super::walls::{footprint_room, pusher_inside};
+use super::walls::{chain_room, footprint_room, pusher_inside};
 use super::{Contact, Inadmissible, Strictness};
 use crate::config::{Config, TargetAtWall};
 use crate::footprint::Footprint;
@@ -91,10 +91,23 @@ pub fn check<const K: usize, const P: usize>(
     if length - contact < config.min_push_travel - LENGTH_EPS {
         return Err(Inadmissible::TooShort);
     }
+    let past = length - contact;
     if config.target_at_wall == TargetAtWall::Stop
-        && length - contact > footprint_room(scene.bin(), goal, dir, margin) + LENGTH_EPS
+        && past > footprint_room(scene.bin(), goal, dir, margin) + LENGTH_EPS
     {
         return Err(Inadmissible::TargetIntoWall);
+    }
+    if config.target_at_wall == TargetAtWall::StopChain {
+        let (room, stopped_by) = chain_room(scene, target, dir, margin, past);
+        if past > room + LENGTH_EPS {
+            return Err(if stopped_by == target {
+                Inadmissible::TargetIntoWall
+            } else {
+                Inadmissible::PushesIntoWall {
+                    cluster: stopped_by,
+                }
+            });
+        }
     }
     if strictness == Strictness::Full {
         for (j, f) in footprints.iter().enumerate() {

@@ -16,7 +16,14 @@
 //! 3. it reaches the target and travels at least `min_push_travel` past first contact, and
 //! 4. the first obstacle it meets along the sweep is the target, and
 //! 5. with [`TargetAtWall::Stop`](crate::TargetAtWall::Stop) (the default), the target's footprint, carried along the
-//!    push from first contact to the end, stays `collision_margin` inside the walls.
+//!    push from first contact to the end, stays `collision_margin` inside the walls, and so
+//!    does every footprint it pushes ahead of it: the carried target meets a footprint (their
+//!    hulls translated along the push), which is carried from there on and may meet others
+//!    in turn. Footprints that overlap by more than 5 mm along the push lie on one another
+//!    and do not join the chain. The paper checks none of this
+//!    ([`TargetAtWall::Ignore`](crate::TargetAtWall::Ignore)); the chain is a rigid,
+//!    straight-line model of what a force-limited pusher jams against a wall, and cannot know
+//!    friction: a neighbour wedged beside the target, or one resting on it, still holds it.
 //!
 //! First contact with the target (conditions 3 and 4) is found on its contact part
 //! ([`Footprint::contact`](crate::Footprint::contact)), the points at or above the push height the fingers can meet, so
@@ -48,7 +55,7 @@ pub use check::check;
 pub(crate) use distance::{gap, time_of_impact};
 pub(crate) use height::height_for_top;
 pub use height::push_height;
-pub(crate) use walls::{footprint_room, max_travel};
+pub(crate) use walls::{chain_room, footprint_room, max_travel};
 
 /// Why a push is not admissible.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -81,8 +88,16 @@ pub enum Inadmissible {
         cluster: usize,
     },
     /// The push would carry the target's footprint closer than `collision_margin` to a wall
-    /// (checked with [`TargetAtWall::Stop`](crate::TargetAtWall::Stop)).
+    /// (checked with [`TargetAtWall::Stop`](crate::TargetAtWall::Stop) and
+    /// [`TargetAtWall::StopChain`](crate::TargetAtWall::StopChain)).
     TargetIntoWall,
+    /// The push would carry this cluster's footprint, which the target pushes ahead of it
+    /// (directly or through others), closer than `collision_margin` to a wall (checked with
+    /// [`TargetAtWall::StopChain`](crate::TargetAtWall::StopChain)).
+    PushesIntoWall {
+        /// The cluster's index.
+        cluster: usize,
+    },
 }
 
 impl fmt::Display for Inadmissible {
@@ -104,6 +119,9 @@ impl fmt::Display for Inadmissible {
                 write!(f, "the sweep meets cluster {cluster} before the target")
             }
             Self::TargetIntoWall => f.write_str("the push carries the target into a wall"),
+            Self::PushesIntoWall { cluster } => {
+                write!(f, "the target pushes cluster {cluster} into a wall")
+            }
         }
     }
 }

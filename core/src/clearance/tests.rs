@@ -1,6 +1,6 @@
 use super::distance::{gap, pusher_shape, time_of_impact};
 use super::height::{is_obstacle, MIN_FINGER_OVERLAP};
-use super::walls::{corners, footprint_room, max_travel};
+use super::walls::{chain_room, corners, footprint_room, max_travel};
 use super::*;
 use crate::config::{Config, TargetAtWall};
 use crate::geometry::{norm, pose, unit, xy, LENGTH_EPS, V2};
@@ -122,6 +122,10 @@ fn each_reason_reads_as_a_sentence() {
         (
             Inadmissible::TargetIntoWall,
             "the push carries the target into a wall",
+        ),
+        (
+            Inadmissible::PushesIntoWall { cluster: 1 },
+            "the target pushes cluster 1 into a wall",
         ),
     ];
     for (reason, text) in reasons {
@@ -564,4 +568,77 @@ fn a_push_above_the_scenes_push_height_is_met_on_the_whole_footprint() {
         (contact.travel_to_contact - 0.09).abs() < 1e-5,
         "{contact:?}"
     );
+}
+
+/// A 4 x 4 cm box, 4 cm tall, centred at `(x, 0.2)`.
+fn box_at(x: f32) -> [[f32; 3]; 4] {
+    square(x, 0.2, 0.02, 0.04)
+}
+
+#[test]
+fn a_neighbour_lying_near_a_wall_ahead_of_the_target_stops_the_push() {
+    // Target 0 spans x 0.38..0.42; box 1 lies 1 cm ahead of it, its far face 3 cm from the
+    // x = 0.5 wall.
+    let s = scene(&[box_at(0.40), box_at(0.45)]);
+    let stop = Config {
+        target_at_wall: TargetAtWall::StopChain,
+        ..Config::default()
+    };
+    let paper = Config {
+        target_at_wall: TargetAtWall::Ignore,
+        ..stop
+    };
+    // Lowered 3 mm behind the target, pushed 5 cm: 4.7 cm of carry. The target alone has
+    // 7.7 cm of room, the chain 1 cm + 3 cm - 3 mm = 3.7 cm.
+    let (start, end) = ([0.369, 0.2, 0.02], [0.419, 0.2, 0.02]);
+    let (room, by) = chain_room(&s, 0, V2::x(), stop.collision_margin, 1.0);
+    assert!((room - 0.037).abs() < 1e-4, "{room}");
+    assert_eq!(by, 1);
+    assert_eq!(
+        check(&s, &stop, 0, start, end, Strictness::Full),
+        Err(Inadmissible::PushesIntoWall { cluster: 1 })
+    );
+    // The paper's way and the default (the target alone stopped short) admit it; so does
+    // the push shortened to the chain's room.
+    assert!(check(&s, &Config::default(), 0, start, end, Strictness::Full).is_ok());
+    assert!(check(&s, &paper, 0, start, end, Strictness::Full).is_ok());
+    let short = [0.369 + 0.003 + 0.037 - 1e-4, 0.2, 0.02];
+    assert!(check(&s, &stop, 0, start, short, Strictness::Full).is_ok());
+    // Pushed away from the wall nothing is ahead: the target's own room, to x = 0.
+    let (back, by) = chain_room(&s, 0, -V2::x(), stop.collision_margin, 1.0);
+    assert!((back - (0.38 - 0.003)).abs() < 1e-4, "{back}");
+    assert_eq!(by, 0);
+}
+
+#[test]
+fn the_chain_passes_through_every_footprint_it_meets() {
+    // Three boxes in a row toward the x = 0.5 wall, 5 mm apart, the last one's face 4.5 cm
+    // from it: the chain has 5 mm + 5 mm + 4.5 cm - 3 mm = 5.2 cm.
+    let s = scene(&[box_at(0.345), box_at(0.39), box_at(0.435)]);
+    let (room, by) = chain_room(&s, 0, V2::x(), 0.003, 1.0);
+    assert!((room - 0.052).abs() < 1e-4, "{room}");
+    assert_eq!(by, 2);
+    // Asked for less than the chain's room, it answers at least that much.
+    let (enough, _) = chain_room(&s, 0, V2::x(), 0.003, 0.004);
+    assert!(enough >= 0.004, "{enough}");
+    // A box beside the target, 1 cm outside the band it sweeps, does not join.
+    let beside = scene(&[box_at(0.345), square(0.435, 0.25, 0.02, 0.04)]);
+    let (room, by) = chain_room(&beside, 0, V2::x(), 0.003, 1.0);
+    assert!((room - (0.5 - 0.365 - 0.003)).abs() < 1e-4, "{room}");
+    assert_eq!(by, 0);
+}
+
+#[test]
+fn a_footprint_lying_on_the_target_does_not_join_its_chain() {
+    // Box 1 overlaps the target by 1 cm along the push (it rests on it, or leans over it)
+    // and reaches within 5 cm of the wall: the target carries it or slides under it.
+    let s = scene(&[box_at(0.40), box_at(0.43)]);
+    let (room, by) = chain_room(&s, 0, V2::x(), 0.003, 1.0);
+    assert!((room - (0.5 - 0.42 - 0.003)).abs() < 1e-4, "{room}");
+    assert_eq!(by, 0);
+    // Overlapping by 4 mm, under `STACKED_OVERLAP`, the two touch side by side: it joins.
+    let touching = scene(&[box_at(0.40), box_at(0.436)]);
+    let (room, by) = chain_room(&touching, 0, V2::x(), 0.003, 1.0);
+    assert!((room - (0.5 - 0.456 - 0.003)).abs() < 1e-4, "{room}");
+    assert_eq!(by, 1);
 }

@@ -320,7 +320,8 @@ impl<const K: usize, const P: usize> Context<'_, K, P> {
     /// The push of `target` along unit `dir` through its centroid: lowered `standoff` behind
     /// its footprint, travelling `standoff + length`, shortened to stay in the bin and, with
     /// [`TargetAtWall::Stop`], so that the target carried from contact (at `standoff` or
-    /// later) stops `collision_margin` short of the walls. `None` when the target is too low
+    /// later) stops `collision_margin` short of the walls, and with
+    /// [`TargetAtWall::StopChain`] so does every footprint it pushes ahead of it. `None` when the target is too low
     /// to push or the pusher cannot be placed.
     pub(crate) fn candidate(&self, target: usize, dir: V2, length: f32) -> Option<Candidate> {
         let f = self.scene.footprints().get(target)?;
@@ -339,11 +340,16 @@ impl<const K: usize, const P: usize> Context<'_, K, P> {
             self.config.collision_margin,
         );
         let mut travel = (self.config.standoff + length).min(room);
-        if self.config.target_at_wall == TargetAtWall::Stop {
-            let carried =
-                clearance::footprint_room(self.scene.bin(), f, dir, self.config.collision_margin);
-            travel = travel.min(self.config.standoff + carried);
-        }
+        let margin = self.config.collision_margin;
+        let carried = match self.config.target_at_wall {
+            TargetAtWall::Ignore => f32::INFINITY,
+            TargetAtWall::Stop => clearance::footprint_room(self.scene.bin(), f, dir, margin),
+            TargetAtWall::StopChain => {
+                let limit = travel - self.config.standoff;
+                clearance::chain_room(self.scene, target, dir, margin, limit).0
+            }
+        };
+        travel = travel.min(self.config.standoff + carried);
         if travel.is_nan() || travel <= 0.0 {
             return None;
         }

@@ -46,12 +46,16 @@ pub enum TargetAtWall {
     /// The paper's behaviour: clipped only so the pusher stays in the bin.
     #[pyo3(name = "IGNORE")]
     Ignore,
+    /// As `STOP`, and every footprint the target pushes ahead of it stops short too.
+    #[pyo3(name = "STOP_CHAIN")]
+    StopChain,
 }
 
 impl From<TargetAtWall> for budge::TargetAtWall {
     fn from(t: TargetAtWall) -> Self {
         match t {
             TargetAtWall::Stop => budge::TargetAtWall::Stop,
+            TargetAtWall::StopChain => budge::TargetAtWall::StopChain,
             TargetAtWall::Ignore => budge::TargetAtWall::Ignore,
         }
     }
@@ -61,6 +65,7 @@ impl From<budge::TargetAtWall> for TargetAtWall {
     fn from(t: budge::TargetAtWall) -> Self {
         match t {
             budge::TargetAtWall::Stop => TargetAtWall::Stop,
+            budge::TargetAtWall::StopChain => TargetAtWall::StopChain,
             budge::TargetAtWall::Ignore => TargetAtWall::Ignore,
         }
     }
