@@ -344,11 +344,13 @@ pub fn sunk_depths(world: &World, ids: &[u32]) -> Vec<f32> {
 
 /// How far below the floor an object's lowest point may be before it counts as sunk, metres.
 ///
-/// rapier's contacts are compliant (30 Hz), relative to each body's mass: under the weight of a
-/// heap a light bottom object rests up to ~2.5 mm inside the floor (a 5 g tile under a 100 g
-/// cube, `tests/push.rs`; the 1000-heap study lost two light objects at 3.05 and 3.3 mm).
-/// Stiffer contacts (120 Hz) remove that but settle fewer heaps and tip a box pushed into a wall
-/// unless the pusher backs off (README, "Contact stiffness and sinking").
+/// rapier's contacts are compliant (30 Hz), relative to each contact's effective mass: with the
+/// floor's stiffening off, under the weight of a heap a light bottom object rests up to ~2.5 mm
+/// inside the floor (a 5 g tile under a 100 g cube, `tests/push.rs`; the 1000-heap study lost
+/// two light objects at 3.05 and 3.3 mm), and a body on a thin arm far from its centre of mass
+/// up to 3 mm under its own weight. The default stiffening of loaded and lever-armed floor
+/// contacts (`SimParams::floor_max_stiffening`) holds them within 1 mm in the cases measured
+/// (README, "Contact stiffness and sinking"); this tolerance still flags what goes through.
 pub const SINK_TOLERANCE: f32 = 0.003;
 
 /// Ids of objects outside the bin (centre outside the inner rectangle, or resting on or above

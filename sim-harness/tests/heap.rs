@@ -235,17 +235,18 @@ fn a_seeded_heap_is_pinned_by_its_digest() {
     let h = sample_heap(&lib, &params(4), 2024).unwrap();
     let digest = fnv1a(h.state.to_json().unwrap().as_bytes());
     assert_eq!(digest, GOLDEN, "digest {digest:#018x}");
-    // The physics is pinned apart from the mesh source record: the same state without it has
-    // the digest pinned before the record was added.
+    // The physics is pinned apart from the mesh source record too: the same state without it.
     let mut bare = h.state.clone();
     bare.mesh_source = None;
     let digest = fnv1a(bare.to_json().unwrap().as_bytes());
     assert_eq!(digest, GOLDEN_NO_SOURCE, "digest {digest:#018x}");
 }
 
-const GOLDEN: u64 = 0xdac8_fa93_60ae_784d;
-/// The pin before heap files recorded their mesh source.
-const GOLDEN_NO_SOURCE: u64 = 0xb2e0_0529_b92f_162a;
+// Re-blessed 2026-12-24: floor stiffening by load and lever on by default (`world/floor.rs`)
+// changes how the heap's bottom objects rest.
+const GOLDEN: u64 = 0x8a8d_2a85_ae09_0450;
+/// The same heap's state without its mesh source record.
+const GOLDEN_NO_SOURCE: u64 = 0xad05_eaee_eebe_7c15;
 
 /// The README's hand-written example heap file: short decimals are read as the nearest f32,
 /// and writing the state again and reading it back gives the same bits.

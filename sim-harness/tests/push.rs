@@ -337,13 +337,18 @@ fn tile_under_pushed_cube(sim: SimParams) -> (f32, f32, Option<[f32; 3]>) {
 
 /// A light object under a pushed one: a 5 g tile under a 100 g cube that is pushed into a wall
 /// until the pusher stalls is not lost through the floor (within the sink tolerance, settled and
-/// after the push). rapier's contact softness is a spring relative to each body's own mass, so
-/// at the default 30 Hz the tile rests over 2 mm inside the floor under the cube alone; 120 Hz
-/// contacts hold it within 1 mm.
+/// after the push). rapier's contact softness is a spring relative to each contact's effective
+/// mass, so with the floor's stiffening off (factor 1) the tile rests over 2 mm inside the floor
+/// under the cube alone at 30 Hz; 120 Hz contacts hold it within 1 mm, and so does the default
+/// (30 Hz, floor contacts stiffened by the load, `SimParams::floor_max_stiffening` 30).
 #[test]
 fn a_light_object_under_a_pushed_one_is_not_driven_through_the_floor() {
     use budge_sim::heap::SINK_TOLERANCE;
-    let (settled, pushed, stalled) = tile_under_pushed_cube(SimParams::default());
+    let soft = SimParams {
+        floor_max_stiffening: 1.0,
+        ..SimParams::default()
+    };
+    let (settled, pushed, stalled) = tile_under_pushed_cube(soft);
     assert!(stalled.is_some(), "the push should stall at the wall");
     assert!(
         settled > -SINK_TOLERANCE && pushed > -SINK_TOLERANCE,
@@ -352,18 +357,12 @@ fn a_light_object_under_a_pushed_one_is_not_driven_through_the_floor() {
     assert!(settled < -2e-3 && pushed < -2e-3, "{settled} {pushed}");
     let stiff = SimParams {
         contact_frequency: 120.0,
-        ..SimParams::default()
+        ..soft
     };
     let (settled, pushed, stalled) = tile_under_pushed_cube(stiff);
     assert!(stalled.is_some(), "the push should stall at the wall");
     assert!(settled > -1e-3 && pushed > -1e-3, "{settled} {pushed}");
-    // Floor contacts stiffened by the load (`SimParams::floor_max_stiffening`): the tile rests
-    // about as deep as under its own weight, at the default 30 Hz.
-    let loaded = SimParams {
-        floor_max_stiffening: 30.0,
-        ..SimParams::default()
-    };
-    let (settled, pushed, stalled) = tile_under_pushed_cube(loaded);
+    let (settled, pushed, stalled) = tile_under_pushed_cube(SimParams::default());
     assert!(stalled.is_some(), "the push should stall at the wall");
     assert!(settled > -1e-3 && pushed > -1e-3, "{settled} {pushed}");
 }

@@ -1,21 +1,34 @@
-//! The floor's contact stiffness under load.
+//! The floor's contact stiffness.
 //!
-//! rapier's contact softness is a spring relative to each body's own mass (stiffness
-//! m (2 pi f)^2 at the contacts' natural frequency f), so an object on the floor under its own
-//! weight alone rests the same small depth inside it whatever its mass (about 0.1 mm at 30 Hz),
-//! but one carrying a load sinks in proportion to the load over its own weight: a 5 g tile under
-//! a 100 g cube rests 2.5 mm deep, and light objects at the bottom of a heap are lost through
-//! the floor. A real floor does not give way more under a light object than under a heavy one
-//! carrying the same load. [`FloorContacts`] makes each body's floor contacts 1 + load / weight
-//! times stiffer, the load being what the other bodies press it down with (at the last step),
-//! so every body rests about as deep as it would under its own weight; by scaling the penetration the solver corrects (past
-//! the allowed error), since rapier's correcting velocity is proportional to it. A body under its
-//! own weight alone (factor 1), contacts between objects, with the walls and with the pusher keep
-//! rapier's own softness.
+//! rapier's contact softness is a spring relative to each contact's effective mass (stiffness
+//! m_eff (2 pi f)^2 at the contacts' natural frequency f; the constraint's regularisation is
+//! scaled by its projected mass), so the depth a contact rests at is its load over its
+//! effective mass, not over the body's. Two things make that depth large where a real floor,
+//! whose stiffness does not depend on what stands on it, would not give way:
+//!
+//! - **Load.** A body carrying others presses on the floor with more than its weight: a 5 g
+//!   tile under a 100 g cube rests 2.5 mm deep, and light objects at the bottom of a heap are
+//!   lost through the floor.
+//! - **Lever.** A contact far from the centre of mass of a body with little inertia about it
+//!   has an effective mass m / (1 + m (r x n)' I^-1 (r x n)) far below the body's: held-out
+//!   mesh 954 (8.1 g, 7 g of it in one piece, thin 2-5 mm arms) resting on an arm's tip has
+//!   under a tenth of its mass there, and rests 2.9 mm deep under its own weight alone, rocking
+//!   in a limit cycle of the soft contact.
+//!
+//! [`FloorContacts`] gives every body's floor contacts together the stiffness of its whole mass
+//! carrying the load on it, shared equally: each of a body's n floor contacts is made
+//! (1 + load / weight) (m / m_eff) / n times stiffer, never less stiff than rapier's, by scaling
+//! the penetration the solver corrects (past the allowed error), since rapier's correcting
+//! velocity is proportional to it. A cube flat on the floor (four corners, m / m_eff = 4 at
+//! each) keeps rapier's own softness; so do contacts between objects, with the walls and with
+//! the pusher. The load is what the other bodies (objects, the pusher) press a body down with
+//! at the last step; the floor's own force on it is left out on purpose, so a body bouncing or
+//! rocking on the floor is never stiffened by its own impacts (a version that used it kept
+//! held-out mesh 926 rocking until the cap).
 
 use rapier3d::prelude::*;
 
-/// The physics hook that stiffens loaded bodies' floor contacts (see the module doc).
+/// The physics hook that stiffens bodies' floor contacts (see the module doc).
 pub(super) struct FloorContacts {
     /// The floor's collider.
     pub floor: ColliderHandle,
@@ -23,19 +36,27 @@ pub(super) struct FloorContacts {
     pub allowed_error: f32,
     /// Largest stiffening factor; 1 turns the stiffening off.
     pub max_factor: f32,
-    /// The factor of each body touching the floor that carried a load at the last step (every
-    /// other body has 1).
-    factors: Vec<(RigidBodyHandle, f32)>,
+    /// Each dynamic body touching the floor at the last step: its load factor 1 + load /
+    /// weight and how many floor contacts it had (every other body has factor 1 and none).
+    bodies: Vec<FloorBody>,
+}
+
+/// A body's floor contacts at the last step.
+#[derive(Clone, Copy, Debug)]
+struct FloorBody {
+    handle: RigidBodyHandle,
+    load_factor: f32,
+    contacts: usize,
 }
 
 impl FloorContacts {
-    /// The hook for `floor`, off until [`FloorContacts::update`] finds a loaded body.
+    /// The hook for `floor`, doing nothing until [`FloorContacts::update`] finds a body on it.
     pub fn new(floor: ColliderHandle, allowed_error: f32, max_factor: f32) -> Self {
         Self {
             floor,
             allowed_error,
             max_factor,
-            factors: Vec::new(),
+            bodies: Vec::new(),
         }
     }
 
@@ -44,11 +65,10 @@ impl FloorContacts {
         self.max_factor > 1.0
     }
 
-    /// Sets the factor of each dynamic body touching the floor from the load on it during the
-    /// last step (`dt` seconds long): the downward part of the normal contact forces of
-    /// everything else it touches (objects, the pusher; the floor's own force on it left out, so
-    /// a body bouncing or rocking on the floor alone is never stiffened by its own impacts),
-    /// over its weight under `gravity` m/s^2: factor = 1 + load / weight.
+    /// Records, for each dynamic body touching the floor during the last step (`dt` seconds
+    /// long), its floor contacts and its load factor: 1 + the downward part of the normal
+    /// contact forces of everything else it touches (objects, the pusher; not the floor) over
+    /// its weight under `gravity` m/s^2.
     pub fn update(
         &mut self,
         narrow_phase: &NarrowPhase,
@@ -57,7 +77,7 @@ impl FloorContacts {
         dt: f32,
         gravity: f32,
     ) {
-        self.factors.clear();
+        self.bodies.clear();
         if !self.enabled() {
             return;
         }
@@ -75,13 +95,19 @@ impl FloorContacts {
             };
             let weight = body.mass() * gravity;
             let has_weight = weight.is_finite() && weight > 0.0;
-            if !body.is_dynamic() || !has_weight || self.factors.iter().any(|(b, _)| *b == h) {
+            if !body.is_dynamic() || !has_weight || self.bodies.iter().any(|b| b.handle == h) {
                 continue;
             }
             let mut down = 0.0;
+            let mut contacts = 0;
             for c in body.colliders() {
                 for p in narrow_phase.contact_pairs_with(*c) {
                     if p.collider1 == self.floor || p.collider2 == self.floor {
+                        contacts += p
+                            .manifolds
+                            .iter()
+                            .map(|m| m.data.solver_contacts.len())
+                            .sum::<usize>();
                         continue;
                     }
                     // A pair's normal impulse acts on its second collider.
@@ -90,37 +116,51 @@ impl FloorContacts {
                 }
             }
             let load = (down / dt).max(0.0);
-            let factor = (1.0 + load / weight).min(self.max_factor);
-            if factor > 1.0 {
-                self.factors.push((h, factor));
-            }
+            self.bodies.push(FloorBody {
+                handle: h,
+                load_factor: 1.0 + load / weight,
+                contacts,
+            });
         }
-    }
-
-    fn factor(&self, body: Option<RigidBodyHandle>) -> f32 {
-        body.and_then(|b| self.factors.iter().find(|(h, _)| *h == b))
-            .map_or(1.0, |(_, f)| *f)
     }
 }
 
 impl PhysicsHooks for FloorContacts {
     fn modify_solver_contacts(&self, context: &mut ContactModificationContext) {
-        let body = if context.collider1 == self.floor {
+        let handle = if context.collider1 == self.floor {
             context.rigid_body2
         } else if context.collider2 == self.floor {
             context.rigid_body1
         } else {
             return;
         };
-        let factor = self.factor(body);
-        if factor <= 1.0 {
+        let Some(body) = handle.and_then(|h| context.bodies.get(h)) else {
+            return;
+        };
+        if !body.is_dynamic() {
             return;
         }
+        let last = self.bodies.iter().find(|b| Some(b.handle) == handle);
+        let load_factor = last.map_or(1.0, |b| b.load_factor);
+        // A contact new at this step counts at least this manifold's contacts.
+        let contacts = last
+            .map_or(0, |b| b.contacts)
+            .max(context.solver_contacts.len())
+            .max(1) as f32;
+        let mass = body.mass();
+        let props = body.mass_properties();
+        let normal = *context.normal;
         for contact in context.solver_contacts.iter_mut() {
             // The solver's correcting velocity is (dist + allowed error) times its rate when
             // that is negative; scaling that part alone leaves the allowed error as it is.
             let excess = contact.dist + self.allowed_error;
-            if excess < 0.0 {
+            if excess >= 0.0 {
+                continue;
+            }
+            let arm = (contact.point - props.world_com).cross(&normal);
+            let lever = mass * arm.dot(&(props.effective_world_inv_inertia * arm));
+            let factor = (load_factor * (1.0 + lever) / contacts).min(self.max_factor);
+            if factor.is_finite() && factor > 1.0 {
                 contact.dist = factor * excess - self.allowed_error;
             }
         }

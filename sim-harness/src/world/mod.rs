@@ -5,7 +5,8 @@
 //! force on it, [`poses`] reading the objects' poses back as state.
 //!
 //! Solver settings (checked on this machine for cm-sized objects being pushed): Coulomb friction,
-//! dt = 1/240 s, 10 solver iterations, 0.2 mm allowed penetration, contacts at 30 Hz. rapier is built with
+//! dt = 1/240 s, 10 solver iterations, 0.2 mm allowed penetration, contacts at 30 Hz, floor
+//! contacts stiffened by load and lever up to 30x ([`floor`]). rapier is built with
 //! `enhanced-determinism`, so a world built from the same state steps to the same bits.
 //!
 //! Sleeping: an object below the rest speeds for `sleep_time` is put to sleep by rapier (with

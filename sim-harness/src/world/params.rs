@@ -20,10 +20,12 @@ pub struct SimParams {
     pub contact_frequency: f32,
     /// Damping ratio of the contacts' softness (rapier's default 5).
     pub contact_damping_ratio: f32,
-    /// A body's floor contacts are 1 + load / weight times stiffer, the load being what other
-    /// bodies press it down with, up to this factor, so a light object carrying a heavy one
-    /// sinks about as deep as under its own weight (`world::floor`); 1 leaves rapier's
-    /// mass-relative softness.
+    /// Each of a body's n floor contacts is made (1 + load / weight) (m / m_eff) / n times
+    /// stiffer (never softer), up to this factor: the load being what other bodies press it
+    /// down with and m_eff the contact's effective mass, so a light object carrying a heavy one,
+    /// or a body resting on a thin arm far from its centre of mass, sinks about as deep as a
+    /// compact body under its own weight (`world::floor`); 1 leaves rapier's softness relative
+    /// to each contact's effective mass.
     pub floor_max_stiffening: f32,
     /// Gravity along -z, m/s^2.
     pub gravity: f32,
@@ -67,7 +69,10 @@ impl Default for SimParams {
             // 4x as many (README, "Contact stiffness and sinking").
             contact_frequency: 30.0,
             contact_damping_ratio: 5.0,
-            floor_max_stiffening: 1.0,
+            // 30: a 5 g tile under a 100 g cube (factor 21 by load) rests 0.6 mm deep instead
+            // of 2.5 mm (`tests/push.rs`); more changed nothing measured (README, "Contact
+            // stiffness and sinking").
+            floor_max_stiffening: 30.0,
             gravity: 9.81,
             bin_friction: 0.5,
             rest_linear_speed: 1e-2,
