@@ -25,12 +25,8 @@ impl Bag {
             |f, m| {
                 if m.channel.topic == topic {
                     let data = self.data(f, m, topic, index.get())?;
-                    let tfs = decode_tf_message(&data).map_err(|source| BagError::Message {
-                        path: self.path.clone(),
-                        topic: topic.to_owned(),
-                        index: index.get(),
-                        source,
-                    })?;
+                    let tfs =
+                        decode_tf_message(&data).map_err(self.message_error(topic, index.get()))?;
                     for t in tfs {
                         visit(m.log_time, t);
                     }

@@ -17,12 +17,7 @@ impl Bag {
         units: Units,
     ) -> Result<(Cloud, String, u64), BagError> {
         let (index, logged, data) = self.message(topic, POINT_CLOUD2, selection)?;
-        let err = |source| BagError::Message {
-            path: self.path.clone(),
-            topic: topic.to_owned(),
-            index,
-            source,
-        };
+        let err = self.message_error(topic, index);
         let msg = decode_point_cloud2(&data).map_err(err)?;
         let cloud = msg.to_cloud(units).map_err(err)?;
         Ok((cloud, msg.header.frame_id, logged))
@@ -36,12 +31,7 @@ impl Bag {
         selection: Selection,
     ) -> Result<(Pinhole, u32, u32), BagError> {
         let (index, _, data) = self.message(topic, CAMERA_INFO, selection)?;
-        let err = |source| BagError::Message {
-            path: self.path.clone(),
-            topic: topic.to_owned(),
-            index,
-            source,
-        };
+        let err = self.message_error(topic, index);
         let info = decode_camera_info(&data).map_err(err)?;
         let k = info.k;
         let distortion = if info.d.iter().all(|&d| d == 0.0) {

@@ -10,6 +10,7 @@
 use std::path::{Path, PathBuf};
 
 use super::mcap_index::{Entry, FileIndex, MessageData};
+use super::ros::MessageError;
 use super::{ReadError, Units};
 use crate::cloud::Cloud;
 
@@ -197,6 +198,20 @@ impl Bag {
             }
         }
         Ok(())
+    }
+
+    /// Names message `index` of `topic` in a decoding error: `.map_err(self.message_error(..))`.
+    fn message_error<'e>(
+        &'e self,
+        topic: &'e str,
+        index: usize,
+    ) -> impl Fn(MessageError) -> BagError + Copy + 'e {
+        move |source| BagError::Message {
+            path: self.path.clone(),
+            topic: topic.to_owned(),
+            index,
+            source,
+        }
     }
 
     /// The data of a listed message: a slice of its file, or of its chunk decompressed.
