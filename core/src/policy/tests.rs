@@ -1076,3 +1076,53 @@ fn an_object_exactly_a_millimetre_from_its_free_space_point_sits_on_it() {
     assert_eq!(direction(0.001), None);
     assert_eq!(direction(0.00105), Some((V2::new(1.0, 0.0), 0.00105)));
 }
+
+#[test]
+fn clusters_link_by_their_gap_whatever_the_objects_sizes_order_or_place() {
+    // The pair bounds that spare a link's GJK must never keep a pair under the 5 cm link gap
+    // apart. Three cases, each linked:
+    let labels = |s: &Scene<8, 32>| {
+        let config = Config::default();
+        cluster_diffusion::cluster_labels(&Context {
+            scene: s,
+            config: &config,
+        })
+    };
+    // Two touching boxes in a bin whose coordinates are all negative, where a box bound
+    // with a support's sign lost reads the pair 0.66 m apart.
+    let negative = Bin {
+        min: [-0.6, -0.6],
+        max: [-0.1, -0.2],
+        wall_height: 0.12,
+    };
+    let s = scene_in(
+        negative,
+        &[
+            box_points(-0.35, -0.4, 0.02, 0.02, 0.04),
+            box_points(-0.31, -0.4, 0.02, 0.02, 0.04),
+        ],
+    );
+    assert_eq!(labels(&s)[..2], [0, 0]);
+    // A 4 cm box 4 cm from a 28 cm one: the circles' bound is the centre distance less both
+    // radii (0.20 - 0.028 - 0.198 < 0), not less their ratio (0.20 - 0.14 = 0.06).
+    let room = Bin {
+        min: [0.0, 0.0],
+        max: [1.0, 1.0],
+        wall_height: 0.12,
+    };
+    let s = scene_in(
+        room,
+        &[
+            box_points(0.3, 0.5, 0.02, 0.02, 0.04),
+            box_points(0.5, 0.5, 0.14, 0.14, 0.04),
+        ],
+    );
+    assert_eq!(labels(&s)[..2], [0, 0]);
+    // Object 0 links to object 2 (3 cm), object 1 is 20 cm from both: {0, 2} and {1}.
+    let s = scene(&[
+        box_points(0.09, 0.2, 0.02, 0.02, 0.04),
+        box_points(0.40, 0.2, 0.02, 0.02, 0.04),
+        box_points(0.16, 0.2, 0.02, 0.02, 0.04),
+    ]);
+    assert_eq!(labels(&s)[..3], [0, 1, 0]);
+}
