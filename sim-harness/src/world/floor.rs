@@ -10,10 +10,9 @@
 //!   tile under a 100 g cube rests 2.5 mm deep, and light objects at the bottom of a heap are
 //!   lost through the floor.
 //! - **Lever.** A contact far from the centre of mass of a body with little inertia about it
-//!   has an effective mass m / (1 + m (r x n)' I^-1 (r x n)) far below the body's: held-out
-//!   mesh 954 (8.1 g, 7 g of it in one piece, thin 2-5 mm arms) resting on an arm's tip has
-//!   under a tenth of its mass there, and rests 2.9 mm deep under its own weight alone, rocking
-//!   in a limit cycle of the soft contact.
+//!   has an effective mass m / (1 + m (r x n)' I^-1 (r x n)) below the body's: a thin rod
+//!   resting on its two ends has a quarter of its mass at each, so it rests twice as deep as a
+//!   compact body of the same weight.
 //!
 //! [`FloorContacts`] gives every body's floor contacts together the stiffness of its whole mass
 //! carrying the load on it, shared equally: each of a body's n floor contacts is made
@@ -24,7 +23,10 @@
 //! the pusher. The load is what the other bodies (objects, the pusher) press a body down with
 //! at the last step; the floor's own force on it is left out on purpose, so a body bouncing or
 //! rocking on the floor is never stiffened by its own impacts (a version that used it kept
-//! held-out mesh 926 rocking until the cap).
+//! held-out mesh 926 rocking until the cap). n counts all of the body's solver contacts with
+//! the floor at the last step, speculative ones (within the prediction distance, not touching)
+//! included. Held-out mesh 954 alone on the floor rests up to 3 mm deep at a contact neither
+//! the load nor the lever explains (sim README, "Contact stiffness and sinking").
 
 use rapier3d::prelude::*;
 
