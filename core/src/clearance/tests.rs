@@ -642,3 +642,58 @@ fn a_footprint_lying_on_the_target_does_not_join_its_chain() {
     assert!((room - (0.5 - 0.456 - 0.003)).abs() < 1e-4, "{room}");
     assert_eq!(by, 1);
 }
+
+#[test]
+fn a_lone_target_pushed_as_a_chain_to_exactly_the_wall_margin_is_admissible() {
+    // The exact-margin case above with TargetAtWall::StopChain: a chain of the target alone
+    // has the target's own room (0 + footprint_room, exact), so the same margin passes and
+    // the next wider one is refused for the target itself.
+    let s = scene(&[square(0.44, 0.2, 0.02, 0.04)]);
+    let (start, end) = ([0.35, 0.2, 0.02], [0.452, 0.2, 0.02]);
+    let chain = |collision_margin: f32| Config {
+        collision_margin,
+        target_at_wall: TargetAtWall::StopChain,
+        ..Config::default()
+    };
+    let paper = Config {
+        target_at_wall: TargetAtWall::Ignore,
+        ..Config::default()
+    };
+    let past = check(&s, &paper, 0, start, end, Strictness::Full)
+        .unwrap()
+        .travel_past_contact;
+    let room = |margin: f32| footprint_room(&BIN, &s.footprints()[0], V2::x(), margin);
+    assert_eq!(
+        chain_room(&s, 0, V2::x(), 0.002, past),
+        (room(0.002), 0),
+        "a lone target's chain room is its own"
+    );
+    let guess = (0.5 - 0.46 - past + LENGTH_EPS).to_bits();
+    let exact = (guess - 4000..guess + 4000)
+        .map(f32::from_bits)
+        .find(|&m| past == room(m) + LENGTH_EPS)
+        .expect("a margin exactly at the carry");
+    let at = |m: f32| check(&s, &chain(m), 0, start, end, Strictness::Full);
+    assert!(at(exact).is_ok());
+    let wider = (exact.to_bits()..)
+        .map(f32::from_bits)
+        .find(|&m| past > room(m) + LENGTH_EPS)
+        .unwrap();
+    assert_eq!(at(wider), Err(Inadmissible::TargetIntoWall));
+}
+
+#[test]
+fn a_chain_joins_footprints_by_the_carry_at_which_they_are_met_not_by_index() {
+    // The three-box row above listed from the wall back, and a box out of the way listed
+    // first: the target (index 3) meets box 2 first, then box 1: the same 5.2 cm, stopped by
+    // the box nearest the wall.
+    let s = scene(&[
+        square(0.1, 0.1, 0.02, 0.04),
+        box_at(0.435),
+        box_at(0.39),
+        box_at(0.345),
+    ]);
+    let (room, by) = chain_room(&s, 3, V2::x(), 0.003, 1.0);
+    assert!((room - 0.052).abs() < 1e-4, "{room}");
+    assert_eq!(by, 1);
+}
