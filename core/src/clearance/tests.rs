@@ -697,3 +697,14 @@ fn a_chain_joins_footprints_by_the_carry_at_which_they_are_met_not_by_index() {
     assert!((room - 0.052).abs() < 1e-4, "{room}");
     assert_eq!(by, 1);
 }
+
+#[test]
+fn a_neighbour_off_the_push_line_but_in_the_targets_band_joins_its_chain() {
+    // The near-wall neighbour of the case above moved 3 cm across the push: it still spans
+    // 1 cm of the target's 4 cm band, farther across than the target's radius (2.8 cm) but
+    // within both radii, so the chain meets it and stops 3.7 cm on.
+    let s = scene(&[box_at(0.40), square(0.45, 0.23, 0.02, 0.04)]);
+    let (room, by) = chain_room(&s, 0, V2::x(), 0.003, 1.0);
+    assert!((room - 0.037).abs() < 1e-4, "{room}");
+    assert_eq!(by, 1);
+}

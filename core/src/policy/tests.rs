@@ -1126,3 +1126,34 @@ fn clusters_link_by_their_gap_whatever_the_objects_sizes_order_or_place() {
     ]);
     assert_eq!(labels(&s)[..3], [0, 1, 0]);
 }
+
+#[test]
+fn a_chain_push_is_not_shortened_by_a_footprint_it_never_reaches() {
+    // TargetAtWall::StopChain. The target (x 0.28..0.32) is pushed 5 cm along +x; a long
+    // box lies 5.2 cm ahead of it, its far face 0.5 mm from the wall, inside the 3 mm
+    // margin (its own room -2.5 mm). The push stops 2 mm short of meeting it, so it does not
+    // count: the candidate keeps its full standoff + 5 cm, and the chain for a 5 cm carry is
+    // the target's own room. Asked for a 6 cm carry, the box joins and leaves 4.95 cm.
+    let s = scene(&[
+        box_points(0.30, 0.2, 0.02, 0.02, 0.04),
+        box_points(0.43575, 0.2, 0.06375, 0.02, 0.04),
+    ]);
+    let config = Config {
+        target_at_wall: TargetAtWall::StopChain,
+        ..Config::default()
+    };
+    let c = Context {
+        scene: &s,
+        config: &config,
+    }
+    .candidate(0, V2::new(1.0, 0.0), config.push_length)
+    .unwrap();
+    let travel = c.end[0] - c.start[0];
+    assert!((travel - 0.06).abs() < 1e-6, "{c:?}");
+    let (room, by) = clearance::chain_room(&s, 0, V2::new(1.0, 0.0), 0.003, 0.05);
+    assert!((room - (0.5 - 0.003 - 0.32)).abs() < 1e-4, "{room}");
+    assert_eq!(by, 0);
+    let (room, by) = clearance::chain_room(&s, 0, V2::new(1.0, 0.0), 0.003, 0.06);
+    assert!((room - 0.0495).abs() < 1e-4, "{room}");
+    assert_eq!(by, 1);
+}
