@@ -708,3 +708,18 @@ fn a_neighbour_off_the_push_line_but_in_the_targets_band_joins_its_chain() {
     assert!((room - 0.037).abs() < 1e-4, "{room}");
     assert_eq!(by, 1);
 }
+
+#[test]
+fn of_two_footprints_met_together_the_first_listed_stops_the_chain() {
+    // Two 2 cm boxes side by side, mirrored across the push line, 2 cm ahead of the target:
+    // both join at the same carry with the same room (2 cm + 3.7 cm). Ties go to the first
+    // listed, as everywhere in the planner (the same answer for the same input order).
+    let s = scene(&[
+        box_at(0.40),
+        square(0.45, 0.21, 0.01, 0.04),
+        square(0.45, 0.19, 0.01, 0.04),
+    ]);
+    let (room, by) = chain_room(&s, 0, V2::x(), 0.003, 1.0);
+    assert!((room - 0.057).abs() < 1e-4, "{room}");
+    assert_eq!(by, 1);
+}
