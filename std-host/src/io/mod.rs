@@ -27,7 +27,7 @@ pub(crate) use error::{at, open_file, read_bytes};
 pub use error::{FileError, ReadError};
 pub use format::{ScanFormat, MCAP_MAGIC};
 pub use raster::attach_intrinsics;
-pub(crate) use raster::{compact_unorganised, raster_sides};
+pub(crate) use raster::{check_raster, compact_unorganised, raster_sides};
 pub use scan::{read_scan, read_scan_bytes, ScanOptions};
 pub(crate) use units::to_metres;
 pub use units::{DepthUnits, Units, AUTO_MM_THRESHOLD, DEFAULT_DEPTH_SCALE};

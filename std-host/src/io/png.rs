@@ -5,7 +5,7 @@
 use std::io::Cursor;
 
 use super::tiff::{depth_image_cloud, Pinhole};
-use super::{DepthUnits, ReadError};
+use super::{check_raster, DepthUnits, ReadError};
 use crate::cloud::Cloud;
 
 /// The decoder's allocation cap: 16-bit grey at 4096 x 4096 is 32 MiB; anything larger is
@@ -58,14 +58,7 @@ pub fn read_gray_png(bytes: &[u8]) -> Result<(usize, usize, Vec<f32>), ReadError
             _ => values.extend(row[..w].iter().map(|&b| f32::from(b))),
         }
     }
-    if values.len() != w * h {
-        return Err(ReadError::RasterMismatch {
-            width: w,
-            height: h,
-            expected: (w * h) as u64,
-            found: values.len() as u64,
-        });
-    }
+    check_raster(w, h, values.len())?;
     Ok((w, h, values))
 }
 

@@ -2,6 +2,7 @@
 //! unorganised clouds compacted.
 
 use super::tiff::Pinhole;
+use super::ReadError;
 use crate::cloud::{Cloud, Intrinsics};
 
 /// Attaches a pinhole's intrinsics to an organised cloud of the same size (an unorganised
@@ -64,4 +65,18 @@ pub(crate) fn compact_unorganised(cloud: &mut Cloud) {
         });
     }
     cloud.width = cloud.points_cam.len();
+}
+
+/// Refuses `found` samples for a `width` x `height` raster, naming both counts.
+pub(crate) fn check_raster(width: usize, height: usize, found: usize) -> Result<(), ReadError> {
+    let expected = (width as u64).saturating_mul(height as u64);
+    if found as u64 != expected {
+        return Err(ReadError::RasterMismatch {
+            width,
+            height,
+            expected,
+            found: found as u64,
+        });
+    }
+    Ok(())
 }

@@ -13,7 +13,7 @@ use tiff::decoder::{Decoder, DecodingResult};
 use tiff::encoder::{colortype, TiffEncoder};
 
 pub use super::lens::Distortion;
-use super::{at, read_bytes, DepthUnits, FileError, ReadError};
+use super::{at, check_raster, read_bytes, DepthUnits, FileError, ReadError};
 use crate::cloud::{Cloud, Intrinsics};
 
 /// Pinhole parameters without the image size (the TIFF supplies it), pixels, and the lens
@@ -106,14 +106,7 @@ pub fn read_gray_tiff_samples(bytes: &[u8]) -> Result<(usize, usize, Vec<f32>, b
         }
     };
     let (w, h) = (w as usize, h as usize);
-    if values.len() != w * h {
-        return Err(ReadError::RasterMismatch {
-            width: w,
-            height: h,
-            expected: (w * h) as u64,
-            found: values.len() as u64,
-        });
-    }
+    check_raster(w, h, values.len())?;
     Ok((w, h, values, integer))
 }
 
@@ -182,14 +175,7 @@ pub fn deproject_scaled(
     pinhole: &Pinhole,
 ) -> Result<Cloud, ReadError> {
     pinhole.check()?;
-    if depth.len() != width * height {
-        return Err(ReadError::RasterMismatch {
-            width,
-            height,
-            expected: (width * height) as u64,
-            found: depth.len() as u64,
-        });
-    }
+    check_raster(width, height, depth.len())?;
     let mut points_cam = Vec::with_capacity(depth.len());
     for v in 0..height {
         let yd = (v as f64 - pinhole.cy) / pinhole.fy;
