@@ -31,6 +31,14 @@ pub struct ExecutedPush {
     pub target_motion: Option<MotionAlongPush>,
     /// Where the force-limited pusher stalled, `None` when it ran to the end.
     pub stalled_at: Option<[f32; 3]>,
+    /// Where the contact force went at the stall ([`PushOutcome::stall_path`]; absent in
+    /// files written before it was recorded, and when the push did not stall).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub stall_path: Vec<crate::world::Touched>,
+    /// The contact force on the pusher at the stall, `[along, across, up]` newtons
+    /// ([`PushOutcome::stall_force`]; absent in older files and when it did not stall).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stall_force: Option<[f32; 3]>,
     /// Smallest distance from the pusher's footprint to the walls over its path.
     pub wall_clearance: f32,
 }
@@ -42,6 +50,8 @@ impl ExecutedPush {
             contacts: outcome.contacts.clone(),
             target_motion: outcome.motion_of(target_id),
             stalled_at: outcome.stalled_at,
+            stall_path: outcome.stall_path.clone(),
+            stall_force: outcome.stall_force,
             wall_clearance: outcome.wall_clearance,
         }
     }

@@ -23,7 +23,7 @@ mod motion;
 mod outcome;
 mod params;
 
-pub use motion::{Phase, PushContact, TOUCH_DISTANCE};
+pub use motion::{Phase, PushContact, STALL_PATH_FORCE, TOUCH_DISTANCE};
 pub use outcome::{MotionAlongPush, PushOutcome};
 pub use params::{PushParams, Segment};
 

@@ -13,6 +13,11 @@ use crate::world::{Touched, World};
 /// points a little apart, which are not touches.
 pub const TOUCH_DISTANCE: f32 = 0.0;
 
+/// A contact carrying at least this force (N) at a stall is on the stall's load path
+/// ([`super::PushOutcome::stall_path`]): a fifth of the default force limit, above the weight
+/// a resting cm-sized object leans on a neighbour with.
+pub const STALL_PATH_FORCE: f32 = 1.0;
+
 /// Which part of the pusher's motion a contact happened in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -149,6 +154,10 @@ pub(super) struct Motion {
     pub stop: [f32; 3],
     /// The first contact with each body, in the order they happened.
     pub contacts: Vec<PushContact>,
+    /// Where the force went at a stall along the segment ([`super::PushOutcome::stall_path`]).
+    pub stall_path: Vec<Touched>,
+    /// The force on the pusher at that stall ([`super::PushOutcome::stall_force`]).
+    pub stall_force: Option<[f32; 3]>,
 }
 
 /// Runs `segment` with `pusher` in `world` (whose walls are `wall_height` tall): the pusher
@@ -217,6 +226,8 @@ pub(super) fn run(
     #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
     let n = ((length / (params.speed * dt)).ceil() as usize).max(1);
     let mut first = Phase::Lowering;
+    let mut stall_path = Vec::new();
+    let mut stall_force = None;
     for k in 1..=n {
         if stalled_at.is_some() {
             break;
@@ -228,6 +239,13 @@ pub(super) fn run(
         motion_steps += 1;
         if force.exceeded(world.contact_force_on(p.body)) {
             stalled_at = Some([to[0], to[1], z]);
+            stall_path = world.load_path(p.body, STALL_PATH_FORCE);
+            let f = world.contact_force_vector_on(p.body);
+            stall_force = Some([
+                f.x * dir[0] + f.y * dir[1],
+                -f.x * dir[1] + f.y * dir[0],
+                f.z,
+            ]);
         }
     }
     let stop = p.centre;
@@ -257,5 +275,7 @@ pub(super) fn run(
         stalled_at,
         stop,
         contacts: p.contacts,
+        stall_path,
+        stall_force,
     }
 }

@@ -34,6 +34,18 @@ pub struct PushOutcome {
     /// each step's collision detection, on the poses before that step's motion: to within
     /// one step of travel (`speed * dt`, 0.83 mm by default).
     pub contacts: Vec<PushContact>,
+    /// Where the contact force went when the push stalled along the segment (empty when it
+    /// did not): the objects reached from the pusher through contacts carrying at least
+    /// [`STALL_PATH_FORCE`](super::STALL_PATH_FORCE) each, nearest first, then the walls so
+    /// reached. A wall in it: the pusher jammed the objects against that wall.
+    pub stall_path: Vec<Touched>,
+    /// The contact force on the pusher at the step it stalled along the segment, newtons:
+    /// `[along the push, across it (to the left positive), up]` (`None` when it did not).
+    /// Mostly `-along`: what lies ahead resists. Mostly `up`: the pusher's bottom face is
+    /// inside the target (it sank into a target that did not give way by more than the
+    /// fingers' overlap of it, and the contact's normal turned vertical), pressing it into
+    /// the floor instead of along.
+    pub stall_force: Option<[f32; 3]>,
     /// Unit direction of the push in the floor plane (x, y); `[1, 0]` for a zero-length one.
     pub direction: [f32; 2],
     /// Horizontal displacement (x, y) of each object that stayed, after settling, metres.
@@ -129,6 +141,8 @@ pub(super) fn measure(
         stalled_at,
         stop,
         contacts,
+        stall_path,
+        stall_force,
     } = motion;
     let moved: Vec<(u32, [f32; 2])> = after
         .objects
@@ -179,6 +193,8 @@ pub(super) fn measure(
         pusher_crossed_wall,
         stalled_at,
         contacts,
+        stall_path,
+        stall_force,
         direction: dir,
         moved,
         touched_point_moved,

@@ -167,6 +167,43 @@ fn object_id(t: Touched) -> Option<u32> {
     }
 }
 
+/// What a stall pushed against, in words: the force on the pusher (back along the push and
+/// up) and where it went, through which objects into which wall.
+fn stall_cause(force: Option<[f32; 3]>, path: &[Touched]) -> String {
+    let Some([along, _, up]) = force else {
+        return String::new();
+    };
+    let how = if up > -along {
+        "mostly up: the pusher's bottom face inside the target"
+    } else {
+        "mostly back along the push"
+    };
+    let objects: Vec<String> = path
+        .iter()
+        .filter_map(|t| object_id(*t).map(|id| id.to_string()))
+        .collect();
+    let walls: Vec<String> = path
+        .iter()
+        .filter(|t| object_id(**t).is_none())
+        .map(|t| body_name(*t))
+        .collect();
+    let into = if walls.is_empty() {
+        "no wall".to_string()
+    } else {
+        walls.join(" and ")
+    };
+    format!(
+        " ({:.1} N back, {:.1} N up, {how}; through {} into {into})",
+        -along,
+        up,
+        if objects.is_empty() {
+            "no object".to_string()
+        } else {
+            format!("object {}", objects.join(", "))
+        }
+    )
+}
+
 /// Checks `run` (planned with push height `run.push.start[2]`) against every promise, with the
 /// margins of `promised` (the configuration whose promises are checked; the planner's own may
 /// differ, as in the tests that break a promise on purpose).
@@ -280,7 +317,11 @@ pub fn classify(run: &PolicyRun, promised: &budge::Config, members: &[u32]) -> V
         out.stalled_at.map_or(String::new(), |p| {
             let travel = (p[0] - run.push.start[0]) * out.direction[0]
                 + (p[1] - run.push.start[1]) * out.direction[1];
-            format!("{s}pusher stalled at the force limit after {}", mm(travel))
+            format!(
+                "{s}pusher stalled at the force limit after {}{}",
+                mm(travel),
+                stall_cause(out.stall_force, &out.stall_path)
+            )
         })
     };
     let target_travel = match out.motion_of(target_id) {

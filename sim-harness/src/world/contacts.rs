@@ -60,8 +60,13 @@ impl World {
     /// The magnitude of the net contact force on a body's colliders during the last step,
     /// newtons (the solver's contact impulses over the time step).
     pub(crate) fn contact_force_on(&self, h: RigidBodyHandle) -> f32 {
+        self.contact_force_vector_on(h).norm()
+    }
+
+    /// The net contact force on a body's colliders during the last step, bin frame, newtons.
+    pub(crate) fn contact_force_vector_on(&self, h: RigidBodyHandle) -> Vector<Real> {
         let Some(b) = self.bodies.get(h) else {
-            return 0.0;
+            return Vector::zeros();
         };
         let mut impulse = Vector::zeros();
         for c in b.colliders() {
@@ -71,7 +76,7 @@ impl World {
                 impulse += pair.total_impulse() * sign;
             }
         }
-        impulse.norm() / self.params.dt
+        impulse / self.params.dt
     }
 
     /// What the colliders of body `h` touched at the last step's collision detection (which
@@ -104,6 +109,49 @@ impl World {
         out.sort_unstable();
         out.dedup();
         out
+    }
+
+    /// Where the contact force on body `h` went at the last step: the objects reached from
+    /// `h` through contact pairs carrying at least `min_force` newtons each, in the order
+    /// reached (breadth first), then the walls so reached, sorted. The floor, which carries
+    /// every object's weight, is not followed.
+    pub(crate) fn load_path(&self, h: RigidBodyHandle, min_force: f32) -> Vec<Touched> {
+        let mut bodies = vec![h];
+        let mut path = Vec::new();
+        let mut walls = Vec::new();
+        let mut next = 0;
+        while let Some(&body) = bodies.get(next) {
+            next += 1;
+            let Some(b) = self.bodies.get(body) else {
+                continue;
+            };
+            for c in b.colliders() {
+                for pair in self.narrow_phase.contact_pairs_with(*c) {
+                    if pair.total_impulse().norm() / self.params.dt < min_force {
+                        continue;
+                    }
+                    let other = if pair.collider1 == *c {
+                        pair.collider2
+                    } else {
+                        pair.collider1
+                    };
+                    match self.touched_by_collider(other) {
+                        Some(t @ Touched::Object(id)) if !path.contains(&t) => {
+                            if let Some((_, oh)) = self.objects.iter().find(|(o, _)| o.id == id) {
+                                path.push(t);
+                                bodies.push(*oh);
+                            }
+                        }
+                        Some(t @ Touched::Bin(part)) if part != BinPart::Floor => walls.push(t),
+                        _ => {}
+                    }
+                }
+            }
+        }
+        walls.sort_unstable();
+        walls.dedup();
+        path.extend(walls);
+        path
     }
 
     /// What object `id` touches (as [`World::touching`] for its body), or `None` for no such
