@@ -321,9 +321,12 @@ def segment(
     min_cluster_area: float = 4e-4,
     min_cluster_size: int | None = None,
     max_cluster_size: int = 10_000_000,
+    crease_angle: float = 0.0,
+    crease_reach: float = 0.003,
+    crease_jump: float = 2.0,
     method: str = "auto",
 ) -> Segmentation:
-    """Crops, removes the floor, clusters and reduces, as ``budge segment``; ``SegmentError`` if nothing usable."""
+    """Crops, removes the floor, clusters, splits clusters at creases and reduces, as ``budge segment``; ``SegmentError`` if nothing usable."""
 
 def plan_scan(
     path: PathLike,

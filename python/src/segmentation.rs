@@ -120,6 +120,9 @@ impl Segmentation {
         d.set_item("min_cluster_area", p.min_cluster_area)?;
         d.set_item("min_cluster_size", p.min_cluster_size)?;
         d.set_item("max_cluster_size", p.max_cluster_size)?;
+        d.set_item("crease_angle", p.crease_angle)?;
+        d.set_item("crease_reach", p.crease_reach)?;
+        d.set_item("crease_jump", p.crease_jump)?;
         d.set_item("method", "auto")?;
         Ok(d)
     }
@@ -156,6 +159,9 @@ fn segment_params(kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<(SegmentParams
             "min_cluster_area" => p.min_cluster_area = value.extract()?,
             "min_cluster_size" => p.min_cluster_size = value.extract()?,
             "max_cluster_size" => p.max_cluster_size = value.extract()?,
+            "crease_angle" => p.crease_angle = value.extract()?,
+            "crease_reach" => p.crease_reach = value.extract()?,
+            "crease_jump" => p.crease_jump = value.extract()?,
             "method" => {
                 method = match value.extract::<String>()?.as_str() {
                     "auto" => ClusterMethod::Auto,

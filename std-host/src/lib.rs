@@ -3,8 +3,8 @@
 //! Data flows one way (see the workspace `DESIGN.md`): [`io`] reads a scan into a
 //! [`cloud::Cloud`] (camera frame, metres) ([`scan_source`]: a file or a bag's message, with
 //! its intrinsics and camera-to-bin transform), [`frame`] moves it to the bin frame (z up, floor
-//! z = 0), [`segment`] crops, removes the floor, optionally downsamples and extracts
-//! Euclidean clusters, [`reduce`] fits each cluster to the core's capacity
+//! z = 0), [`segment`] crops, removes the floor and optionally downsamples, [`cluster`]
+//! extracts Euclidean clusters, [`crease`] splits them where two surfaces meet, [`reduce`] fits each cluster to the core's capacity
 //! ([`capacity`]), and [`plan`] runs the `budge` core's policies. [`scene_file`] is the JSON
 //! form of a segmented scene; [`overlay`] draws a top-down picture of a plan on the
 //! [`draw`] canvas the simulator's pictures share; [`hull`] is the one 2D convex hull.
@@ -15,6 +15,7 @@ pub mod capacity;
 pub mod cli;
 pub mod cloud;
 pub mod cluster;
+pub mod crease;
 pub mod draw;
 pub mod exact;
 pub mod frame;

@@ -42,7 +42,32 @@ pub struct SegmentParams {
     /// Largest cluster kept, points (PCL `setMaxClusterSize`); larger ones are dropped.
     #[arg(long, default_value_t = 10_000_000)]
     pub max_cluster_size: usize,
+    /// A cluster is split where its surface turns concave by more than this along a raster
+    /// row or column (the seam of two touching objects), degrees; 0 keeps Euclidean
+    /// clusters whole (PCL's). Organised scans only.
+    #[arg(long, default_value_t = DEFAULT_CREASE_ANGLE, value_name = "DEG")]
+    pub crease_angle: f32,
+    /// How far the surface is followed on either side of a point to find a crease, m.
+    #[arg(long, default_value_t = DEFAULT_CREASE_REACH, value_name = "M")]
+    pub crease_reach: f32,
+    /// A cluster is also split where neighbouring pixels step from one surface onto
+    /// another: their distance more than this many times the surface's spacing on either
+    /// side; 0 turns it off. Organised scans only.
+    #[arg(long, default_value_t = DEFAULT_CREASE_JUMP, value_name = "RATIO")]
+    pub crease_jump: f32,
 }
+
+/// Default jump ratio (see `SegmentParams::crease_jump`): a step at least twice the
+/// surface's own spacing on both sides.
+pub const DEFAULT_CREASE_JUMP: f32 = 2.0;
+
+/// Default crease angle, degrees (see `SegmentParams::crease_angle`): off. On validate's
+/// heaps of seen meshes every angle tried (30 to 70 degrees) split three to four times as
+/// many single objects as it separated merged ones (`examples/segment_rates.rs`).
+pub const DEFAULT_CREASE_ANGLE: f32 = 0.0;
+
+/// Default crease reach, m: four pixels of a PhoXi M frame at 0.8 m.
+pub const DEFAULT_CREASE_REACH: f32 = 0.003;
 
 /// Default smallest cluster, m² seen from above: 4 cm², about 500 points in a 1032 x 772
 /// PhoXi frame from 1 m.
@@ -59,6 +84,9 @@ impl Default for SegmentParams {
             min_cluster_area: DEFAULT_MIN_CLUSTER_AREA,
             min_cluster_size: None,
             max_cluster_size: 10_000_000,
+            crease_angle: DEFAULT_CREASE_ANGLE,
+            crease_reach: DEFAULT_CREASE_REACH,
+            crease_jump: DEFAULT_CREASE_JUMP,
         }
     }
 }
@@ -89,6 +117,24 @@ impl SegmentParams {
             return Err(format!(
                 "the minimum cluster area must be a finite area >= 0 m², not {}",
                 self.min_cluster_area
+            ));
+        }
+        if !(self.crease_angle.is_finite() && (0.0..90.0).contains(&self.crease_angle)) {
+            return Err(format!(
+                "the crease angle must be at least 0 and under 90 degrees, not {}",
+                self.crease_angle
+            ));
+        }
+        if !(self.crease_reach.is_finite() && self.crease_reach > 0.0) {
+            return Err(format!(
+                "the crease reach must be a positive length, not {}",
+                self.crease_reach
+            ));
+        }
+        if !(self.crease_jump.is_finite() && self.crease_jump >= 0.0) {
+            return Err(format!(
+                "the crease jump ratio must be a finite number >= 0, not {}",
+                self.crease_jump
             ));
         }
         let min = self.min_cluster_size.unwrap_or(2);

@@ -32,7 +32,7 @@ fn ten_boxes_give_ten_clusters_at_the_right_centroids() {
     assert_eq!(seg.clusters.len(), 10, "{:?}", seg.clusters);
     assert!(seg.dropped.is_empty());
     let stages: Vec<&str> = timings.0.iter().map(|t| t.stage).collect();
-    assert_eq!(stages, ["frame", "floor", "cluster", "reduce"]);
+    assert_eq!(stages, ["frame", "floor", "cluster", "crease", "reduce"]);
 
     let boxes = ten_boxes();
     let mut matched = vec![false; boxes.len()];

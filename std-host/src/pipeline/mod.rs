@@ -5,9 +5,17 @@ use std::time::Instant;
 
 use serde::Serialize;
 
+mod sizes;
+mod timings;
+
+use sizes::{object_sized_warning, split_by_size, summarise};
+pub use sizes::{ClusterSummary, OBJECT_SIZE};
+pub use timings::{StageTime, Timings};
+
 use crate::capacity::{HostScene, MAX_CLUSTERS, MAX_POINTS};
 use crate::cloud::{CameraToBin, Cloud};
-use crate::cluster::{grid_clusters, kdtree_clusters, organised_clusters, ClusterList};
+use crate::cluster::{finish, grid_clusters, kdtree_clusters, organised_clusters, ClusterList};
+use crate::crease::{split_at_creases, CreaseParams};
 use crate::frame::BinPoints;
 use crate::reduce::reduce_cluster;
 use crate::scene_file::{
@@ -30,45 +38,6 @@ pub enum ClusterMethod {
     Organised,
     /// Always the kd-tree (kiddo), as PCL.
     Kdtree,
-}
-
-/// Milliseconds spent in one stage.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct StageTime {
-    /// Stage name.
-    pub stage: &'static str,
-    /// Wall-clock time, ms.
-    pub ms: f64,
-}
-
-/// Collects stage times.
-#[derive(Clone, Debug, Default, PartialEq, Serialize)]
-#[serde(transparent)]
-pub struct Timings(pub Vec<StageTime>);
-
-impl Timings {
-    /// Records the time since `since` under `stage` and returns a fresh instant.
-    pub fn lap(&mut self, stage: &'static str, since: Instant) -> Instant {
-        let now = Instant::now();
-        self.0.push(StageTime {
-            stage,
-            ms: (now - since).as_secs_f64() * 1e3,
-        });
-        now
-    }
-}
-
-/// A cluster found in the scan, before reduction, bin frame.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct ClusterSummary {
-    /// Points found.
-    pub points: usize,
-    /// Points handed to the planner (at most `MAX_POINTS`).
-    pub kept: usize,
-    /// Centroid of all its points (the paper's centre-of-mass estimate), m.
-    pub centroid: [f32; 3],
-    /// Highest z, m.
-    pub top: f32,
 }
 
 /// What segmentation produced.
@@ -154,74 +123,6 @@ fn extent([lo, hi]: [[f32; 3]; 2]) -> String {
         "x {:.3}..{:.3}, y {:.3}..{:.3}, z {:.3}..{:.3} m",
         lo[0], hi[0], lo[1], hi[1], lo[2], hi[2]
     )
-}
-
-#[allow(clippy::cast_precision_loss, clippy::cast_possible_truncation)]
-fn summarise(points: &[[f32; 3]], kept: usize) -> ClusterSummary {
-    let mut s = [0.0f64; 3];
-    let mut top = f32::NEG_INFINITY;
-    for p in points {
-        for a in 0..3 {
-            s[a] += f64::from(p[a]);
-        }
-        top = top.max(p[2]);
-    }
-    let n = points.len().max(1) as f64;
-    ClusterSummary {
-        points: points.len(),
-        kept,
-        centroid: [(s[0] / n) as f32, (s[1] / n) as f32, (s[2] / n) as f32],
-        top,
-    }
-}
-
-/// A dropped component whose top-down extent is at least this on both sides (m), away from
-/// every kept cluster by as much, may be an object and is named in a warning: 2 cm is the
-/// smallest item a bin-picking gripper picks.
-pub const OBJECT_SIZE: f32 = 0.02;
-
-/// Splits components into (kept, too small, too large), each sorted largest first as PCL's.
-fn split_by_size(
-    components: ClusterList,
-    min: usize,
-    max: usize,
-) -> (ClusterList, ClusterList, ClusterList) {
-    let (mut kept, mut small, mut large) = (Vec::new(), Vec::new(), Vec::new());
-    for c in components {
-        if c.len() < min {
-            small.push(c);
-        } else if c.len() > max {
-            large.push(c);
-        } else {
-            kept.push(c);
-        }
-    }
-    (kept, small, large)
-}
-
-/// x-y bounding box (min x, min y, max x, max y) of some points, m.
-fn xy_box(indices: &[u32], points: &[[f32; 3]]) -> [f32; 4] {
-    let mut b = [
-        f32::INFINITY,
-        f32::INFINITY,
-        f32::NEG_INFINITY,
-        f32::NEG_INFINITY,
-    ];
-    for &i in indices {
-        let p = points[i as usize];
-        b = [
-            b[0].min(p[0]),
-            b[1].min(p[1]),
-            b[2].max(p[0]),
-            b[3].max(p[1]),
-        ];
-    }
-    b
-}
-
-fn summarise_indices(indices: &[u32], points: &[[f32; 3]]) -> ClusterSummary {
-    let p: Vec<[f32; 3]> = indices.iter().map(|&i| points[i as usize]).collect();
-    summarise(&p, 0)
 }
 
 /// Every component of `points` (no size limits) by the search `method` asks for, and the
@@ -329,38 +230,16 @@ pub fn segment_cloud(
         .unwrap_or_else(|| ((f64::from(params.min_cluster_area) * density).ceil() as usize).max(2));
     let (clusters, too_small, too_large) =
         split_by_size(components, min_points, params.max_cluster_size);
-    // A dropped component that could be an object: object-sized seen from above, and not
-    // around a kept cluster (the side fragments of a box surround the box's own cluster).
-    let kept_boxes: Vec<[f32; 4]> = clusters
-        .iter()
-        .map(|c| xy_box(c, &pts.points_bin))
-        .collect();
-    let object_sized: Vec<String> = too_small
-        .iter()
-        .filter_map(|c| {
-            let b = xy_box(c, &pts.points_bin);
-            let (dx, dy) = (b[2] - b[0], b[3] - b[1]);
-            let s = summarise_indices(c, &pts.points_bin);
-            let beside_kept = kept_boxes.iter().any(|k| {
-                let (x, y) = (s.centroid[0], s.centroid[1]);
-                x >= k[0] - OBJECT_SIZE
-                    && x <= k[2] + OBJECT_SIZE
-                    && y >= k[1] - OBJECT_SIZE
-                    && y <= k[3] + OBJECT_SIZE
-            });
-            (dx >= OBJECT_SIZE && dy >= OBJECT_SIZE && !beside_kept).then(|| {
-                format!(
-                    "{} points, {:.0} x {:.0} mm at ({:.3}, {:.3}, {:.3})",
-                    c.len(),
-                    dx * 1e3,
-                    dy * 1e3,
-                    s.centroid[0],
-                    s.centroid[1],
-                    s.centroid[2]
-                )
-            })
-        })
-        .collect();
+    let t = Instant::now();
+    let creases = CreaseParams {
+        angle_deg: params.crease_angle,
+        reach: params.crease_reach,
+        tolerance: params.cluster_tolerance,
+        jump: params.crease_jump,
+        min_points,
+    };
+    let clusters = finish(split_at_creases(&pts, clusters, &creases), 1, usize::MAX);
+    timings.lap("crease", t);
     let min_rule = match params.min_cluster_size {
         Some(n) => format!("{n} points (--min-cluster-size)"),
         None => format!(
@@ -369,17 +248,8 @@ pub fn segment_cloud(
             density * 1e-6
         ),
     };
-    if !object_sized.is_empty() {
-        const LISTED: usize = 5;
-        let more = object_sized.len().saturating_sub(LISTED);
-        warnings.push(format!(
-            "{} object-sized components (at least {:.0} x {:.0} mm seen from above) are below the minimum of {min_rule} and dropped: {}{}",
-            object_sized.len(),
-            OBJECT_SIZE * 1e3,
-            OBJECT_SIZE * 1e3,
-            object_sized[..object_sized.len().min(LISTED)].join("; "),
-            if more > 0 { format!("; and {more} more") } else { String::new() }
-        ));
+    if let Some(w) = object_sized_warning(&too_small, &clusters, &pts.points_bin, &min_rule) {
+        warnings.push(w);
     }
     if !too_large.is_empty() {
         let sizes: Vec<String> = too_large.iter().map(|c| c.len().to_string()).collect();
