@@ -66,16 +66,23 @@ impl Hull<CONTACT_CAPACITY> {
         for (k, n) in normals.iter_mut().enumerate() {
             *n = crate::geometry::direction(step * k as f32);
         }
+        // Directions and corners as lanes (x apart from y), updated without branches, so the
+        // host compiler keeps the 16 directions in vector registers: the same products and
+        // the same strict `>` (first point wins ties) as one direction at a time.
+        let normal_x = normals.map(|n| n.x);
+        let normal_y = normals.map(|n| n.y);
         let mut best = [f32::NEG_INFINITY; CONTACT_CAPACITY];
-        let mut corners = [[0.0f32; 2]; CONTACT_CAPACITY];
+        let mut corner_x = [0.0f32; CONTACT_CAPACITY];
+        let mut corner_y = [0.0f32; CONTACT_CAPACITY];
         let mut any = false;
         for p in points {
             any = true;
-            for ((n, b), c) in normals.iter().zip(best.iter_mut()).zip(corners.iter_mut()) {
-                let d = p[0] * n.x + p[1] * n.y;
-                if d > *b {
-                    (*b, *c) = (d, p);
-                }
+            for k in 0..CONTACT_CAPACITY {
+                let d = p[0] * normal_x[k] + p[1] * normal_y[k];
+                let better = d > best[k];
+                best[k] = if better { d } else { best[k] };
+                corner_x[k] = if better { p[0] } else { corner_x[k] };
+                corner_y[k] = if better { p[1] } else { corner_y[k] };
             }
         }
         if !any {
@@ -85,7 +92,7 @@ impl Hull<CONTACT_CAPACITY> {
         // counter-clockwise order (one vertex may be extreme along several directions).
         let vertices = &mut out.vertices;
         vertices.clear();
-        for c in corners {
+        for c in corner_x.into_iter().zip(corner_y).map(|(x, y)| [x, y]) {
             if vertices.last() != Some(&c) {
                 // At most one corner per direction, so this push cannot fail.
                 let _ = vertices.push(c);

@@ -117,6 +117,9 @@ impl Octagon {
         }
     }
 
+    // Inlined into each pass that surveys points, so its eight lanes stay in registers
+    // across the pass instead of a call per point.
+    #[inline(always)]
     pub(super) fn add(&mut self, p: &[f32; 3]) {
         let lanes = self
             .best

@@ -93,15 +93,23 @@ impl<const K: usize, const P: usize> Scene<K, P> {
             _ => {}
         }
         let top = self.bin.wall_height + MAX_HEIGHT_ABOVE_WALLS;
-        for (point, p) in points.iter().enumerate() {
-            if !p.iter().all(|v| v.is_finite()) {
-                return Err(SceneError::NonFiniteCoordinate { cluster, point });
-            }
-            if !self.bin.contains_xy(p[0], p[1], OUTSIDE_TOLERANCE)
-                || p[2] < -OUTSIDE_TOLERANCE
-                || p[2] > top
-            {
-                return Err(SceneError::ClusterOutsideBin { cluster, point });
+        let accepted = |p: &[f32; 3]| {
+            // A NaN fails every comparison and an infinity the bounds, so this also refuses
+            // what is not finite; which of the two errors it is, the search below tells.
+            self.bin.contains_xy(p[0], p[1], OUTSIDE_TOLERANCE)
+                & (p[2] >= -OUTSIDE_TOLERANCE)
+                & (p[2] <= top)
+        };
+        // One pass without branches for the accepted cluster (the usual case), which the host
+        // vectorises; the first refused point is searched for only when there is one.
+        if !points.iter().fold(true, |all, p| all & accepted(p)) {
+            for (point, p) in points.iter().enumerate() {
+                if !p.iter().all(|v| v.is_finite()) {
+                    return Err(SceneError::NonFiniteCoordinate { cluster, point });
+                }
+                if !accepted(p) {
+                    return Err(SceneError::ClusterOutsideBin { cluster, point });
+                }
             }
         }
         // Built in its slot: a footprint is about 440 bytes, and a copy of it on this
