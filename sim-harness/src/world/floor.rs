@@ -10,9 +10,12 @@
 //!   tile under a 100 g cube rests 2.5 mm deep, and light objects at the bottom of a heap are
 //!   lost through the floor.
 //! - **Lever.** A contact far from the centre of mass of a body with little inertia about it
-//!   has an effective mass m / (1 + m (r x n)' I^-1 (r x n)) below the body's: a thin rod
-//!   resting on its two ends has a quarter of its mass at each, so it rests twice as deep as a
-//!   compact body of the same weight.
+//!   has an effective mass m / (1 + m (r x n)' I^-1 (r x n)) below the body's (a thin rod on
+//!   its two ends has a quarter of its mass at each), so where the penetration passes the
+//!   allowed error it is corrected more slowly. At rest under its own weight alone a body
+//!   stays within the allowed error whatever its lever (a 7.6 g body, a 20 mm block on two
+//!   legs 36-40 mm out, rests 0.14 mm deep with or without the stiffening), so this part acts
+//!   only on contacts past it: bodies landing, rocking, pushed or loaded.
 //!
 //! [`FloorContacts`] gives every body's floor contacts together the stiffness of its whole mass
 //! carrying the load on it, shared equally: each of a body's n floor contacts is made
