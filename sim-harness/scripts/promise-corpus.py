@@ -28,8 +28,10 @@ CAUSES = {
         "part is convex and the fingers enter a notch of a concave target where the neighbour "
         "lies (core/README.md, concave targets)",
     ("truth", "target_travel"):
-        "the checker promises the pusher's travel past contact; the target, held by "
-        "neighbours or a wall beyond it, stalls the 5 N pusher or turns in place "
+        "the checker promises the pusher's travel past contact; a target that does not give "
+        "way (held by friction, not by a chain of footprints into a wall) stalls the 5 N "
+        "pusher, mostly with its bottom face sunk into the target and the force turned up "
+        "(the detail's stall force; sim-harness/VALIDATE.md), or it turns in place "
         "(core/README.md, target travel)",
     ("truth", "lowered_clear"):
         "a resting object rocks into the fingers' margin (core/README.md, lowered pusher)",
