@@ -403,3 +403,26 @@ fn a_scene_keeps_the_configuration_it_was_built_for() {
     let s = Scene::<2, 8>::with_config(BIN, Pusher::default(), &config).unwrap();
     assert_eq!(s.config(), &config);
 }
+
+#[test]
+fn one_point_outside_is_refused_whatever_the_clusters_size() {
+    // Clusters of two to five points, each with its last point 1 cm past the +x wall: every
+    // one is refused naming that point, and the scene stays empty.
+    for n in 2..=5 {
+        let mut points = [[0.2, 0.2, 0.04]; 5];
+        for (k, p) in points.iter_mut().enumerate() {
+            p[0] += 0.01 * k as f32;
+        }
+        points[n - 1][0] = 0.51;
+        let mut s = scene();
+        assert_eq!(
+            s.add_cluster(&points[..n]),
+            Err(SceneError::ClusterOutsideBin {
+                cluster: 0,
+                point: n - 1
+            }),
+            "{n} points"
+        );
+        assert!(s.is_empty());
+    }
+}
