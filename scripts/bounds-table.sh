@@ -85,11 +85,12 @@ unit = next((kv(l.split()) for l in ulines if l.startswith("unit ")), None)
 cfg = next((kv(l.split()) for l in ulines if l.startswith("config ")), None)
 if unit is None or cfg is None:
     sys.exit(f"{units_log} lacks its 'unit' or 'config' line")
-gap, sweep, check1, search1 = (int(unit[x]) for x in ("gap", "sweep", "check", "search"))
+gap, sweep, fan, check1, search1 = (int(unit[x]) for x in ("gap", "sweep", "fan", "check", "search"))
 nk = int(k)
 G, R = int(cfg["grid"]), int(cfg["refinements"])
 C, S, A = int(cfg["clearance_directions"]), int(cfg["search_directions"]), int(cfg["attempts"])
 F = G * G + 25 * R + 1                          # free-space evaluations per search
+fans = -(-C // 32)                              # max clearance: fans of at most 32 directions
 pairs = nk * (nk - 1) // 2                      # closest pair / cluster gaps
 check = check1 + (nk - 1) * (gap + sweep)       # a check: one gap and one sweep per other cluster
 search = search1 + F * (nk - 1) * gap           # a search: n - 1 gaps per evaluation
@@ -97,14 +98,14 @@ analytic = {
     "quasi_random": A * check,
     "boundary_shear": pairs * gap + 2 * search + 4 * check,
     "free_space": pairs * gap + 2 * search + 2 * S * check,
-    "max_clearance": nk * C * 2 * (nk - 1) * sweep + nk * C * check,
+    "max_clearance": nk * fans * (nk - 1) * fan + nk * C * check,
     "cluster_diffusion": pairs * gap + nk * search + nk * check,
 }
 formula = {
     "quasi_random": "A checks",
     "boundary_shear": "n(n-1)/2 gaps + 2 searches + 4 checks",
     "free_space": "n(n-1)/2 gaps + 2 searches + 2S checks",
-    "max_clearance": "2 n C (n-1) sweeps + n C checks",
+    "max_clearance": "n ⌈C/32⌉ (n-1) pair fans + n C checks",
     "cluster_diffusion": "n(n-1)/2 gaps + n searches + n checks",
 }
 insn_rows = []
@@ -132,7 +133,9 @@ table += ["", "Instructions per call on the Cortex-M4F. *Largest measured*: the 
           f"G = {G}, R = {R}, so F = G² + 25 R + 1 = {F} evaluations per free-space search; C = {C}, "
           f"S = {S}, A = {A}) times unit costs measured by the unit-cost image "
           "(`--features unit-costs`), each the largest over its cases: one GJK gap between two "
-          f"32-vertex footprints {n(gap)}, one GJK sweep {n(sweep)}, one clearance check in a "
+          f"32-vertex footprints {n(gap)}, one GJK sweep {n(sweep)}, one pair of the maximum-clearance "
+          f"fan (their Minkowski difference walked by the C directions both ways) {n(fan)}, "
+          f"one clearance check in a "
           f"one-cluster scene {n(check1)} (so a check in an n-cluster scene is at most "
           f"{n(check1)} + (n-1)(gap + sweep) = {n(check)}), one free-space search in a one-cluster "
           f"scene {n(search1)} (so a search is at most {n(search1)} + F (n-1) gap = {n(search)}). "

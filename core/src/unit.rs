@@ -36,6 +36,36 @@ pub fn time_of_impact<const K: usize, const P: usize>(
     clearance::time_of_impact(&identity, &a.hull, &b.hull, V2::new(dir[0], dir[1]))
 }
 
+/// The maximum-clearance policy's work for one pair: the Minkowski difference of footprint
+/// `j` less footprint `i`, walked by the fan of the first (at most 32) of `count` uniform
+/// directions, forward and backward. The smallest time of impact either way (m), infinite
+/// when no ray meets it.
+#[inline(never)]
+pub fn clearance_fan<const K: usize, const P: usize>(
+    scene: &Scene<K, P>,
+    i: usize,
+    j: usize,
+    count: u16,
+) -> Option<f32> {
+    let (a, b) = (scene.footprints().get(i)?, scene.footprints().get(j)?);
+    let step = core::f32::consts::TAU / f32::from(count.max(1));
+    let mut rays: heapless::Vec<V2, { clearance::FAN_CAPACITY }> = heapless::Vec::new();
+    for k in (0..count).take(clearance::FAN_CAPACITY) {
+        let _ = rays.push(crate::geometry::direction(f32::from(k) * step));
+    }
+    let mut forward = [f32::INFINITY; clearance::FAN_CAPACITY];
+    let mut backward = [f32::INFINITY; clearance::FAN_CAPACITY];
+    let m = clearance::Difference::of(&a.hull, &b.hull);
+    m.lower_fan(&rays, false, &mut forward);
+    m.lower_fan(&rays, true, &mut backward);
+    Some(
+        forward
+            .iter()
+            .chain(&backward)
+            .fold(f32::INFINITY, |t, &u| t.min(u)),
+    )
+}
+
 /// One whole free-space point search (§V) for cluster `i`.
 #[inline(never)]
 pub fn free_space_point<const K: usize, const P: usize>(
@@ -77,6 +107,9 @@ mod tests {
         assert!(near(time_of_impact(&s, 0, 1, [1.0, 0.0]), 0.16));
         assert_eq!(time_of_impact(&s, 0, 1, [-1.0, 0.0]), None);
         assert_eq!(time_of_impact(&s, 2, 1, [1.0, 0.0]), None);
+        // The fan's nearest meeting is along +x (direction 0 of 16), 16 cm ahead.
+        assert!(near(clearance_fan(&s, 0, 1, 16), 0.16));
+        assert_eq!(clearance_fan(&s, 0, 2, 16), None);
         let config = Config::default();
         let ctx = Context {
             scene: &s,

@@ -1,6 +1,6 @@
 //! The unit-cost image (`--features unit-costs`): the largest instruction counts of one GJK
-//! gap, one sweep, one clearance check and one free-space search, behind the README's
-//! analytic bounds.
+//! gap, one sweep, one pair of the maximum-clearance fan, one clearance check and one
+//! free-space search, behind the README's analytic bounds.
 
 use budge::Planner;
 use budge_corpus::record::Line;
@@ -38,8 +38,9 @@ fn disc(centre: [f32; 2], r: f32, top: f32) -> [[f32; 3]; P] {
 
 /// The unit costs behind the README's analytic bounds: the largest instruction count of one
 /// GJK gap and one GJK sweep between two 32-vertex footprints (near, touching, overlapping
-/// and far poses in 64 directions each), of one clearance check in a one-cluster scene, and
-/// of one free-space search in a one-cluster scene (default config).
+/// and far poses in 64 directions each), of one pair of the maximum-clearance fan (the same
+/// poses in 16 directions), of one clearance check in a one-cluster scene, and of one
+/// free-space search in a one-cluster scene (default config).
 pub(crate) fn unit_costs(out: &mut Out, planner: &Planner) {
     use budge::{clearance, unit, Bin, Pusher, Scene};
     use core::hint::black_box;
@@ -72,6 +73,30 @@ pub(crate) fn unit_costs(out: &mut Out, planner: &Planner) {
             direction(k, 256),
         ));
     });
+    // The maximum-clearance policy's work per pair (a Minkowski difference walked by the
+    // fan of the configured directions both ways): the discs overlapping, touching, near
+    // and far (the spans up to 10 cm, which keep both in the tote), the second around the
+    // first, at the tote's centre, in 16 directions.
+    let fans = planner.config().clearance_directions;
+    let (mid, near_spans) = ([0.25, 0.2], &spans[..5]);
+    let mut fan = 0;
+    for k in 0..16 * near_spans.len() as u32 {
+        let d = direction(k % 16, 16);
+        let span = near_spans[(k / 16) as usize % near_spans.len()];
+        let there = [mid[0] + span * d[0], mid[1] + span * d[1]];
+        let mut moved: Scene<2, P> = match Scene::new(Bin::TOTE, Pusher::default()) {
+            Ok(s) => s,
+            Err(_) => exit_failure(out, b"unit scene refused"),
+        };
+        if moved.add_cluster(&disc(mid, r, 0.04)).is_err()
+            || moved.add_cluster(&disc(there, r, 0.04)).is_err()
+        {
+            exit_failure(out, b"unit cluster refused");
+        }
+        fan = fan.max(largest(1, |_| {
+            black_box(unit::clearance_fan(black_box(&moved), 0, 1, fans));
+        }));
+    }
     let mut single: Scene<1, P> = match Scene::new(Bin::TOTE, Pusher::default()) {
         Ok(s) => s,
         Err(_) => exit_failure(out, b"unit scene refused"),
@@ -105,6 +130,8 @@ pub(crate) fn unit_costs(out: &mut Out, planner: &Planner) {
         .dec(gap)
         .str(" sweep ")
         .dec(sweep)
+        .str(" fan ")
+        .dec(fan)
         .str(" check ")
         .dec(check)
         .str(" search ")

@@ -33,7 +33,9 @@
 //! footprint's contact part was built for (a scene built with another configuration than the
 //! planner's: use [`Scene::with_config`](crate::Scene::with_config)) is met on the whole footprint, the paper's model.
 //!
-//! Distances and times of impact come from parry2d's GJK on the footprint [`Hull`](crate::Hull)s.
+//! Distances and times of impact come from parry2d's GJK on the footprint [`Hull`](crate::Hull)s;
+//! the maximum-clearance policy's many sweeps of one footprint past another are exact instead
+//! (`sweep.rs`: one Minkowski difference per pair, walked by a whole fan of directions).
 //!
 //! What these conditions cannot promise (the target's own motion; objects a scan does not
 //! show) is listed in the crate's README,
@@ -41,20 +43,25 @@
 //! `budge-sim validate`.
 //!
 //! Layout: [`check`] (the conditions, in `check.rs`), the push height (`height.rs`), the
-//! bin's walls (`walls.rs`: the pusher inside the bin, travel and room to a wall) and the
-//! GJK queries (`distance.rs`); this file holds the verdict types.
+//! bin's walls (`walls.rs`: the pusher inside the bin, travel and room to a wall), the
+//! GJK queries (`distance.rs`) and the exact fan sweeps (`sweep.rs`); this file holds the
+//! verdict types.
 
 use core::fmt;
 
 mod check;
 mod distance;
 mod height;
+pub(crate) mod sweep;
 mod walls;
 
 pub use check::check;
-pub(crate) use distance::{gap, time_of_impact};
+pub(crate) use distance::gap;
+#[cfg(feature = "unit-costs")]
+pub(crate) use distance::time_of_impact;
 pub(crate) use height::height_for_top;
 pub use height::push_height;
+pub(crate) use sweep::{Difference, FAN_CAPACITY};
 pub(crate) use walls::{chain_room, footprint_room, max_travel};
 
 /// Why a push is not admissible.

@@ -7,11 +7,17 @@
 //!    (backward floored at `min_backward_clearance`).
 
 use super::{Best, Context, PlanError, Policy, PushAction};
-use crate::clearance::{footprint_room, time_of_impact, Strictness};
-use crate::geometry::{direction, V2};
+use crate::clearance::{footprint_room, Difference, Strictness, FAN_CAPACITY};
+use crate::geometry::{direction, norm, V2};
 
-/// Work: `n · clearance_directions` candidates, each two sweeps of `n` GJKs; a candidate
-/// is checked only when its ratio beats the best admissible one so far.
+/// Work: `n · clearance_directions` candidates; for each object and each fan of at most
+/// [`FAN_CAPACITY`] consecutive directions, one [`Difference`] with each of the other `n − 1`
+/// footprints (`2 H` merge steps) walked by the fan forward and backward (each one pass over
+/// the difference's near chain and two over the fan); a candidate is checked only when its
+/// ratio beats the best admissible one so far. With the paper's 16 directions that is
+/// `n (n − 1)` differences in all.
+// Not inlined into `Planner::plan`: the fan and its rooms take stack only in this policy.
+#[inline(never)]
 pub(super) fn plan<const K: usize, const P: usize>(
     ctx: &Context<'_, K, P>,
 ) -> Result<PushAction, PlanError> {
@@ -19,81 +25,161 @@ pub(super) fn plan<const K: usize, const P: usize>(
     let step = core::f32::consts::TAU / f32::from(count);
     let mut best = Best::new(Policy::MaxClearance);
     let min_back = ctx.config.min_backward_clearance;
+    let mut fan = Fan::new(0, count, step);
     for object in 0..ctx.scene.len() {
-        for k in 0..count {
-            let dir = direction(f32::from(k) * step);
-            // The backward clearance is at least `min_back`, so the ratio is at most
-            // forward / min_back: once that cannot beat the best, the candidate loses
-            // (counted, not checked, as before), and the sweeps stop.
-            let bar = best.bar();
-            let Some(forward) = clearance(ctx, object, dir, 0.0, |free| free / min_back <= bar)
-            else {
-                best.offer(ctx, None, f32::NEG_INFINITY, Strictness::Full);
-                continue;
-            };
-            // No room ahead: the ratio is 0 whatever the backward clearance.
-            let backward = if forward == 0.0 {
-                min_back
-            } else {
-                clearance(ctx, object, -dir, min_back, |_| false)
-                    .unwrap_or(0.0)
-                    .max(min_back)
-            };
-            let ratio = forward / backward;
-            let candidate = ctx.candidate(object, dir, ctx.config.push_length);
-            best.offer(ctx, candidate, ratio, Strictness::Full);
+        let mut first = 0;
+        while first < count {
+            if fan.first != first {
+                fan = Fan::new(first, count, step);
+            }
+            let room = Room::of(ctx, object, &fan);
+            for (k, dir) in fan.rays().iter().enumerate() {
+                let (forward, backward) = room.along(k);
+                // No room ahead: the ratio is 0 whatever the backward clearance.
+                let ratio = forward / backward.max(min_back);
+                // A candidate that cannot beat the best is counted, not built.
+                let candidate = if ratio > best.bar() {
+                    ctx.candidate(object, *dir, ctx.config.push_length)
+                } else {
+                    None
+                };
+                best.offer(ctx, candidate, ratio, Strictness::Full);
+            }
+            first = first.saturating_add(FAN_CAPACITY as u16);
         }
     }
     best.finish()
 }
 
-/// How far (m) the footprint of `object` translates along unit `dir` before it meets another
-/// footprint or a wall; 0 when it already touches one that way. `None` as soon as `give_up`
-/// holds for the clearance found so far (it only falls as footprints are visited). Once the
-/// clearance is at most `floor` it is returned as it stands: the caller raises it to `floor`.
-///
-/// A footprint is swept only when its bounding circle lies in the band the object's circle
-/// sweeps, not wholly behind it, and could be met before the clearance found so far; any
-/// other cannot lower the clearance (checked with [`PRUNE_SLACK`] to spare rounding).
-fn clearance<const K: usize, const P: usize>(
-    ctx: &Context<'_, K, P>,
-    object: usize,
-    dir: V2,
-    floor: f32,
-    give_up: impl Fn(f32) -> bool,
-) -> Option<f32> {
-    let fs = ctx.scene.footprints();
-    let Some(f) = fs.get(object) else {
-        return Some(0.0);
-    };
-    let mut free = footprint_room(ctx.scene.bin(), f, dir, 0.0);
-    let identity = nalgebra::Isometry2::identity();
-    for (j, o) in fs.iter().enumerate() {
-        if j == object {
-            continue;
-        }
-        if give_up(free.max(0.0)) {
-            return None;
-        }
-        if free <= floor.max(0.0) {
-            // Touching already, or at the floor: no footprint can change the answer.
-            break;
-        }
-        let rel = o.centre() - f.centre();
-        let reach = f.radius + o.radius + PRUNE_SLACK;
-        let along = rel.dot(&dir);
-        if (rel.x * dir.y - rel.y * dir.x).abs() > reach || along < -reach || along - reach >= free
-        {
-            continue;
-        }
-        if let Some(t) = time_of_impact(&identity, &f.hull, &o.hull, dir) {
-            free = free.min(t);
-        }
-    }
-    Some(free.max(0.0))
+/// Directions `first..first + FAN_CAPACITY` (up to `count`) at `k · step`, counter-clockwise.
+struct Fan {
+    first: u16,
+    rays: heapless::Vec<V2, FAN_CAPACITY>,
 }
 
-/// Slack (m) on the bounding-circle tests, wide enough for their rounding and GJK's.
+impl Fan {
+    fn new(first: u16, count: u16, step: f32) -> Self {
+        let last = first.saturating_add(FAN_CAPACITY as u16).min(count);
+        let mut rays = heapless::Vec::new();
+        for k in first..last {
+            // At most FAN_CAPACITY directions: each push fits (no `collect`, which panics
+            // past capacity).
+            let _ = rays.push(direction(f32::from(k) * step));
+        }
+        Self { first, rays }
+    }
+
+    fn rays(&self) -> &[V2] {
+        &self.rays
+    }
+}
+
+/// How far (m) one object's footprint translates along each direction of a fan, and against
+/// it, before it meets another footprint or a wall; 0 when it already touches or overlaps one.
+struct Room {
+    forward: [f32; FAN_CAPACITY],
+    backward: [f32; FAN_CAPACITY],
+}
+
+impl Room {
+    /// The walls' room along each ray, lowered by the exact sweep past every other footprint
+    /// that could be met sooner, nearest first. A footprint is swept only when its bounding
+    /// circle lies, for some ray, in the band the object's circle sweeps, not wholly behind
+    /// it, and could be met before the room found so far that way ([`PRUNE_SLACK`] spares the
+    /// rounding of radii); any other cannot lower the room. Work: a sort of the `n − 1` others
+    /// by distance, and per other one pass over the fan, and at most one [`Difference`].
+    // Not inlined: the differences take stack only while the rooms are found, not during the
+    // candidates' clearance checks.
+    #[inline(never)]
+    fn of<const K: usize, const P: usize>(
+        ctx: &Context<'_, K, P>,
+        object: usize,
+        fan: &Fan,
+    ) -> Self {
+        let mut room = Self {
+            forward: [0.0; FAN_CAPACITY],
+            backward: [0.0; FAN_CAPACITY],
+        };
+        let fs = ctx.scene.footprints();
+        let Some(f) = fs.get(object) else {
+            return room;
+        };
+        let rays = fan.rays();
+        let bin = ctx.scene.bin();
+        for ((dir, ahead), behind) in rays.iter().zip(&mut room.forward).zip(&mut room.backward) {
+            *ahead = footprint_room(bin, f, *dir, 0.0);
+            *behind = footprint_room(bin, f, -*dir, 0.0);
+        }
+        // The others by how near their bounding circles come, nearest first, so the rooms
+        // fall early and farther footprints are skipped. Ties in any order: the rooms are
+        // minima.
+        let mut others: heapless::Vec<(f32, u16), K> = heapless::Vec::new();
+        for (j, o) in fs.iter().enumerate() {
+            if j != object {
+                let near = norm(o.centre() - f.centre()) - f.radius - o.radius;
+                let at = others
+                    .iter()
+                    .position(|&(d, _)| d > near)
+                    .unwrap_or(others.len());
+                let _ = others.insert(at, (near, j as u16));
+            }
+        }
+        let mut reach = room.reach(rays.len());
+        let mut m = Difference::empty();
+        for &(near, j) in &others {
+            if reach <= 0.0 || near - PRUNE_SLACK >= reach {
+                // No room left along any ray, or this one and every later one lie beyond it.
+                break;
+            }
+            let Some(o) = fs.get(usize::from(j)) else {
+                continue;
+            };
+            let rel = o.centre() - f.centre();
+            if !room.could_lower(rays, rel, f.radius + o.radius + PRUNE_SLACK) {
+                continue;
+            }
+            m.set(&f.hull, &o.hull);
+            m.lower_fan(rays, false, &mut room.forward);
+            m.lower_fan(rays, true, &mut room.backward);
+            reach = room.reach(rays.len());
+        }
+        room
+    }
+
+    /// Whether a footprint within `radius` of `rel` (from the object's centre) could be met,
+    /// along some ray or against it, sooner than the room found so far.
+    fn could_lower(&self, rays: &[V2], rel: V2, radius: f32) -> bool {
+        let forward = self.forward.iter();
+        let backward = self.backward.iter();
+        rays.iter()
+            .zip(forward)
+            .zip(backward)
+            .any(|((d, &ahead), &behind)| {
+                let along = rel.dot(d);
+                let across = (rel.x * d.y - rel.y * d.x).abs();
+                across <= radius
+                    && ((along >= -radius && along - radius < ahead)
+                        || (-along >= -radius && -along - radius < behind))
+            })
+    }
+
+    /// The largest room along the first `count` rays, either way.
+    fn reach(&self, count: usize) -> f32 {
+        self.forward
+            .iter()
+            .take(count)
+            .chain(self.backward.iter().take(count))
+            .fold(f32::NEG_INFINITY, |a, &b| a.max(b))
+    }
+
+    /// Forward and backward room along ray `k`, at least 0.
+    fn along(&self, k: usize) -> (f32, f32) {
+        let at = |t: &[f32; FAN_CAPACITY]| t.get(k).map_or(0.0, |v| v.max(0.0));
+        (at(&self.forward), at(&self.backward))
+    }
+}
+
+/// Slack (m) on the bounding-circle test, wide enough for the rounding of radii and centres.
 const PRUNE_SLACK: f32 = 1.0e-5;
 
 #[cfg(test)]
@@ -122,7 +208,24 @@ mod tests {
             scene: &s,
             config: &config,
         };
-        clearance(&ctx, 0, dir, 0.0, |_| false).unwrap()
+        let fan = Fan {
+            first: 0,
+            rays: [dir].into_iter().collect(),
+        };
+        let room = Room::of(&ctx, 0, &fan);
+        let (forward, _) = room.along(0);
+        let (backward, _) = Room::of(
+            &ctx,
+            0,
+            &Fan {
+                first: 0,
+                rays: [-dir].into_iter().collect(),
+            },
+        )
+        .along(0);
+        // Backward along -dir is forward along dir.
+        assert_eq!(room.along(0).1, backward);
+        forward
     }
 
     #[test]
@@ -170,5 +273,77 @@ mod tests {
         ];
         let c = clearance_of_first(&graze, V2::x());
         assert!(c < 0.1 + 1e-4, "{c}");
+    }
+
+    #[test]
+    fn every_room_is_the_exact_sweep_in_a_crowded_heap() {
+        // Sixteen clusters of 256 points, overlapping and touching: discs, whose hulls are
+        // the enclosing 32-gon, and turned boxes, at random in the tote.
+        let mut state = 0x2545_f491_u32;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 17;
+            state ^= state << 5;
+            (state >> 8) as f32 / 16_777_216.0
+        };
+        let mut s: Scene<16, 256> = Scene::new(Bin::TOTE, Pusher::default()).unwrap();
+        for c in 0..16 {
+            let centre = [0.04 + 0.42 * next(), 0.04 + 0.32 * next()];
+            let (r, w, turn) = (0.01 + 0.02 * next(), 0.005 + 0.02 * next(), 3.0 * next());
+            let points: [[f32; 3]; 256] = core::array::from_fn(|k| {
+                let (x, y) = if c % 2 == 0 {
+                    let a = k as f32 * core::f32::consts::TAU / 256.0;
+                    (r * libm::cosf(a), r * libm::sinf(a))
+                } else {
+                    (
+                        r * ((k % 16) as f32 / 7.5 - 1.0),
+                        w * ((k / 16) as f32 / 7.5 - 1.0),
+                    )
+                };
+                let (sn, cs) = (libm::sinf(turn), libm::cosf(turn));
+                [
+                    centre[0] + cs * x - sn * y,
+                    centre[1] + sn * x + cs * y,
+                    0.04,
+                ]
+            });
+            s.add_cluster(&points).unwrap();
+        }
+        let config = Config::default();
+        let ctx = Context {
+            scene: &s,
+            config: &config,
+        };
+        let fan = Fan::new(0, 16, core::f32::consts::TAU / 16.0);
+        let fs = s.footprints();
+        let (mut met, mut free) = (0, 0);
+        for object in 0..s.len() {
+            let room = Room::of(&ctx, object, &fan);
+            for (k, d) in fan.rays().iter().enumerate() {
+                let (forward, backward) = room.along(k);
+                for (dir, got) in [(*d, forward), (-*d, backward)] {
+                    let f = &fs[object];
+                    let walls = f64::from(footprint_room(s.bin(), f, dir, 0.0));
+                    let want = (0..s.len())
+                        .filter(|&j| j != object)
+                        .filter_map(|j| {
+                            crate::clearance::sweep::tests::reference(&f.hull, &fs[j].hull, dir)
+                        })
+                        .fold(walls, f64::min)
+                        .max(0.0);
+                    assert!(
+                        (f64::from(got) - want).abs() < 1e-6,
+                        "{object} {k}: {got} vs {want}"
+                    );
+                    if want == 0.0 {
+                        met += 1;
+                    } else if want < walls {
+                        free += 1;
+                    }
+                }
+            }
+        }
+        // Both kinds occur: rooms closed by an overlap and rooms ended by a neighbour.
+        assert!(met > 50 && free > 50, "{met} {free}");
     }
 }

@@ -183,7 +183,8 @@ impl Planner {
     /// - quasi-random: `A` clearance checks;
     /// - boundary shear: `n²/2` GJKs, 2 free-space searches, 4 checks;
     /// - free space: `n²/2` GJKs, 2 free-space searches, `2 S` checks;
-    /// - maximum clearance: `n C` sweeps of `2 n` GJKs, at most `n C` checks;
+    /// - maximum clearance: `n ⌈C/32⌉ (n - 1)` exact pair sweeps (a Minkowski difference of at
+    ///   most `2 H` vertices walked by up to 32 directions both ways), at most `n C` checks;
     /// - cluster diffusion: `n²/2` GJKs, `n` union rounds of `n²` comparisons, `n` free-space
     ///   searches, `n` checks.
     // A real call, never inlined: its stack frames lie below the caller's, where the

@@ -1,0 +1,643 @@
+//! Exact sweeps of one footprint hull past another, for a whole fan of directions at once.
+//!
+//! Footprint `a` moved by `t d` meets footprint `b` exactly when `t d` lies in the Minkowski
+//! difference `M = b ⊕ (−a)`: a convex polygon of at most `2 H` vertices (`H` =
+//! [`HULL_CAPACITY`]), built once per pair by merging the two hulls' edges by angle. The time
+//! of impact along unit `d` is where the ray from the origin along `d` enters `M`: 0 when the
+//! origin is in `M` (the hulls touch or overlap), none when the ray misses it.
+//!
+//! A ray from outside `M` enters it through the near chain, the edges that face the origin.
+//! Seen from the origin that chain turns one way through less than π, so rays sorted by angle
+//! meet its edges in order: one walk with two pointers answers every ray of a fan in
+//! `O(|M| + rays)`, where a GJK sweep per ray costs up to 100 iterations of two support
+//! passes. The ray `−d` in `M` is the ray `d` in `−M`, whose near chain is the same edges
+//! negated, so the backward fan of a pair walks the same `M`.
+//!
+//! Rounding: a hull's vertices are f32, and an enclosing support polygon can turn the wrong
+//! way by a fraction of a micrometre where two corners nearly coincide. The merge needs
+//! edges in angular order, so each hull is first made convex by dropping such vertices
+//! (moving its boundary by that fraction, outward), and `M` keeps the hulls' own edge vectors
+//! rather than differences of its rounded vertices: which side of an edge the origin lies on,
+//! and where a ray crosses it, then hold to about 1e-8 m even for edges far shorter than that.
+
+use crate::footprint::{Hull, HULL_CAPACITY};
+use crate::geometry::V2;
+
+/// Most rays one [`Difference::lower_fan`] call answers: its cone test is kept as a bit mask.
+pub(crate) const FAN_CAPACITY: usize = 32;
+
+/// Most vertices of a difference: each merge step adds one and takes at least one edge.
+const CAPACITY: usize = 2 * HULL_CAPACITY;
+const _: () = assert!(CAPACITY <= 64, "the facing edges are a u64 bit mask");
+
+/// The Minkowski difference `b ⊕ (−a)` of two footprint hulls, counter-clockwise. It keeps
+/// the two convex polygons and, per vertex, which of their vertices it sums: 0.7 KB where
+/// its vertices and edges would take 1 KB more.
+pub(crate) struct Difference {
+    /// `b`'s vertices and `−a`'s, convex, counter-clockwise from their lowest.
+    p: heapless::Vec<V2, HULL_CAPACITY>,
+    q: heapless::Vec<V2, HULL_CAPACITY>,
+    /// Vertex `k` is `p[i] + q[j]` for `steps[k] = [i, j]`; edge `k` runs from vertex `k` to
+    /// vertex `k + 1` (cyclically): an edge of `p` or `q`, or the sum of two parallel ones.
+    steps: heapless::Vec<[u8; 2], CAPACITY>,
+    /// Bit `k` set: edge `k` faces the origin, which lies strictly outside its line.
+    /// Negating `M` keeps which edges face the origin.
+    facing: u64,
+}
+
+impl Difference {
+    /// `b ⊕ (−a)`: the translations of `a` that make it meet `b`.
+    #[cfg(any(test, feature = "unit-costs"))]
+    pub(crate) fn of(a: &Hull, b: &Hull) -> Self {
+        let mut m = Self::empty();
+        m.set(a, b);
+        m
+    }
+
+    /// No polygon yet; [`set`](Self::set) makes one.
+    pub(crate) fn empty() -> Self {
+        Self {
+            p: heapless::Vec::new(),
+            q: heapless::Vec::new(),
+            steps: heapless::Vec::new(),
+            facing: 0,
+        }
+    }
+
+    /// Becomes `b ⊕ (−a)`, in place. Work: one pass over each hull to make it convex, `|a| +
+    /// |b|` merge steps. Both polygons are walked counter-clockwise from their lowest vertex,
+    /// taking at each step the edge of smaller angle in [0, 2π); parallel edges are taken
+    /// together.
+    pub(crate) fn set(&mut self, a: &Hull, b: &Hull) {
+        convex(b.vertices(), 1.0, &mut self.p);
+        convex(a.vertices(), -1.0, &mut self.q);
+        self.steps.clear();
+        self.facing = 0;
+        let (p, q) = (&self.p, &self.q);
+        let (np, nq) = (p.len(), q.len());
+        let at = |c: &[V2], k: usize| c.get(wrap(k, c.len())).copied().unwrap_or_else(V2::zeros);
+        let (mut i, mut j) = (0, 0);
+        // Each step takes at least one edge, so at most np + nq vertices: within capacity.
+        while i < np || j < nq {
+            let (vp, vq) = (at(p, i), at(q, j));
+            let (ep, eq) = (at(p, i + 1) - vp, at(q, j + 1) - vq);
+            let _ = self.steps.push([wrap(i, np) as u8, wrap(j, nq) as u8]);
+            let (take_p, take_q) = if i == np {
+                (false, true)
+            } else if j == nq {
+                (true, false)
+            } else {
+                match turn_order(ep, eq) {
+                    core::cmp::Ordering::Less => (true, false),
+                    core::cmp::Ordering::Greater => (false, true),
+                    core::cmp::Ordering::Equal => (true, true),
+                }
+            };
+            let mut edge = V2::zeros();
+            if take_p {
+                edge += ep;
+                i += 1;
+            }
+            if take_q {
+                edge += eq;
+                j += 1;
+            }
+            if cross(vp + vq, edge) < 0.0 {
+                self.facing |= 1u64.wrapping_shl(self.steps.len() as u32 - 1);
+            }
+        }
+    }
+
+    /// Vertex `k` (cyclically), times `sign`.
+    fn vertex(&self, k: usize, sign: f32) -> V2 {
+        let [i, j] = self.step(k);
+        let at = |c: &[V2], i: u8| c.get(usize::from(i)).copied().unwrap_or_else(V2::zeros);
+        (at(&self.p, i) + at(&self.q, j)) * sign
+    }
+
+    /// Edge `k` (cyclically), from vertex `k` to `k + 1`, times `sign`: the edges the merge
+    /// took, as the hulls' own vertex differences.
+    fn edge(&self, k: usize, sign: f32) -> V2 {
+        let ([i, j], [i2, j2]) = (self.step(k), self.step(k + 1));
+        let at = |c: &[V2], i: u8| c.get(usize::from(i)).copied().unwrap_or_else(V2::zeros);
+        let mut e = V2::zeros();
+        if i2 != i {
+            e += at(&self.p, i2) - at(&self.p, i);
+        }
+        if j2 != j {
+            e += at(&self.q, j2) - at(&self.q, j);
+        }
+        e * sign
+    }
+
+    fn step(&self, k: usize) -> [u8; 2] {
+        let n = self.steps.len();
+        self.steps.get(wrap(k, n)).copied().unwrap_or([0, 0])
+    }
+
+    /// The vertices, counter-clockwise.
+    #[cfg(test)]
+    pub(crate) fn vertices(&self) -> heapless::Vec<V2, CAPACITY> {
+        (0..self.steps.len()).map(|k| self.vertex(k, 1.0)).collect()
+    }
+
+    /// Lowers `times[k]` to the time of impact along `rays[k]` of the ray from the origin into
+    /// `M` (`backward`: into `−M`, which is the ray along `−rays[k]` into `M`), for the rays that
+    /// meet it; leaves the others. `rays` are unit vectors sorted counter-clockwise by angle
+    /// over less than a full turn, at most [`FAN_CAPACITY`] (the rest are ignored). Work: per
+    /// run of edges facing the origin (one, unless rounding splits it) two passes over the
+    /// rays and one over the run.
+    pub(crate) fn lower_fan(&self, rays: &[V2], backward: bool, times: &mut [f32]) {
+        let n = self.steps.len();
+        let count = rays.len().min(times.len()).min(FAN_CAPACITY);
+        let (Some(rays), Some(times)) = (rays.get(..count), times.get_mut(..count)) else {
+            return;
+        };
+        let sign = if backward { -1.0 } else { 1.0 };
+        if n == 0 {
+            return;
+        }
+        if self.facing == 0 {
+            self.lower_inside(sign, rays, times);
+            return;
+        }
+        let facing = |k: usize| self.facing & 1u64.wrapping_shl(wrap(k, n) as u32) != 0;
+        // Every edge faces the origin only in a clockwise polygon; none is built.
+        let Some(back) = (0..n).find(|&k| !facing(k)) else {
+            return;
+        };
+        // Runs of facing edges, cyclically from an edge that does not face the origin.
+        let mut k = back + 1;
+        while k < back + n {
+            if !facing(k) {
+                k += 1;
+                continue;
+            }
+            let start = k;
+            while k < back + n && facing(k) {
+                k += 1;
+            }
+            // Edges start..k; seen from the origin their vertices turn counter-clockwise from
+            // vertex k (chain point 0) back to vertex `start` (chain point k - start), and
+            // chain points l and l + 1 are joined by edge k - l - 1.
+            let end = k;
+            let chain = Chain {
+                point: |l: usize| self.vertex(end - l, sign),
+                edge: |l: usize| self.edge(end - l - 1, sign),
+                edges: end - start,
+            };
+            chain.walk(rays, times);
+        }
+    }
+
+    /// `M` has no edge facing the origin: the origin is in it (the hulls touch or overlap),
+    /// or `M` is flat, on a line through the origin, and met only by a ray along that line.
+    fn lower_inside(&self, sign: f32, rays: &[V2], times: &mut [f32]) {
+        let n = self.steps.len();
+        let (lo, hi) = (0..n).map(|k| self.vertex(k, 1.0)).fold(
+            (V2::repeat(f32::INFINITY), V2::repeat(f32::NEG_INFINITY)),
+            |(lo, hi), v| (lo.inf(&v), hi.sup(&v)),
+        );
+        if lo.x <= 0.0 && lo.y <= 0.0 && hi.x >= 0.0 && hi.y >= 0.0 {
+            for t in times.iter_mut() {
+                *t = t.min(0.0);
+            }
+            return;
+        }
+        for (r, t) in rays.iter().zip(times.iter_mut()) {
+            for k in 0..n {
+                let v = self.vertex(k, sign);
+                let along = r.dot(&v);
+                if cross(*r, v) == 0.0 && along >= 0.0 {
+                    *t = t.min(along);
+                }
+            }
+        }
+    }
+}
+
+/// The vertices of a hull (times `sign`) counter-clockwise from the lowest (least y, then
+/// least x), without repeated vertices and without those where the boundary turns clockwise:
+/// the vertices of the convex hull they span, when rounding made them not quite convex. One
+/// pass with a stack, each vertex pushed and popped at most once.
+fn convex(vs: &[[f32; 2]], sign: f32, out: &mut heapless::Vec<V2, HULL_CAPACITY>) {
+    let n = vs.len();
+    let at = |k: usize| {
+        vs.get(wrap(k, n))
+            .map_or_else(V2::zeros, |v| V2::new(sign * v[0], sign * v[1]))
+    };
+    let start = (1..n).fold(0, |best, k| {
+        let (v, w) = (at(k), at(best));
+        if v.y < w.y || (v.y == w.y && v.x < w.x) {
+            k
+        } else {
+            best
+        }
+    });
+    out.clear();
+    let reflex = |out: &[V2], next: V2| match out {
+        [.., u, v] => cross(*v - *u, next - *v) < 0.0,
+        _ => false,
+    };
+    for k in start..start + n {
+        let v = at(k);
+        if out.last() == Some(&v) {
+            continue;
+        }
+        while reflex(out, v) {
+            out.pop();
+        }
+        let _ = out.push(v);
+    }
+    // Closing the loop: drop trailing vertices that turn clockwise into the first, and a last
+    // vertex equal to it.
+    if let Some(&first) = out.first() {
+        while out.len() > 2 && reflex(out, first) {
+            out.pop();
+        }
+        if out.len() > 1 && out.last() == Some(&first) {
+            out.pop();
+        }
+    }
+}
+
+/// Order of two edge vectors by angle in [0, 2π) from +x, without trigonometry: the upper
+/// half-plane (and +x) first, then by the turn between them.
+fn turn_order(e: V2, f: V2) -> core::cmp::Ordering {
+    let lower = |v: V2| v.y < 0.0 || (v.y == 0.0 && v.x < 0.0);
+    match (lower(e), lower(f)) {
+        (false, true) => core::cmp::Ordering::Less,
+        (true, false) => core::cmp::Ordering::Greater,
+        _ => {
+            let c = cross(e, f);
+            if c > 0.0 {
+                core::cmp::Ordering::Less
+            } else if c < 0.0 {
+                core::cmp::Ordering::Greater
+            } else {
+                core::cmp::Ordering::Equal
+            }
+        }
+    }
+}
+
+/// One run of facing edges, as chain points `point(0)..=point(edges)` in counter-clockwise
+/// order seen from the origin; `edge(l)` is the edge vector from chain point `l + 1` to `l`
+/// (in `M`'s own direction). Each edge turns strictly counter-clockwise seen from the origin.
+struct Chain<U, E> {
+    point: U,
+    edge: E,
+    edges: usize,
+}
+
+impl<U: Fn(usize) -> V2, E: Fn(usize) -> V2> Chain<U, E> {
+    /// Lowers `times` for the rays that enter `M` through this chain.
+    fn walk(&self, rays: &[V2], times: &mut [f32]) {
+        let m = self.edges;
+        if m == 0 {
+            return;
+        }
+        let (first, last) = ((self.point)(0), (self.point)(m));
+        if cross(first, last) <= 0.0 {
+            // The run turns through π or more: the origin is on `M`'s boundary up to
+            // rounding, and the cone test below would not hold. Each edge is tested alone.
+            for (r, t) in rays.iter().zip(times.iter_mut()) {
+                for l in 0..m {
+                    let (a, b) = ((self.point)(l), (self.point)(l + 1));
+                    if cross(a, *r) >= 0.0 && cross(*r, b) >= 0.0 {
+                        *t = t.min(self.hit(l, *r));
+                    }
+                }
+            }
+            return;
+        }
+        // The rays in the cone from `first` to `last` (less than π) are one cyclic run of
+        // `rays`.
+        let mut inside = 0u32;
+        for (k, r) in rays.iter().enumerate() {
+            if cross(first, *r) >= 0.0 && cross(*r, last) >= 0.0 {
+                inside |= 1u32.wrapping_shl(k as u32);
+            }
+        }
+        if inside == 0 {
+            return;
+        }
+        let count = rays.len();
+        let is_in = |k: usize| inside & 1u32.wrapping_shl(wrap(k, count) as u32) != 0;
+        // Its first ray: one whose predecessor is outside; the first ray when all are inside.
+        let start = (0..count)
+            .find(|&k| is_in(k) && !is_in(k + count - 1))
+            .unwrap_or(0);
+        let mut l = 0;
+        for k in (start..start + count).map(|k| wrap(k, count)) {
+            let (Some(&r), true) = (rays.get(k), is_in(k)) else {
+                break;
+            };
+            // Past chain point l + 1, the ray enters through a later edge.
+            while l + 1 < m && cross((self.point)(l + 1), r) > 0.0 {
+                l += 1;
+            }
+            if let Some(t) = times.get_mut(k) {
+                *t = t.min(self.hit(l, r));
+            }
+        }
+    }
+
+    /// Distance along unit `r` from the origin to where it crosses edge `l`'s line, for `r`
+    /// between the edge's ends seen from the origin. The crossing's distance is its
+    /// projection on `r`, so it lies between those of the ends: limiting it there changes
+    /// only rounding, and gives the nearer end for an edge along the ray itself.
+    fn hit(&self, l: usize, r: V2) -> f32 {
+        let (a, b, e) = ((self.point)(l), (self.point)(l + 1), (self.edge)(l));
+        let (ta, tb) = (r.dot(&a), r.dot(&b));
+        let (lo, hi) = (ta.min(tb), ta.max(tb));
+        let den = cross(r, e);
+        let t = if den < 0.0 { cross(b, e) / den } else { lo };
+        t.max(lo).min(hi).max(0.0)
+    }
+}
+
+/// `k` modulo `n` for `k < 3 n` (every caller's range), without a division.
+fn wrap(mut k: usize, n: usize) -> usize {
+    while k >= n && n > 0 {
+        k -= n;
+    }
+    k
+}
+
+fn cross(a: V2, b: V2) -> f32 {
+    a.x * b.y - a.y * b.x
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    extern crate alloc;
+    use super::*;
+    use crate::geometry::direction;
+    use alloc::vec::Vec;
+
+    /// A footprint hull of `points` (floor plane).
+    fn hull(points: &[[f32; 2]]) -> Hull {
+        let p: heapless::Vec<[f32; 3], 64> = points.iter().map(|p| [p[0], p[1], 0.05]).collect();
+        Hull::from_points(&p).unwrap()
+    }
+
+    /// The fan of `count` directions at `k · 2π / count`.
+    fn fan(count: u16) -> heapless::Vec<V2, FAN_CAPACITY> {
+        let step = core::f32::consts::TAU / f32::from(count);
+        (0..count).map(|k| direction(f32::from(k) * step)).collect()
+    }
+
+    /// Times of impact of `a` along each of `rays` (forward) and against it (backward), by
+    /// the fan; infinite for a miss.
+    fn fan_times(a: &Hull, b: &Hull, rays: &[V2]) -> ([f32; FAN_CAPACITY], [f32; FAN_CAPACITY]) {
+        let m = Difference::of(a, b);
+        let mut forward = [f32::INFINITY; FAN_CAPACITY];
+        let mut backward = [f32::INFINITY; FAN_CAPACITY];
+        m.lower_fan(rays, false, &mut forward);
+        m.lower_fan(rays, true, &mut backward);
+        (forward, backward)
+    }
+
+    type D2 = [f64; 2];
+
+    fn wide(h: &Hull) -> Vec<D2> {
+        h.vertices()
+            .iter()
+            .map(|v| [f64::from(v[0]), f64::from(v[1])])
+            .collect()
+    }
+
+    fn cross64(a: D2, b: D2) -> f64 {
+        a[0] * b[1] - a[1] * b[0]
+    }
+
+    fn sub(a: D2, b: D2) -> D2 {
+        [a[0] - b[0], a[1] - b[1]]
+    }
+
+    /// Whether two convex polygons (or segments) share a point: no separating axis among
+    /// their edges' normals and directions.
+    fn meet(a: &[D2], b: &[D2]) -> bool {
+        let edges = |p: &[D2]| {
+            (0..p.len())
+                .map(|k| sub(p[(k + 1) % p.len()], p[k]))
+                .collect::<Vec<_>>()
+        };
+        let axes = edges(a)
+            .into_iter()
+            .chain(edges(b))
+            .flat_map(|e| [[-e[1], e[0]], e]);
+        for n in axes {
+            let span = |p: &[D2]| {
+                p.iter().fold((f64::MAX, f64::MIN), |(lo, hi), v| {
+                    let d = v[0] * n[0] + v[1] * n[1];
+                    (lo.min(d), hi.max(d))
+                })
+            };
+            let ((alo, ahi), (blo, bhi)) = (span(a), span(b));
+            if ahi < blo || bhi < alo {
+                return false;
+            }
+        }
+        true
+    }
+
+    /// Where the ray from `p` along `d` first meets segment `q r` (f64), if it does.
+    fn ray_segment(p: D2, d: D2, q: D2, r: D2) -> Option<f64> {
+        let e = sub(r, q);
+        let w = sub(q, p);
+        let den = cross64(d, e);
+        if den == 0.0 {
+            // Parallel: on the same line, the nearer end ahead.
+            if cross64(w, d) != 0.0 {
+                return None;
+            }
+            let (tq, tr) = (w[0] * d[0] + w[1] * d[1], {
+                let w2 = sub(r, p);
+                w2[0] * d[0] + w2[1] * d[1]
+            });
+            return [tq, tr].into_iter().filter(|t| *t >= 0.0).reduce(f64::min);
+        }
+        let t = cross64(w, e) / den;
+        let s = cross64(w, d) / den;
+        (t >= 0.0 && (0.0..=1.0).contains(&s)).then_some(t)
+    }
+
+    /// Brute force in f64: 0 when they meet, else the earliest vertex-edge contact of `a`
+    /// moving along `d` with `b`.
+    pub(crate) fn reference(a: &Hull, b: &Hull, d: V2) -> Option<f64> {
+        let (a, b) = (wide(a), wide(b));
+        if meet(&a, &b) {
+            return Some(0.0);
+        }
+        let d = [f64::from(d.x), f64::from(d.y)];
+        let back = [-d[0], -d[1]];
+        let mut best: Option<f64> = None;
+        let mut see = |t: Option<f64>| {
+            if let Some(t) = t {
+                best = Some(best.map_or(t, |b| b.min(t)));
+            }
+        };
+        for (p, poly, dir) in a
+            .iter()
+            .map(|p| (p, &b, d))
+            .chain(b.iter().map(|p| (p, &a, back)))
+        {
+            for k in 0..poly.len() {
+                see(ray_segment(*p, dir, poly[k], poly[(k + 1) % poly.len()]));
+            }
+        }
+        best
+    }
+
+    /// A random convex polygon: the hull of 3-40 points in an ellipse around `c`.
+    fn random_hull(next: &mut impl FnMut() -> f32, c: [f32; 2]) -> Hull {
+        let count = 3 + (next() * 38.0) as usize;
+        let (rx, ry, turn) = (0.005 + 0.03 * next(), 0.005 + 0.03 * next(), 3.0 * next());
+        let (s, co) = (libm::sinf(turn), libm::cosf(turn));
+        let points: Vec<[f32; 2]> = (0..count)
+            .map(|_| {
+                let a = core::f32::consts::TAU * next();
+                let r = libm::sqrtf(next());
+                let (x, y) = (rx * r * libm::cosf(a), ry * r * libm::sinf(a));
+                [c[0] + co * x - s * y, c[1] + s * x + co * y]
+            })
+            .collect();
+        hull(&points)
+    }
+
+    fn xorshift(seed: u32) -> impl FnMut() -> f32 {
+        let mut state = seed;
+        move || {
+            state ^= state << 13;
+            state ^= state >> 17;
+            state ^= state << 5;
+            (state >> 8) as f32 / 16_777_216.0
+        }
+    }
+
+    fn agrees(got: f32, want: Option<f64>, scale: f64) -> bool {
+        match want {
+            None => got == f32::INFINITY,
+            Some(w) => (f64::from(got) - w).abs() <= 1e-6 * scale.max(1.0) + 2e-7,
+        }
+    }
+
+    #[test]
+    fn the_difference_of_two_squares_is_the_square_of_their_sizes() {
+        let a = hull(&[[0.0, 0.0], [0.02, 0.0], [0.02, 0.02], [0.0, 0.02]]);
+        let b = hull(&[[0.1, 0.0], [0.13, 0.0], [0.13, 0.03], [0.1, 0.03]]);
+        let m = Difference::of(&a, &b);
+        // b - a spans x in [0.08, 0.13] and y in [-0.02, 0.03]: four corners, parallel edges
+        // taken together.
+        let mut got: Vec<_> = m.vertices().iter().map(|v| [v.x, v.y]).collect();
+        got.sort_by(|p, q| p.partial_cmp(q).unwrap());
+        let want = [[0.08, -0.02], [0.08, 0.03], [0.13, -0.02], [0.13, 0.03]];
+        assert_eq!(got.len(), 4, "{got:?}");
+        for (g, w) in got.iter().zip(want) {
+            assert!(
+                (g[0] - w[0]).abs() < 1e-7 && (g[1] - w[1]).abs() < 1e-7,
+                "{got:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn the_fan_equals_a_brute_force_sweep_on_random_pairs() {
+        let mut next = xorshift(0x9e37_79b9);
+        let rays = fan(16);
+        let odd = fan(23);
+        let mut hits = 0;
+        for _ in 0..400 {
+            let a = random_hull(&mut next, [0.2, 0.2]);
+            let c = [0.2 + 0.16 * (next() - 0.5), 0.2 + 0.16 * (next() - 0.5)];
+            let b = random_hull(&mut next, c);
+            for rays in [&rays[..], &odd[..]] {
+                let (forward, backward) = fan_times(&a, &b, rays);
+                for (k, d) in rays.iter().enumerate() {
+                    let (f, r) = (reference(&a, &b, *d), reference(&a, &b, -*d));
+                    hits += usize::from(f.is_some_and(|t| t > 0.0));
+                    assert!(
+                        agrees(forward[k], f, 0.1),
+                        "forward {k}: {} vs {f:?}",
+                        forward[k]
+                    );
+                    assert!(
+                        agrees(backward[k], r, 0.1),
+                        "backward {k}: {} vs {r:?}",
+                        backward[k]
+                    );
+                }
+            }
+        }
+        // Most pairs are apart and met along some rays.
+        assert!(hits > 2000, "{hits}");
+    }
+
+    #[test]
+    fn a_fan_over_part_of_the_circle_answers_as_the_whole_fan() {
+        let mut next = xorshift(7);
+        let rays = fan(32);
+        for _ in 0..200 {
+            let a = random_hull(&mut next, [0.2, 0.2]);
+            let c = [0.2 + 0.12 * (next() - 0.5), 0.2 + 0.12 * (next() - 0.5)];
+            let b = random_hull(&mut next, c);
+            let (whole, whole_back) = fan_times(&a, &b, &rays);
+            for (from, to) in [(0, 5), (5, 17), (17, 32), (30, 32), (3, 4)] {
+                let (part, part_back) = fan_times(&a, &b, &rays[from..to]);
+                for k in from..to {
+                    assert_eq!(part[k - from], whole[k], "{from}..{to} ray {k}");
+                    assert_eq!(part_back[k - from], whole_back[k], "{from}..{to} ray {k}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn overlapping_and_touching_hulls_meet_at_once_every_way() {
+        let a = hull(&[[0.0, 0.0], [0.02, 0.0], [0.02, 0.02], [0.0, 0.02]]);
+        let overlapping = hull(&[[0.01, 0.01], [0.04, 0.01], [0.04, 0.04], [0.01, 0.04]]);
+        let touching = hull(&[[0.02, 0.0], [0.04, 0.0], [0.04, 0.02], [0.02, 0.02]]);
+        let rays = fan(16);
+        for b in [&overlapping, &touching] {
+            let (forward, backward) = fan_times(&a, b, &rays);
+            assert!(forward[..16]
+                .iter()
+                .chain(&backward[..16])
+                .all(|t| *t == 0.0));
+        }
+        // Apart by 1 mm: met after 1 mm along +x, never along -x.
+        let apart = hull(&[[0.021, 0.0], [0.04, 0.0], [0.04, 0.02], [0.021, 0.02]]);
+        let (forward, backward) = fan_times(&a, &apart, &rays);
+        assert!((forward[0] - 0.001).abs() < 1e-7, "{}", forward[0]);
+        assert_eq!(backward[0], f32::INFINITY);
+        assert_eq!(forward[8], f32::INFINITY);
+    }
+
+    #[test]
+    fn segments_sweep_exactly() {
+        let rays = fan(16);
+        // Two collinear segments on one line: the difference is flat on a line through the
+        // origin, met only along that line, 1 cm ahead.
+        let a = hull(&[[0.0, 0.1], [0.01, 0.1], [0.02, 0.1]]);
+        let b = hull(&[[0.03, 0.1], [0.05, 0.1]]);
+        assert_eq!((a.vertices().len(), b.vertices().len()), (2, 2));
+        let (forward, backward) = fan_times(&a, &b, &rays);
+        assert!((forward[0] - 0.01).abs() < 1e-7, "{}", forward[0]);
+        assert!(forward[1..16].iter().all(|t| *t == f32::INFINITY));
+        assert!(backward[..16].iter().all(|t| *t == f32::INFINITY));
+        // Parallel segments 2 cm apart across the line: met moving up, after 2 cm; along
+        // the diagonal, after 2√2 cm while they still overlap along x.
+        let c = hull(&[[0.0, 0.12], [0.02, 0.12]]);
+        let (forward, backward) = fan_times(&a, &c, &rays);
+        assert!((forward[4] - 0.02).abs() < 1e-7, "{}", forward[4]);
+        assert!((backward[12] - 0.02).abs() < 1e-7, "{}", backward[12]);
+        assert!((forward[2] - 0.02 * core::f32::consts::SQRT_2).abs() < 1e-7);
+        assert_eq!(forward[12], f32::INFINITY);
+        // A segment crossing a square: overlapping, 0 every way.
+        let square = hull(&[[0.0, 0.09], [0.02, 0.09], [0.02, 0.11], [0.0, 0.11]]);
+        let (forward, _) = fan_times(&a, &square, &rays);
+        assert!(forward[..16].iter().all(|t| *t == 0.0));
+    }
+}
