@@ -74,13 +74,18 @@ pub fn report_markdown(r: &ValidateReport) -> String {
              each shows more than one object with at least {} % of its points. {} pushes were \
              planned on a merged cluster, judged against every object in it (the first \
              contact with any is the target's; the travel is that of the object met first); \
-             {} of them kept every promise.",
+             {} of them kept every promise. {} of the {} objects that are the majority \
+             object of some cluster are the majority of more than one ({}): split by the \
+             segmentation.",
             t.merged,
             t.clusters,
             pct(t.merge_rate),
             100.0 * MERGED_SHARE,
             t.pushes,
-            t.kept_all
+            t.kept_all,
+            t.split,
+            t.objects,
+            pct(t.split_rate)
         );
     }
     let _ = writeln!(m, "\n## Worst cases\n");

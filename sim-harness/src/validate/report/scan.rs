@@ -9,7 +9,8 @@ use crate::validate::run::{HeapChecks, PushCheck};
 
 /// The segmentation's merges over a scan run: clusters showing more than one object (each
 /// with at least [`MERGED_SHARE`] of its points), and the pushes planned on them, which are
-/// judged against every object of their cluster.
+/// judged against every object of their cluster; and its splits: objects that are the
+/// majority object of more than one cluster.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct MergeTally {
     /// Clusters over every heap.
@@ -22,6 +23,16 @@ pub struct MergeTally {
     pub pushes: usize,
     /// ... of which kept every promise.
     pub kept_all: usize,
+    /// Objects that are the majority object of some cluster (per heap, summed).
+    #[serde(default)]
+    pub objects: usize,
+    /// ... of which are the majority object of more than one: split by the segmentation
+    /// (a partial view, an occluding neighbour, or a cut inside the object).
+    #[serde(default)]
+    pub split: usize,
+    /// `split / objects`.
+    #[serde(default)]
+    pub split_rate: f64,
 }
 
 /// The merge counts of `lines`; `None` on ground truth (no line has cluster labels).
@@ -34,6 +45,16 @@ pub(super) fn merges(lines: &[HeapChecks]) -> Option<MergeTally> {
     for l in lines {
         t.clusters += l.cluster_objects.len();
         t.merged += l.cluster_objects.iter().filter(|c| merged(c)).count();
+        let mut majority: Vec<u32> = l
+            .cluster_objects
+            .iter()
+            .filter_map(|c| c.first().map(|&(id, _)| id))
+            .collect();
+        majority.sort_unstable();
+        for run in majority.chunk_by(|a, b| a == b) {
+            t.objects += 1;
+            t.split += usize::from(run.len() > 1);
+        }
         for p in &l.pushes {
             let on_merged = p
                 .target_cluster
@@ -46,6 +67,7 @@ pub(super) fn merges(lines: &[HeapChecks]) -> Option<MergeTally> {
         }
     }
     t.merge_rate = rate(t.merged, t.clusters);
+    t.split_rate = rate(t.split, t.objects);
     Some(t)
 }
 
