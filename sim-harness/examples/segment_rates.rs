@@ -54,7 +54,7 @@ struct Tally {
     failed: usize,
 }
 
-fn main() -> Result<(), Box<dyn std::error::Error>> {
+fn main() -> Result<(), Box<dyn core::error::Error>> {
     let args = Args::parse();
     let lib = Library::bundled()?;
     let (good, _) = usable_meshes(&lib);

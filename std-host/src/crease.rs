@@ -63,6 +63,8 @@ struct Raster<'a> {
     at: Vec<u32>,
     /// Point index to its cluster's index, `NONE` for points of other clusters.
     cluster_of: Vec<u32>,
+    /// Point index to its position in its cluster.
+    local: Vec<u32>,
 }
 
 impl Raster<'_> {
@@ -109,11 +111,13 @@ pub fn split_at_creases(
         points,
         at: vec![NONE; pixels],
         cluster_of: vec![NONE; points.len()],
+        local: vec![NONE; points.len()],
     };
     for (c, cluster) in clusters.iter().enumerate().filter(|(_, c)| candidate(c)) {
-        for &i in cluster {
+        for (k, &i) in cluster.iter().enumerate() {
             raster.at[points.pixel[i as usize] as usize] = i;
             raster.cluster_of[i as usize] = c as u32;
+            raster.local[i as usize] = k as u32;
         }
     }
     let steps = raster_steps(&raster, &clusters, params.reach);
@@ -211,6 +215,29 @@ fn jump(raster: &Raster, c: u32, i: u32, j: u32, d: (isize, isize), ratio: f32) 
     gap2 > ratio * ratio * side
 }
 
+/// Whether any raster edge of cluster `c` is a [`jump`]: most clusters have none, and this
+/// pass (a point's right and lower neighbours, by pixel arithmetic, the full test only for
+/// edges of at least [`MIN_JUMP`]) is cheaper than the regions' union-find.
+#[allow(clippy::cast_possible_wrap)]
+fn any_jump(raster: &Raster, c: u32, cluster: &[u32], ratio: f32) -> bool {
+    if ratio <= 1.0 {
+        return false;
+    }
+    let (w, h) = (raster.points.width, raster.points.height);
+    cluster.iter().any(|&i| {
+        let pix = raster.points.pixel[i as usize] as usize;
+        let p = raster.point(i);
+        let right = (pix % w + 1 < w).then(|| (raster.at[pix + 1], STEPS[0]));
+        let down = (pix / w + 1 < h).then(|| (raster.at[pix + w], STEPS[1]));
+        [right, down].into_iter().flatten().any(|(j, d)| {
+            j != NONE
+                && raster.cluster_of[j as usize] == c
+                && dist2(&p, &raster.point(j)) >= MIN_JUMP * MIN_JUMP
+                && jump(raster, c, i, j, d, ratio)
+        })
+    })
+}
+
 /// One cluster's pieces: the cluster itself when it has fewer than two seeds.
 #[allow(clippy::cast_possible_truncation)]
 fn split_one(
@@ -222,31 +249,34 @@ fn split_one(
     params: &CreaseParams,
 ) -> Vec<Vec<u32>> {
     let n = cluster.len();
-    // Point index to position in `cluster` (sorted), by binary search.
-    let local = |i: u32| cluster.binary_search(&i).unwrap_or(0);
+    if !tan.is_finite() && !any_jump(raster, c, &cluster, params.jump) {
+        return vec![cluster];
+    }
+    let local = |i: u32| raster.local[i as usize] as usize;
     // Farther than this from `p`, `a` or `b` is across a gap, not the same surface.
     let span2 = {
         let s = 6.0 * params.reach + params.tolerance;
         s * s
     };
-    let marked: Vec<bool> = cluster
-        .iter()
-        .map(|&i| {
-            let p = raster.point(i);
-            STEPS[..2].iter().any(|&d| {
-                let (Some(a), Some(b)) =
-                    (raster.along(i, d, -steps, c), raster.along(i, d, steps, c))
-                else {
-                    return false;
-                };
-                let (a, b) = (raster.point(a), raster.point(b));
-                tan.is_finite()
-                    && dist2(&a, &p) <= span2
-                    && dist2(&b, &p) <= span2
-                    && concave(a, p, b, tan)
+    let marked: Vec<bool> = if !tan.is_finite() {
+        vec![false; n]
+    } else {
+        cluster
+            .iter()
+            .map(|&i| {
+                let p = raster.point(i);
+                STEPS[..2].iter().any(|&d| {
+                    let (Some(a), Some(b)) =
+                        (raster.along(i, d, -steps, c), raster.along(i, d, steps, c))
+                    else {
+                        return false;
+                    };
+                    let (a, b) = (raster.point(a), raster.point(b));
+                    dist2(&a, &p) <= span2 && dist2(&b, &p) <= span2 && concave(a, p, b, tan)
+                })
             })
-        })
-        .collect();
+            .collect()
+    };
     let r2 = params.tolerance * params.tolerance;
     // Unmarked regions: raster neighbours (right, down) within tolerance.
     let mut dsu = Dsu::new(n);
