@@ -315,38 +315,72 @@ fn a_push_of_exactly_the_minimum_travel_is_enough() {
     assert_eq!(at(next), Err(Inadmissible::TooShort));
 }
 
-#[test]
-fn a_target_carried_to_exactly_the_wall_margin_is_admissible() {
-    // Box 0's +x face 4 cm from the x = 0.5 wall, pushed 5 cm past contact toward it.
-    let s = scene(&[square(0.44, 0.2, 0.02, 0.04)]);
-    let (start, end) = ([0.35, 0.2, 0.02], [0.452, 0.2, 0.02]);
-    let paper = Config {
+/// The paper's way with a target carried toward a wall: it is not stopped short.
+fn paper() -> Config {
+    Config {
         target_at_wall: TargetAtWall::Ignore,
         ..Config::default()
-    };
-    let past = check(&s, &paper, 0, start, end, Strictness::Full)
-        .unwrap()
-        .travel_past_contact;
-    // The wall margin that leaves the target exactly the tolerance more room than the
-    // carry, found by its bits: the carry does not depend on the margin.
-    let room = |margin: f32| footprint_room(&BIN, &s.footprints()[0], V2::x(), margin);
-    let guess = (0.5 - 0.46 - past + LENGTH_EPS).to_bits();
-    let exact = (guess - 4000..guess + 4000)
-        .map(f32::from_bits)
-        .find(|&m| past == room(m) + LENGTH_EPS)
-        .expect("a margin exactly at the carry");
+    }
+}
+
+/// Box 0's +x face 4 cm from the x = 0.5 wall, pushed 5 cm past contact toward it.
+struct TowardTheWall {
+    s: Scene<4, 16>,
+    start: [f32; 3],
+    end: [f32; 3],
+}
+
+impl TowardTheWall {
+    fn new() -> Self {
+        Self {
+            s: scene(&[square(0.44, 0.2, 0.02, 0.04)]),
+            start: [0.35, 0.2, 0.02],
+            end: [0.452, 0.2, 0.02],
+        }
+    }
+
+    fn check(&self, config: &Config) -> Result<Contact, Inadmissible> {
+        check(&self.s, config, 0, self.start, self.end, Strictness::Full)
+    }
+
+    /// The travel past contact, the paper's way: the carry, which no margin changes.
+    fn carry(&self) -> f32 {
+        self.check(&paper()).unwrap().travel_past_contact
+    }
+
+    /// The target's own room toward the wall at `margin`.
+    fn room(&self, margin: f32) -> f32 {
+        footprint_room(&BIN, &self.s.footprints()[0], V2::x(), margin)
+    }
+
+    /// The wall margin that leaves the target exactly the tolerance more room than the
+    /// carry, found by its bits, and the next wider margin, which leaves less.
+    fn exact_and_wider_margins(&self) -> (f32, f32) {
+        let past = self.carry();
+        let guess = (0.5 - 0.46 - past + LENGTH_EPS).to_bits();
+        let exact = (guess - 4000..guess + 4000)
+            .map(f32::from_bits)
+            .find(|&m| past == self.room(m) + LENGTH_EPS)
+            .expect("a margin exactly at the carry");
+        let wider = (exact.to_bits()..)
+            .map(f32::from_bits)
+            .find(|&m| past > self.room(m) + LENGTH_EPS)
+            .unwrap();
+        (exact, wider)
+    }
+}
+
+#[test]
+fn a_target_carried_to_exactly_the_wall_margin_is_admissible() {
+    let push = TowardTheWall::new();
+    let (exact, wider) = push.exact_and_wider_margins();
     let at = |collision_margin: f32| {
-        let config = Config {
+        push.check(&Config {
             collision_margin,
             ..Config::default()
-        };
-        check(&s, &config, 0, start, end, Strictness::Full)
+        })
     };
     assert!(at(exact).is_ok());
-    let wider = (exact.to_bits()..)
-        .map(f32::from_bits)
-        .find(|&m| past > room(m) + LENGTH_EPS)
-        .unwrap();
     assert_eq!(at(wider), Err(Inadmissible::TargetIntoWall));
 }
 
@@ -584,10 +618,6 @@ fn a_neighbour_lying_near_a_wall_ahead_of_the_target_stops_the_push() {
         target_at_wall: TargetAtWall::StopChain,
         ..Config::default()
     };
-    let paper = Config {
-        target_at_wall: TargetAtWall::Ignore,
-        ..stop
-    };
     // Lowered 3 mm behind the target, pushed 5 cm: 4.7 cm of carry. The target alone has
     // 7.7 cm of room, the chain 1 cm + 3 cm - 3 mm = 3.7 cm.
     let (start, end) = ([0.369, 0.2, 0.02], [0.419, 0.2, 0.02]);
@@ -601,7 +631,7 @@ fn a_neighbour_lying_near_a_wall_ahead_of_the_target_stops_the_push() {
     // The paper's way and the default (the target alone stopped short) admit it; so does
     // the push shortened to the chain's room.
     assert!(check(&s, &Config::default(), 0, start, end, Strictness::Full).is_ok());
-    assert!(check(&s, &paper, 0, start, end, Strictness::Full).is_ok());
+    assert!(check(&s, &paper(), 0, start, end, Strictness::Full).is_ok());
     let short = [0.369 + 0.003 + 0.037 - 1e-4, 0.2, 0.02];
     assert!(check(&s, &stop, 0, start, short, Strictness::Full).is_ok());
     // Pushed away from the wall nothing is ahead: the target's own room, to x = 0.
@@ -648,37 +678,21 @@ fn a_lone_target_pushed_as_a_chain_to_exactly_the_wall_margin_is_admissible() {
     // The exact-margin case above with TargetAtWall::StopChain: a chain of the target alone
     // has the target's own room (0 + footprint_room, exact), so the same margin passes and
     // the next wider one is refused for the target itself.
-    let s = scene(&[square(0.44, 0.2, 0.02, 0.04)]);
-    let (start, end) = ([0.35, 0.2, 0.02], [0.452, 0.2, 0.02]);
-    let chain = |collision_margin: f32| Config {
-        collision_margin,
-        target_at_wall: TargetAtWall::StopChain,
-        ..Config::default()
-    };
-    let paper = Config {
-        target_at_wall: TargetAtWall::Ignore,
-        ..Config::default()
-    };
-    let past = check(&s, &paper, 0, start, end, Strictness::Full)
-        .unwrap()
-        .travel_past_contact;
-    let room = |margin: f32| footprint_room(&BIN, &s.footprints()[0], V2::x(), margin);
+    let push = TowardTheWall::new();
     assert_eq!(
-        chain_room(&s, 0, V2::x(), 0.002, past),
-        (room(0.002), 0),
+        chain_room(&push.s, 0, V2::x(), 0.002, push.carry()),
+        (push.room(0.002), 0),
         "a lone target's chain room is its own"
     );
-    let guess = (0.5 - 0.46 - past + LENGTH_EPS).to_bits();
-    let exact = (guess - 4000..guess + 4000)
-        .map(f32::from_bits)
-        .find(|&m| past == room(m) + LENGTH_EPS)
-        .expect("a margin exactly at the carry");
-    let at = |m: f32| check(&s, &chain(m), 0, start, end, Strictness::Full);
+    let (exact, wider) = push.exact_and_wider_margins();
+    let at = |collision_margin: f32| {
+        push.check(&Config {
+            collision_margin,
+            target_at_wall: TargetAtWall::StopChain,
+            ..Config::default()
+        })
+    };
     assert!(at(exact).is_ok());
-    let wider = (exact.to_bits()..)
-        .map(f32::from_bits)
-        .find(|&m| past > room(m) + LENGTH_EPS)
-        .unwrap();
     assert_eq!(at(wider), Err(Inadmissible::TargetIntoWall));
 }
 

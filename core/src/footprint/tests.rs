@@ -356,20 +356,26 @@ fn a_footprints_contact_part_is_for_its_push_height() {
     assert_eq!(f.contact.vertices(), &[[0.2, 0.1], [0.2, 0.2]]);
 }
 
-#[test]
-fn the_contact_part_starts_at_its_lowest_leftmost_point_in_any_input_order() {
-    // A 5 x 5 grid, 1 cm spacing, every point above the height: the contact part is the
-    // square of its corners, counter-clockwise from the lowest of the leftmost points (a
-    // point, not an arbitrary one of the column), whichever order the points come in.
+/// A 5 x 5 grid of points 1 cm apart at 3 cm, row by row from its lowest leftmost corner
+/// (0.1, 0.2), and its four corners counter-clockwise from that one.
+fn grid_5x5() -> (heapless::Vec<[f32; 3], 25>, [[f32; 2]; 4]) {
     let at = |a: usize, b: usize| [0.1 + 0.01 * a as f32, 0.2 + 0.01 * b as f32];
-    let mut pts: heapless::Vec<[f32; 3], 25> = heapless::Vec::new();
+    let mut pts = heapless::Vec::new();
     for b in 0..5 {
         for a in 0..5 {
             let [x, y] = at(a, b);
             let _ = pts.push([x, y, 0.03]);
         }
     }
-    let square = [at(0, 0), at(4, 0), at(4, 4), at(0, 4)];
+    (pts, [at(0, 0), at(4, 0), at(4, 4), at(0, 4)])
+}
+
+#[test]
+fn the_contact_part_starts_at_its_lowest_leftmost_point_in_any_input_order() {
+    // A 5 x 5 grid, 1 cm spacing, every point above the height: the contact part is the
+    // square of its corners, counter-clockwise from the lowest of the leftmost points (a
+    // point, not an arbitrary one of the column), whichever order the points come in.
+    let (mut pts, square) = grid_5x5();
     let forward = Hull::inner_of_points_above(&pts, 0.02).unwrap();
     assert_eq!(forward.vertices(), &square);
     pts.reverse();
@@ -415,15 +421,7 @@ fn points_within_a_micrometre_of_one_another_have_no_footprint() {
 fn a_hull_starts_at_its_lowest_leftmost_point_in_any_input_order() {
     // As the contact part's case above, for the footprint's hull: the 5 x 5 grid's corners,
     // counter-clockwise from the lowest of the leftmost points, in either input order.
-    let at = |a: usize, b: usize| [0.1 + 0.01 * a as f32, 0.2 + 0.01 * b as f32];
-    let mut pts: heapless::Vec<[f32; 3], 25> = heapless::Vec::new();
-    for b in 0..5 {
-        for a in 0..5 {
-            let [x, y] = at(a, b);
-            let _ = pts.push([x, y, 0.03]);
-        }
-    }
-    let square = [at(0, 0), at(4, 0), at(4, 4), at(0, 4)];
+    let (mut pts, square) = grid_5x5();
     let config = Config::default();
     let forward = Footprint::from_points(&pts, &config).unwrap();
     assert_eq!(forward.hull.vertices(), &square);
