@@ -14,10 +14,12 @@
 use budge::{Bin, Config, Planner, Policy, Pusher};
 use libfuzzer_sys::fuzz_target;
 
-/// The host's capacities (`budge_host::capacity`: 16 clusters of up to 1024 points), the
-/// scenes every host entry point builds; written out so this target depends on `budge` alone.
-const MAX_CLUSTERS: usize = 16;
-type HostScene = budge::Scene<MAX_CLUSTERS, 1024>;
+/// The host's capacities, the scenes every host entry point builds: `budge_host::capacity`'s
+/// own source file, compiled here as a module (it names `budge` alone), so this target
+/// depends on `budge` alone and cannot drift from the host.
+#[path = "../../../std-host/src/capacity.rs"]
+mod capacity;
+use capacity::{HostScene, MAX_CLUSTERS};
 
 struct Bytes<'a>(&'a [u8]);
 
