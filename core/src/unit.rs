@@ -97,6 +97,24 @@ mod tests {
     }
 
     #[test]
+    fn the_fan_measures_every_direction_not_only_the_first() {
+        // The second square 16 cm straight above the first: met along direction 4 of 16
+        // (+y) after exactly its gap, and, the fan's rays being uniform, along no ray nearer
+        // than that. One direction (+x, and -x backward) never meets it.
+        let mut s = Scene::<2, 32>::new(Bin::TOTE, Pusher::default()).unwrap();
+        for cy in [0.1, 0.3] {
+            let square: [[f32; 3]; 25] = core::array::from_fn(|k| {
+                let (a, b) = ((k % 5) as f32 / 4.0, (k / 5) as f32 / 4.0);
+                [0.23 + 0.04 * a, cy - 0.02 + 0.04 * b, 0.04]
+            });
+            s.add_cluster(&square).unwrap();
+        }
+        let fan = clearance_fan(&s, 0, 1, 16).unwrap();
+        assert!((fan - 0.16).abs() < 1e-6, "{fan}");
+        assert_eq!(clearance_fan(&s, 0, 1, 1), Some(f32::INFINITY));
+    }
+
+    #[test]
     fn each_step_measures_what_the_planner_does() {
         let s = pair();
         let near = |v: Option<f32>, want: f32| v.is_some_and(|v| (v - want).abs() < 1e-4);
