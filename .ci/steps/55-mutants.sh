@@ -2,8 +2,10 @@
 # Mutation testing of the core's changed lines: every mutant cargo-mutants makes of the lines
 # the tested commit changes under core/src (its diff against its first parent, or against
 # MUTANTS_BASE) must be caught by `cargo test -p budge` alone, without the firmware's golden
-# pin (core/mutants.md has the whole-crate record). Passes at once, installing nothing, when
-# the commit changes nothing under core/src.
+# pin (core/mutants.md has the whole-crate record), or be one that core/mutants.md lists as
+# equivalent with its reason (scripts/mutants-accept.py; a listed mutant whose line has
+# changed fails too, to be judged again). Passes at once, installing nothing, when the
+# commit changes nothing under core/src.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 export CARGO_TERM_COLOR=never
@@ -28,7 +30,17 @@ echo "mutating the lines of $(git diff --stat "$base" HEAD -- core/src | tail -n
 
 command -v cargo-mutants >/dev/null || cargo install cargo-mutants --locked --version '~27.1'
 # In place: the release build the test step left in target/ is the baseline's, so only the
-# mutated crate recompiles per mutant. Exit code 2 (a missed mutant) fails CI.
+# mutated crate recompiles per mutant. unit-costs: budge::unit's steps are mutated too, and
+# its tests run. Exit 2 (missed) and 3 (timed out: the tests did not pass in time, counted
+# as caught) leave the missed ones to be judged against the record's equivalent list.
 export PROPTEST_RNG_SEED=20261213
-cargo mutants --in-place --in-diff "$diff" -p budge --profile release --timeout 180 \
-  --output target
+status=0
+cargo mutants --in-place --in-diff "$diff" -p budge --features unit-costs --profile release \
+  --timeout 180 --output target || status=$?
+case "$status" in
+  0 | 2 | 3) ;;
+  *) echo "cargo mutants failed (exit $status)"; exit "$status" ;;
+esac
+python3 scripts/mutants-accept.py check target
+cargo mutants --list --json -p budge >target/mutants-list.json
+python3 scripts/mutants-accept.py stale target/mutants-list.json
