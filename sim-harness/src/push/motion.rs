@@ -113,10 +113,11 @@ struct ForceLimit {
 
 impl ForceLimit {
     fn new(params: &PushParams) -> Self {
+        let window = params.force_window_steps * params.motion_dt_divisor;
         Self {
-            window: params.force_window_steps,
+            window,
             max_force: params.max_force,
-            forces: alloc::collections::VecDeque::with_capacity(params.force_window_steps),
+            forces: alloc::collections::VecDeque::with_capacity(window),
         }
     }
 
@@ -169,7 +170,9 @@ pub(super) fn run(
     pusher: &budge::Pusher,
     params: &PushParams,
 ) -> Motion {
-    let dt = params.sim.dt;
+    #[allow(clippy::cast_precision_loss)] // a small divisor
+    let dt = params.sim.dt / params.motion_dt_divisor as f32;
+    world.set_dt(dt);
     let [sx, sy, z] = segment.start;
     let [ex, ey, _] = segment.end;
     let (dx, dy) = (ex - sx, ey - sy);
@@ -254,7 +257,7 @@ pub(super) fn run(
     // the contact force on it falls under a tenth of the limit, so raising does not drag up an
     // object still squeezed against it.
     if params.back_off_on_stall && stalled_at.is_some_and(|s| s[2] <= z) {
-        for _ in 0..params.force_window_steps {
+        for _ in 0..params.force_window_steps * params.motion_dt_divisor {
             let c = p.centre;
             let back = params.speed * dt;
             let to = [c[0] - back * dir[0], c[1] - back * dir[1], c[2]];
@@ -268,6 +271,7 @@ pub(super) fn run(
     // The first raising step's detection sees the pose where the push stopped.
     motion_steps += p.vertical(world, zc_high, params.vertical_speed, first, Phase::Raising);
     world.remove_body(p.body);
+    world.set_dt(params.sim.dt);
     Motion {
         dir,
         half,

@@ -32,7 +32,7 @@ pub struct PushOutcome {
     /// The first contact with each body the pusher touched, in the order they happened
     /// (bodies first touched at the same step in [`Touched`] order). Contacts are found by
     /// each step's collision detection, on the poses before that step's motion: to within
-    /// one step of travel (`speed * dt`, 0.83 mm by default).
+    /// one step of travel (`speed * dt / motion_dt_divisor`, 0.83 mm by default).
     pub contacts: Vec<PushContact>,
     /// Where the contact force went when the push stalled along the segment (empty when it
     /// did not): the objects reached from the pusher through contacts carrying at least

@@ -27,6 +27,10 @@ pub struct PushParams {
     /// default 30 Hz contacts it changes no test's outcome, and it is what lets stiffer contacts
     /// stall a box against a wall without tipping it (README, "Contact stiffness and sinking").
     pub back_off_on_stall: bool,
+    /// The pusher's motion (lowering, pushing, backing off, raising) is simulated at
+    /// `sim.dt` divided by this (at least 1), the force window spanning as many more steps (the
+    /// same time); the heap settles afterwards at `sim.dt`.
+    pub motion_dt_divisor: usize,
     /// Physics settings.
     pub sim: SimParams,
 }
@@ -51,6 +55,11 @@ impl Default for PushParams {
             // controller filters its signal before it acts on a threshold.
             force_window_steps: 8,
             back_off_on_stall: false,
+            // 1: the heap's own 1/240 s. At 4 (0.21 mm of travel a step) 93 of the promise
+            // corpus' 176 documented travel breaks stall instead of 142, but on 150 fresh heaps
+            // of seen meshes it breaks 25 travel promises where 1 breaks 11 (VALIDATE.md, "What
+            // is left").
+            motion_dt_divisor: 1,
             sim: SimParams::default(),
         }
     }
@@ -91,11 +100,12 @@ pub(super) fn check(
         && params.clearance.is_finite()
         && params.clearance >= 0.0
         && positive(params.max_force)
-        && params.force_window_steps >= 1;
+        && params.force_window_steps >= 1
+        && params.motion_dt_divisor >= 1;
     if !ok {
         return Err(SimError::InvalidParameter(format!(
             "push {segment:?} with pusher {pusher:?} and {params:?}: values must be finite, \
-             pusher sizes, speeds, the force limit and its window positive"
+             pusher sizes, speeds, the force limit, its window and the motion's dt divisor positive"
         )));
     }
     if segment.start[2] < 0.0 {

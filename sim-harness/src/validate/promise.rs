@@ -21,7 +21,8 @@ use crate::push::{Phase, PushContact};
 use crate::world::Touched;
 
 /// Slack on the target's travel (m): what the settled simulation can resolve (the still
-/// window's 1 mm) and the contact found within one step (0.83 mm) of where the faces met.
+/// window's 1 mm) and the contact found within one step of the motion (0.83 mm) of where the
+/// faces met.
 pub const TRAVEL_TOLERANCE: f32 = 1.0e-3;
 
 /// Slack on the wall margin (m): the pusher's footprint is computed exactly, so only

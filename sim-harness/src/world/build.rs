@@ -36,6 +36,7 @@ impl World {
                 ColliderHandle::invalid(),
                 params.allowed_linear_error,
                 params.floor_max_stiffening,
+                params.pusher_stiffening,
             ),
             steps: 0,
         };
@@ -117,13 +118,20 @@ impl World {
             .pose(pose)
             .build();
         let h = self.bodies.insert(body);
-        let c = ColliderBuilder::cuboid(half[0], half[1], half[2])
+        let mut c = ColliderBuilder::cuboid(half[0], half[1], half[2])
             .friction(friction)
             .active_collision_types(
                 ActiveCollisionTypes::default() | ActiveCollisionTypes::KINEMATIC_FIXED,
-            )
-            .build();
-        self.colliders.insert_with_parent(c, h, &mut self.bodies);
+            );
+        if self.params.pusher_stiffening > 1.0 {
+            c = c.active_hooks(ActiveHooks::MODIFY_SOLVER_CONTACTS);
+        }
+        let ch = self
+            .colliders
+            .insert_with_parent(c.build(), h, &mut self.bodies);
+        if self.params.pusher_stiffening > 1.0 {
+            self.floor_contacts.pusher = Some(ch);
+        }
         h
     }
 

@@ -22,10 +22,12 @@
 //! (1 + load / weight) (m / m_eff) / n times stiffer, never less stiff than rapier's, by scaling
 //! the penetration the solver corrects (past the allowed error), since rapier's correcting
 //! velocity is proportional to it. A cube flat on the floor (four corners, m / m_eff = 4 at
-//! each) keeps rapier's own softness; so do contacts between objects, with the walls and with
-//! the pusher. The load is what the other bodies (objects, the pusher) press a body down with
-//! at the last step; the floor's own force on it is left out on purpose, so a body bouncing or
-//! rocking on the floor is never stiffened by its own impacts (a version that used it kept
+//! each) keeps rapier's own softness; so do contacts between objects and with the walls. The
+//! same hook scales the pusher's contacts' corrected penetration by
+//! `SimParams::pusher_stiffening` (1, rapier's own, by default). The load is what the other
+//! bodies (objects, the pusher) press a body down with at the last step; the floor's own
+//! force on it is left out on purpose, so a body bouncing or rocking on the floor is never
+//! stiffened by its own impacts (a version that used it kept
 //! held-out mesh 926 rocking until the cap). n counts all of the body's solver contacts with
 //! the floor at the last step, speculative ones (within the prediction distance, not touching)
 //! included. Held-out mesh 954 alone on the floor rests up to 3 mm deep at a contact neither
@@ -41,6 +43,10 @@ pub(super) struct FloorContacts {
     pub allowed_error: f32,
     /// Largest stiffening factor; 1 turns the stiffening off.
     pub max_factor: f32,
+    /// The pusher's collider, while there is one.
+    pub pusher: Option<ColliderHandle>,
+    /// Stiffening factor of the pusher's contacts; 1 leaves them as rapier makes them.
+    pub pusher_factor: f32,
     /// Each dynamic body touching the floor at the last step: its load factor 1 + load /
     /// weight and how many floor contacts it had (every other body has factor 1 and none).
     bodies: Vec<FloorBody>,
@@ -56,11 +62,18 @@ struct FloorBody {
 
 impl FloorContacts {
     /// The hook for `floor`, doing nothing until [`FloorContacts::update`] finds a body on it.
-    pub fn new(floor: ColliderHandle, allowed_error: f32, max_factor: f32) -> Self {
+    pub fn new(
+        floor: ColliderHandle,
+        allowed_error: f32,
+        max_factor: f32,
+        pusher_factor: f32,
+    ) -> Self {
         Self {
             floor,
             allowed_error,
             max_factor,
+            pusher: None,
+            pusher_factor,
             bodies: Vec::new(),
         }
     }
@@ -132,6 +145,17 @@ impl FloorContacts {
 
 impl PhysicsHooks for FloorContacts {
     fn modify_solver_contacts(&self, context: &mut ContactModificationContext) {
+        if self.pusher.is_some()
+            && (Some(context.collider1) == self.pusher || Some(context.collider2) == self.pusher)
+        {
+            for contact in context.solver_contacts.iter_mut() {
+                let excess = contact.dist + self.allowed_error;
+                if excess < 0.0 {
+                    contact.dist = self.pusher_factor * excess - self.allowed_error;
+                }
+            }
+            return;
+        }
         let handle = if context.collider1 == self.floor {
             context.rigid_body2
         } else if context.collider2 == self.floor {

@@ -27,6 +27,9 @@ pub struct SimParams {
     /// compact body under its own weight (`world::floor`); 1 leaves rapier's softness relative
     /// to each contact's effective mass.
     pub floor_max_stiffening: f32,
+    /// The pusher's contacts are made this many times stiffer than rapier's softness
+    /// relative to the touched body's effective mass (`world::floor`); 1 leaves rapier's.
+    pub pusher_stiffening: f32,
     /// Gravity along -z, m/s^2.
     pub gravity: f32,
     /// Friction of floor and walls (combined with an object's by averaging).
@@ -73,6 +76,7 @@ impl Default for SimParams {
             // of 2.5 mm (`tests/push.rs`); more changed nothing measured (README, "Contact
             // stiffness and sinking").
             floor_max_stiffening: 30.0,
+            pusher_stiffening: 1.0,
             gravity: 9.81,
             bin_friction: 0.5,
             rest_linear_speed: 1e-2,
@@ -106,6 +110,8 @@ impl SimParams {
             && pos(self.contact_damping_ratio)
             && self.floor_max_stiffening.is_finite()
             && self.floor_max_stiffening >= 1.0
+            && self.pusher_stiffening.is_finite()
+            && self.pusher_stiffening >= 1.0
             && self.gravity.is_finite()
             && self.bin_friction.is_finite()
             && self.bin_friction >= 0.0

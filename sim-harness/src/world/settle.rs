@@ -103,6 +103,13 @@ impl StillWindow {
 }
 
 impl World {
+    /// Sets the time step of the steps that follow, seconds (a push's motion runs at a finer
+    /// one than the heap's settling).
+    pub(crate) fn set_dt(&mut self, dt: f32) {
+        self.params.dt = dt;
+        self.integration.dt = dt;
+    }
+
     /// One time step.
     pub fn step(&mut self) {
         let gravity = vector![0.0, 0.0, -self.params.gravity];
