@@ -324,9 +324,10 @@ def segment(
     crease_angle: float = 0.0,
     crease_reach: float = 0.003,
     crease_jump: float = 2.0,
+    fragment_reach: float = 0.01,
     method: str = "auto",
 ) -> Segmentation:
-    """Crops, removes the floor, clusters, splits clusters at creases and reduces, as ``budge segment``; ``SegmentError`` if nothing usable."""
+    """Crops, removes the floor, clusters, splits clusters at creases, joins pieces below the minimum within ``fragment_reach`` of a cluster to it, and reduces, as ``budge segment``; ``SegmentError`` if nothing usable."""
 
 def plan_scan(
     path: PathLike,

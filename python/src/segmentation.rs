@@ -123,6 +123,7 @@ impl Segmentation {
         d.set_item("crease_angle", p.crease_angle)?;
         d.set_item("crease_reach", p.crease_reach)?;
         d.set_item("crease_jump", p.crease_jump)?;
+        d.set_item("fragment_reach", p.fragment_reach)?;
         d.set_item("method", "auto")?;
         Ok(d)
     }
@@ -162,6 +163,7 @@ fn segment_params(kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<(SegmentParams
             "crease_angle" => p.crease_angle = value.extract()?,
             "crease_reach" => p.crease_reach = value.extract()?,
             "crease_jump" => p.crease_jump = value.extract()?,
+            "fragment_reach" => p.fragment_reach = value.extract()?,
             "method" => {
                 method = match value.extract::<String>()?.as_str() {
                     "auto" => ClusterMethod::Auto,

@@ -55,7 +55,16 @@ pub struct SegmentParams {
     /// side; 0 turns it off. Organised scans only.
     #[arg(long, default_value_t = DEFAULT_CREASE_JUMP, value_name = "RATIO")]
     pub crease_jump: f32,
+    /// A component below the minimum size whose points come within this distance, seen
+    /// from above, of a kept cluster's floor hull joins the nearest such cluster (a steep
+    /// side or thin part the tolerance cut off its object), m; farther ones are dropped; 0
+    /// drops them all, as PCL does.
+    #[arg(long, default_value_t = DEFAULT_FRAGMENT_REACH, value_name = "M")]
+    pub fragment_reach: f32,
 }
+
+/// Default fragment reach, m (see `SegmentParams::fragment_reach`).
+pub const DEFAULT_FRAGMENT_REACH: f32 = 0.01;
 
 /// Default jump ratio (see `SegmentParams::crease_jump`): a step at least twice the
 /// surface's own spacing on both sides.
@@ -87,6 +96,7 @@ impl Default for SegmentParams {
             crease_angle: DEFAULT_CREASE_ANGLE,
             crease_reach: DEFAULT_CREASE_REACH,
             crease_jump: DEFAULT_CREASE_JUMP,
+            fragment_reach: DEFAULT_FRAGMENT_REACH,
         }
     }
 }
@@ -99,6 +109,7 @@ impl SegmentParams {
             ("floor tolerance", self.floor_tolerance),
             ("height above walls", self.above_walls),
             ("voxel size", self.voxel),
+            ("fragment reach", self.fragment_reach),
         ];
         for (name, v) in lengths {
             if !(v.is_finite() && v >= 0.0) {

@@ -93,7 +93,18 @@ fn plan_on_a_phoxi_ply_prints_pushes_clusters_and_stage_times() {
         .collect();
     assert_eq!(
         stages,
-        ["read", "frame", "floor", "cluster", "crease", "reduce", "scene", "plan", "overlay"]
+        [
+            "read",
+            "frame",
+            "floor",
+            "cluster",
+            "crease",
+            "fragments",
+            "reduce",
+            "scene",
+            "plan",
+            "overlay"
+        ]
     );
     let png = std::fs::read(&png).unwrap();
     assert_eq!(&png[1..4], b"PNG");

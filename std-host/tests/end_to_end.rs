@@ -32,7 +32,10 @@ fn ten_boxes_give_ten_clusters_at_the_right_centroids() {
     assert_eq!(seg.clusters.len(), 10, "{:?}", seg.clusters);
     assert!(seg.dropped.is_empty());
     let stages: Vec<&str> = timings.0.iter().map(|t| t.stage).collect();
-    assert_eq!(stages, ["frame", "floor", "cluster", "crease", "reduce"]);
+    assert_eq!(
+        stages,
+        ["frame", "floor", "cluster", "crease", "fragments", "reduce"]
+    );
 
     let boxes = ten_boxes();
     let mut matched = vec![false; boxes.len()];
@@ -500,11 +503,16 @@ fn the_host_warns_of_a_raised_floor_oversized_components_and_surplus_clusters() 
             .any(|w| w.contains("z = 0.030 m, not near the floor z = 0")),
         "{w:?}"
     );
-    // A maximum below the largest boxes' point counts drops them, named.
-    let largest = segment_with(&params).unwrap().clusters[0].points;
+    // A maximum below the largest boxes' point counts drops them, named (components as
+    // found: no fragments joined, which would add to the cluster's count).
+    let pcl = SegmentParams {
+        fragment_reach: 0.0,
+        ..SegmentParams::default()
+    };
+    let largest = segment_with(&pcl).unwrap().clusters[0].points;
     let params = SegmentParams {
         max_cluster_size: largest - 1,
-        ..SegmentParams::default()
+        ..pcl
     };
     let seg = segment_with(&params).unwrap();
     let w = seg

@@ -1,13 +1,15 @@
 //! The whole host path: cloud -> bin frame -> crop -> floor -> (voxel) -> clusters ->
-//! reduction, timed per stage.
+//! creases -> small fragments joined -> reduction, timed per stage.
 
 use std::time::Instant;
 
 use serde::Serialize;
 
+mod fragments;
 mod sizes;
 mod timings;
 
+use fragments::join_fragments;
 use sizes::{object_sized_warning, split_by_size, summarise};
 pub use sizes::{ClusterSummary, OBJECT_SIZE};
 pub use timings::{StageTime, Timings};
@@ -238,8 +240,16 @@ pub fn segment_cloud(
         jump: params.crease_jump,
         min_points,
     };
-    let clusters = finish(split_at_creases(&pts, clusters, &creases), 1, usize::MAX);
+    let mut clusters = finish(split_at_creases(&pts, clusters, &creases), 1, usize::MAX);
     timings.lap("crease", t);
+    let t = Instant::now();
+    let too_small = join_fragments(
+        &mut clusters,
+        too_small,
+        &pts.points_bin,
+        params.fragment_reach,
+    );
+    timings.lap("fragments", t);
     let min_rule = match params.min_cluster_size {
         Some(n) => format!("{n} points (--min-cluster-size)"),
         None => format!(
