@@ -122,8 +122,10 @@ fn meet(points: &[[f32; 3]], start: [f32; 3], dir: [f32; 2], z: f32) -> Option<f
 
 /// Validate's heaps `0..heaps` (default physics): for every push, how much later the pusher
 /// meets the target's points 6 mm above the push height than its points at it (a shallow
-/// face under the fingers), and whether a neighbour rests on the target (at least 5 of its
-/// points over the target's footprint box, above the target's top less 5 mm); by outcome.
+/// face under the fingers), whether a neighbour rests on the target (at least 5 of its
+/// points over the target's footprint box, above the target's top less 5 mm), and whether
+/// neighbours ahead of it (centre further along the push) touch it (a point within 3 mm), and
+/// weigh more than it together; by outcome.
 fn classify(heaps: usize, seed: u64, held_out: bool) {
     use budge_sim::heap::{HeapParams, ObjectSet};
     use budge_sim::validate::run::{check_heap, MeshSplit};
@@ -150,6 +152,8 @@ fn classify(heaps: usize, seed: u64, held_out: bool) {
     let mut over = [[0usize; 3]; 5];
     let mut totals = [0usize; 3];
     let mut resting = [0usize; 3];
+    // A neighbour ahead within 3 mm of the target (point to point): [any, heavier ahead].
+    let mut ahead = [[0usize; 3]; 2];
     for i in 0..heaps {
         let (line, state, _) = check_heap(&lib, &config, i).expect("heap");
         let shapes = build_shapes(&lib, &state).expect("shapes");
@@ -214,11 +218,52 @@ fn classify(heaps: usize, seed: u64, held_out: bool) {
                     *c += usize::from(f);
                 }
             }
+            let centre = |pts: &[[f32; 3]]| {
+                #[allow(clippy::cast_precision_loss)]
+                let n = pts.len().max(1) as f32;
+                let (x, y) = pts
+                    .iter()
+                    .fold((0.0, 0.0), |(x, y), q| (x + q[0] / n, y + q[1] / n));
+                x * dir[0] + y * dir[1]
+            };
+            let mass = |id: u32| {
+                state
+                    .objects
+                    .iter()
+                    .zip(&shapes)
+                    .find(|(o, _)| o.id == id)
+                    .map_or(0.0, |(o, sh)| sh.shape.mass_properties(o.density).mass())
+            };
+            let own = centre(target);
+            let touching: Vec<u32> = clusters
+                .iter()
+                .enumerate()
+                .filter(|(j, c)| {
+                    *j != k
+                        && centre(&c.points) > own
+                        && c.points.iter().any(|q| {
+                            target.iter().any(|t| {
+                                let d = [q[0] - t[0], q[1] - t[1], q[2] - t[2]];
+                                d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < 9e-6
+                            })
+                        })
+                })
+                .map(|(_, c)| c.id)
+                .collect();
+            let heavier = touching.iter().map(|id| mass(*id)).sum::<f32>() > mass(clusters[k].id);
+            for (a, on) in ahead.iter_mut().zip([!touching.is_empty(), heavier]) {
+                if on {
+                    for (c, f) in a.iter_mut().zip(flags) {
+                        *c += usize::from(f);
+                    }
+                }
+            }
             if broken {
                 println!(
-                    "heap {i} {}: travel broken, stalled {stalled}, met 6 mm higher {:.1} mm later, neighbour resting {rests}",
+                    "heap {i} {}: travel broken, stalled {stalled}, met 6 mm higher {:.1} mm later, neighbour resting {rests}, touching ahead {}, heavier ahead {heavier}",
                     p.policy,
-                    later * 1e3
+                    later * 1e3,
+                    touching.len()
                 );
             }
         }
@@ -240,6 +285,15 @@ fn classify(heaps: usize, seed: u64, held_out: bool) {
         "a neighbour resting on the target: travel broken {}, stalled {}, kept every promise {}",
         resting[0], resting[1], resting[2]
     );
+    for (a, what) in ahead
+        .iter()
+        .zip(["a neighbour touching ahead", "heavier touching ahead"])
+    {
+        println!(
+            "{what}: travel broken {}, stalled {}, kept every promise {}",
+            a[0], a[1], a[2]
+        );
+    }
 }
 
 #[derive(serde::Deserialize)]
