@@ -1,6 +1,8 @@
 //! Small 2D helpers shared by the planning modules (bin frame, metres).
 
-use nalgebra::{Complex, Isometry2, Point2, Translation2, UnitComplex, Vector2};
+#[cfg(test)]
+use nalgebra::{Complex, Translation2, UnitComplex};
+use nalgebra::{Isometry2, Point2, Vector2};
 
 pub(crate) type V2 = Vector2<f32>;
 pub(crate) type P2 = Point2<f32>;
@@ -44,6 +46,7 @@ pub(crate) fn rotate(v: V2, angle: f32) -> V2 {
 }
 
 /// Pose whose local +x axis is the unit vector `dir`, built without trigonometry.
+#[cfg(test)]
 pub(crate) fn pose(centre: V2, dir: V2) -> Isometry2<f32> {
     Isometry2::from_parts(
         Translation2::new(centre.x, centre.y),

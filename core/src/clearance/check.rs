@@ -1,27 +1,23 @@
-//! The admissibility test: conditions 1-5 of the module's list, with bounding-circle and
-//! extent tests that skip GJKs whose answer could not matter.
+//! The admissibility test: conditions 1-5 of the module's list, each on the exact geometry of
+//! the pusher's rectangle (`pusher.rs`), with bounding-circle tests that skip footprints whose
+//! answer could not matter.
 
-use super::distance::{gap, pusher_shape, time_of_impact};
 use super::height::{is_obstacle, MIN_FINGER_OVERLAP};
+use super::pusher::Frame;
 use super::walls::{chain_room, footprint_room, pusher_inside};
 use super::{Contact, Inadmissible, Strictness};
 use crate::config::{Config, TargetAtWall};
-use crate::footprint::Footprint;
-use crate::geometry::{norm, perp, pose, unit, xy, LENGTH_EPS, V2};
+use crate::geometry::{norm, unit, xy, LENGTH_EPS, V2};
 use crate::scene::Scene;
 
-/// Slack (m) on bounding-circle tests that skip a GJK: wide enough for the rounding of radii
-/// and GJK results, so a skipped GJK could not have changed the answer.
+/// Slack (m) on bounding-circle tests that skip an exact test: wide enough for the rounding
+/// of radii and centres, so a skipped test could not have changed the answer.
 const PRUNE_SLACK: f32 = 1.0e-5;
 
-/// Slack (m) on the tests by exact extents that skip a GJK. GJK's answers are within a
-/// relative 1.1e-3 and, far from the origin, off by tens of micrometres (a time of impact
-/// 55 µm short of its exact 1 cm was seen 1.7 m out): a GJK is skipped only when the
-/// extents keep its answer a millimetre clear of mattering.
-const EXTENT_SLACK: f32 = 1.0e-3;
-
-/// Checks one push (bin frame, metres) against a scene. Work: one GJK distance and one GJK
-/// time of impact per cluster, each at most 100 iterations over `HULL_CAPACITY` vertices.
+/// Checks one push (bin frame, metres) against a scene. Work: per footprint the bounding
+/// circle, and where it could matter one pass along the push and, near the pusher, two more
+/// over the hull's vertices; one band-clipped pass for the target's contact and one per
+/// obstacle in the swept band up to it.
 pub fn check<const K: usize, const P: usize>(
     scene: &Scene<K, P>,
     config: &Config,
@@ -42,7 +38,6 @@ pub fn check<const K: usize, const P: usize>(
     let (s, e) = (xy(start), xy(end));
     let length = norm(e - s);
     let dir = unit(e - s).ok_or(Inadmissible::NotALinearPush)?;
-    let shape = pusher_shape(scene.pusher());
     let margin = config.collision_margin;
     if !pusher_inside(scene.bin(), scene.pusher(), s, dir, margin) {
         return Err(Inadmissible::StartOutsideBin);
@@ -50,42 +45,31 @@ pub fn check<const K: usize, const P: usize>(
     if !pusher_inside(scene.bin(), scene.pusher(), e, dir, margin) {
         return Err(Inadmissible::EndOutsideBin);
     }
-    let at_start = pose(s, dir);
-    let to_local = at_start.inverse();
     let pusher = scene.pusher();
-    // Bounding circles skip the GJKs that cannot matter: a footprint whose circle is farther
-    // than the margin from the pusher's, or that the sweep cannot reach by first contact.
+    let frame = Frame::new(pusher, s, dir);
+    // Bounding circles skip the exact tests that cannot matter: a footprint whose circle is
+    // farther than the margin from the pusher's, or that the sweep cannot reach by first
+    // contact.
     let pusher_radius = 0.5 * norm(V2::new(pusher.width, pusher.thickness));
-    let side = perp(dir);
-    // The pusher's extent along the push and across it, [min, max] (m).
-    let along_pusher = span(s.dot(&dir), 0.5 * pusher.thickness);
-    let across_pusher = span(s.dot(&side), 0.5 * pusher.width);
     for (j, f) in footprints.iter().enumerate() {
-        let apart = norm(f.centre() - s) - f.radius - pusher_radius - PRUNE_SLACK;
-        // A gap is at least the separation of the two shapes' extents along any axis: along
-        // the pusher's own two axes this is exact for its rectangle and tighter than circles.
-        if is_obstacle(f, z, margin)
-            && apart < margin
-            && separation(along_pusher, extent(f, dir)) - EXTENT_SLACK < margin
-            && separation(across_pusher, extent(f, side)) - EXTENT_SLACK < margin
-            && gap(&to_local, &shape, &f.hull) < margin
-        {
+        // The circles are apart by `margin` when the centres are `reach` apart (squared: no
+        // root per footprint; `PRUNE_SLACK` spares the rounding).
+        let reach = margin + f.radius + pusher_radius + PRUNE_SLACK;
+        let rel = f.centre() - s;
+        let near = rel.x * rel.x + rel.y * rel.y < reach * reach;
+        if is_obstacle(f, z, margin) && near && frame.within(&f.hull, margin) {
             return Err(Inadmissible::StartOverlaps { cluster: j });
         }
     }
-    // The pusher's local +x is the push direction.
-    let forward = V2::new(1.0, 0.0);
     // The target is met where the fingers meet its contact part (its points at or above
     // the push height), not where they pass over a lower part of its footprint; above the
     // height the part was built for, only the whole footprint is known.
-    let contact_part;
     let met = if z <= goal.contact_height {
-        contact_part = goal.contact.widened();
-        &contact_part
+        frame.sweep(&goal.contact)
     } else {
-        &goal.hull
+        frame.sweep(&goal.hull)
     };
-    let contact = time_of_impact(&to_local, &shape, met, forward)
+    let contact = met
         .filter(|&t| t <= length)
         .ok_or(Inadmissible::MissesTarget)?;
     if length - contact < config.min_push_travel - LENGTH_EPS {
@@ -121,16 +105,8 @@ pub fn check<const K: usize, const P: usize>(
                 // Outside the swept band, or met only after the target.
                 continue;
             }
-            // The same two tests on the exact extents across and along the push.
-            if separation(across_pusher, extent(f, side)) > EXTENT_SLACK
-                || extent(f, dir)[0] - along_pusher[1] - EXTENT_SLACK > contact
-            {
-                continue;
-            }
-            if let Some(t) = time_of_impact(&to_local, &shape, &f.hull, forward) {
-                if t <= contact {
-                    return Err(Inadmissible::FirstContact { cluster: j });
-                }
+            if frame.sweep(&f.hull).is_some_and(|t| t <= contact) {
+                return Err(Inadmissible::FirstContact { cluster: j });
             }
         }
     }
@@ -138,20 +114,4 @@ pub fn check<const K: usize, const P: usize>(
         travel_to_contact: contact,
         travel_past_contact: length - contact,
     })
-}
-
-/// `[centre - half, centre + half]`.
-fn span(centre: f32, half: f32) -> [f32; 2] {
-    [centre - half, centre + half]
-}
-
-/// The footprint's extent `[min, max]` along unit `axis` (m).
-fn extent(f: &Footprint, axis: V2) -> [f32; 2] {
-    [-f.hull.support(-axis), f.hull.support(axis)]
-}
-
-/// How far apart two extents on one axis are (m); negative when they overlap. Two convex
-/// shapes are at least this far apart.
-fn separation(a: [f32; 2], b: [f32; 2]) -> f32 {
-    (b[0] - a[1]).max(a[0] - b[1])
 }

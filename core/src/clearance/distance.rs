@@ -1,13 +1,18 @@
-//! GJK queries on footprint hulls and the pusher's rectangle: distance and time of impact.
+//! GJK queries on footprint hulls: distance and time of impact.
 
 use nalgebra::Isometry2;
 use parry2d::query::gjk::{self, GJKResult, VoronoiSimplex};
-use parry2d::shape::{Cuboid, SupportMap};
+#[cfg(test)]
+use parry2d::shape::Cuboid;
+use parry2d::shape::SupportMap;
 
 use crate::geometry::{norm, unit, V2};
+#[cfg(test)]
 use crate::scene::Pusher;
 
-/// The pusher as a parry cuboid, local +x along the push.
+/// The pusher as a parry cuboid, local +x along the push: the tests compare the exact
+/// rectangle of `pusher.rs` with GJK on it.
+#[cfg(test)]
 pub(super) fn pusher_shape(p: &Pusher) -> Cuboid {
     Cuboid::new(V2::new(0.5 * p.thickness, 0.5 * p.width))
 }

@@ -33,25 +33,31 @@
 //! footprint's contact part was built for (a scene built with another configuration than the
 //! planner's: use [`Scene::with_config`](crate::Scene::with_config)) is met on the whole footprint, the paper's model.
 //!
-//! Distances and times of impact come from parry2d's GJK on the footprint [`Hull`](crate::Hull)s;
-//! the maximum-clearance policy's many sweeps of one footprint past another are exact instead
-//! (`sweep.rs`: one Minkowski difference per pair, walked by a whole fan of directions).
+//! The pusher's rectangle is tested against the footprint [`Hull`](crate::Hull)s exactly
+//! (`pusher.rs`: the sweep along its axis is the least reach of the hull clipped to the swept
+//! band, the distance is taken edge by edge); parry2d's GJK ray cast, used before, can report a
+//! miss once its bounds agree to a relative `sqrt(eps)`, and on the firmware corpus it admitted a push
+//! that meets a neighbour 3.9 mm in, 7.6 mm before the target. The maximum-clearance policy's
+//! sweeps of one footprint past another are exact too (`sweep.rs`: one Minkowski difference
+//! per pair, walked by a whole fan of directions); footprint-to-footprint distances and the
+//! chain's carries (`TargetAtWall::StopChain`) are GJK's.
 //!
 //! What these conditions cannot promise (the target's own motion; objects a scan does not
 //! show) is listed in the crate's README,
 //! "What the clearance checker promises, and what it cannot", and measured in physics by
 //! `budge-sim validate`.
 //!
-//! Layout: [`check`] (the conditions, in `check.rs`), the push height (`height.rs`), the
-//! bin's walls (`walls.rs`: the pusher inside the bin, travel and room to a wall), the
-//! GJK queries (`distance.rs`) and the exact fan sweeps (`sweep.rs`); this file holds the
-//! verdict types.
+//! Layout: [`check`] (the conditions, in `check.rs`), the pusher against a hull (`pusher.rs`),
+//! the push height (`height.rs`), the bin's walls (`walls.rs`: the pusher inside the bin,
+//! travel and room to a wall), the GJK queries between footprints (`distance.rs`) and the exact
+//! fan sweeps (`sweep.rs`); this file holds the verdict types.
 
 use core::fmt;
 
 mod check;
 mod distance;
 mod height;
+mod pusher;
 pub(crate) mod sweep;
 mod walls;
 

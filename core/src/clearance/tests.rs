@@ -1,5 +1,6 @@
-use super::distance::{gap, pusher_shape, time_of_impact};
+use super::distance::{pusher_shape, time_of_impact};
 use super::height::{is_obstacle, MIN_FINGER_OVERLAP};
+use super::pusher::Frame;
 use super::walls::{chain_room, corners, footprint_room, max_travel};
 use super::*;
 use crate::config::{Config, TargetAtWall};
@@ -28,17 +29,21 @@ fn scene(boxes: &[[[f32; 3]; 4]]) -> Scene<4, 16> {
 #[test]
 fn time_of_impact_is_the_gap_along_the_direction() {
     let s = scene(&[square(0.25, 0.2, 0.02, 0.04)]);
-    let shape = pusher_shape(s.pusher());
+    let hull = &s.footprints()[0].hull;
     // Pusher centred 0.1 m left of the box centre, pushing +x: front face at 0.158,
     // box face at 0.23.
-    let at = pose(V2::new(0.15, 0.2), V2::new(1.0, 0.0));
-    let t = time_of_impact(&at.inverse(), &shape, &s.footprints()[0].hull, V2::x()).unwrap();
-    assert!((t - (0.23 - 0.158)).abs() < 1e-5, "{t}");
+    let at = Frame::new(s.pusher(), V2::new(0.15, 0.2), V2::new(1.0, 0.0));
+    let t = at.sweep(hull).unwrap();
+    assert!((t - (0.23 - 0.158)).abs() < 1e-6, "{t}");
     // Pushing away never meets it.
-    let away = pose(V2::new(0.15, 0.2), V2::new(-1.0, 0.0));
-    assert!(time_of_impact(&away.inverse(), &shape, &s.footprints()[0].hull, V2::x()).is_none());
-    let g = gap(&at.inverse(), &shape, &s.footprints()[0].hull);
-    assert!((g - (0.23 - 0.158)).abs() < 1e-5, "{g}");
+    let away = Frame::new(s.pusher(), V2::new(0.15, 0.2), V2::new(-1.0, 0.0));
+    assert!(away.sweep(hull).is_none());
+    let g = at.distance(hull, f32::INFINITY);
+    assert!((g - (0.23 - 0.158)).abs() < 1e-6, "{g}");
+    // GJK agrees where it converges.
+    let to_local = pose(V2::new(0.15, 0.2), V2::x()).inverse();
+    let gjk = time_of_impact(&to_local, &pusher_shape(s.pusher()), hull, V2::x()).unwrap();
+    assert!((gjk - t).abs() < 1e-5, "{gjk}");
 }
 
 #[test]
@@ -264,13 +269,8 @@ fn a_corner_within_the_margin_of_the_pushers_corner_overlaps() {
 fn a_gap_of_exactly_the_margin_is_enough() {
     let s = scene(&[square(0.231, 0.2, 0.02, 0.04)]);
     let (start, end) = ([0.2, 0.2, 0.02], [0.3, 0.2, 0.02]);
-    let to_local = pose(xy(start), V2::x()).inverse();
-    let g = gap(
-        &to_local,
-        &pusher_shape(s.pusher()),
-        &s.footprints()[0].hull,
-    );
-    assert!((g - 0.003).abs() < 1e-5, "{g}");
+    let g = Frame::new(s.pusher(), xy(start), V2::x()).distance(&s.footprints()[0].hull, 1.0);
+    assert!((g - 0.003).abs() < 1e-6, "{g}");
     let at_gap = Config {
         collision_margin: g,
         ..Config::default()
@@ -736,4 +736,58 @@ fn of_two_footprints_met_together_the_first_listed_stops_the_chain() {
     let (room, by) = chain_room(&s, 0, V2::x(), 0.003, 1.0);
     assert!((room - 0.057).abs() < 1e-4, "{room}");
     assert_eq!(by, 1);
+}
+
+/// Firmware corpus scene `index` (a bin 2 m from the origin for scene 2), as the firmware
+/// builds it.
+fn corpus_scene(index: usize) -> Scene<16, 256> {
+    let corpus = budge_corpus::Corpus::parse(budge_corpus::SCENES_BIN).unwrap();
+    let r = corpus.scenes().nth(index).unwrap().unwrap();
+    let bin = Bin {
+        min: r.bin.min,
+        max: r.bin.max,
+        wall_height: r.bin.wall_height,
+    };
+    let pusher = Pusher {
+        width: r.pusher.width,
+        thickness: r.pusher.thickness,
+        height: r.pusher.height,
+    };
+    let mut s = Scene::new(bin, pusher).unwrap();
+    let mut buf = [[0.0f32; 3]; budge_corpus::MAX_POINTS];
+    for c in r.clusters() {
+        s.add_cluster(c.decode(&mut buf)).unwrap();
+    }
+    s
+}
+
+#[test]
+fn a_neighbour_that_gjk_missed_is_met_first() {
+    // Corpus scene 2, a max-clearance candidate on cluster 1: the pusher meets cluster 2 after
+    // 3.94 mm, the target after 11.56 mm. parry2d 0.25.3's GJK ray cast reported a miss
+    // for cluster 2 (its bounds met to a relative sqrt(eps) first), and the check admitted
+    // the push.
+    let s = corpus_scene(2);
+    let config = Config::default();
+    let (start, end) = (
+        [1.294_133_5, 2.025_248, 0.017_509_23],
+        [1.269_128_8, 2.037_789, 0.017_509_23],
+    );
+    let (o, d) = (xy(start), unit(xy(end) - xy(start)).unwrap());
+    let rect = super::pusher::tests::rectangle(s.pusher(), o, d);
+    extern crate alloc;
+    let wide = |h: &[[f32; 2]]| -> alloc::vec::Vec<[f64; 2]> {
+        h.iter()
+            .map(|v| [f64::from(v[0]), f64::from(v[1])])
+            .collect()
+    };
+    let met = |h: &[[f32; 2]]| super::pusher::tests::reference_sweep(&rect, &wide(h), d).unwrap();
+    let (target, other) = (&s.footprints()[1], &s.footprints()[2]);
+    assert!((met(target.contact.vertices()) - 0.011_56).abs() < 1e-5);
+    assert!((met(other.hull.vertices()) - 0.003_94).abs() < 1e-5);
+    assert!(other.top_height > start[2]);
+    assert_eq!(
+        check(&s, &config, 1, start, end, Strictness::Full),
+        Err(Inadmissible::FirstContact { cluster: 2 })
+    );
 }

@@ -51,16 +51,18 @@ pub(crate) fn max_travel(bin: &Bin, p: &Pusher, centre: V2, dir: V2, margin: f32
 /// Longest translation (m) of `f` along unit `dir` that keeps its footprint inside the bin
 /// by `margin`; negative when it is already closer than `margin` to a wall that way.
 pub(crate) fn footprint_room(bin: &Bin, f: &Footprint, dir: V2, margin: f32) -> f32 {
+    // The hull's support values along -x, +x, -y, +y, kept with the footprint.
+    let [min_x, max_x, min_y, max_y] = f.axis_support();
     let mut room = f32::INFINITY;
     if dir.x > LENGTH_EPS {
-        room = room.min((bin.max[0] - margin - f.hull.support(V2::x())) / dir.x);
+        room = room.min((bin.max[0] - margin - max_x) / dir.x);
     } else if dir.x < -LENGTH_EPS {
-        room = room.min((bin.min[0] + margin + f.hull.support(-V2::x())) / dir.x);
+        room = room.min((bin.min[0] + margin + min_x) / dir.x);
     }
     if dir.y > LENGTH_EPS {
-        room = room.min((bin.max[1] - margin - f.hull.support(V2::y())) / dir.y);
+        room = room.min((bin.max[1] - margin - max_y) / dir.y);
     } else if dir.y < -LENGTH_EPS {
-        room = room.min((bin.min[1] + margin + f.hull.support(-V2::y())) / dir.y);
+        room = room.min((bin.min[1] + margin + min_y) / dir.y);
     }
     room
 }

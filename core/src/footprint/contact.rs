@@ -110,15 +110,4 @@ impl Hull<CONTACT_CAPACITY> {
         out.vertices.clear();
         hull.vertices.iter().all(|v| out.vertices.push(*v).is_ok())
     }
-
-    /// The same polygon in a footprint's capacity, so the clearance checker's GJK runs on one
-    /// shape type (one instance of parry's code in flash, not two).
-    pub(crate) fn widened(&self) -> Hull {
-        let mut vertices = heapless::Vec::new();
-        for v in &self.vertices {
-            // CONTACT_CAPACITY <= HULL_CAPACITY, so this push cannot fail.
-            let _ = vertices.push(*v);
-        }
-        Hull { vertices }
-    }
 }
