@@ -259,6 +259,90 @@ mod tests {
     }
 
     #[test]
+    fn a_small_neighbour_by_the_wall_bounds_a_large_objects_clearance() {
+        // A 10 cm square (bounding radius 7.1 cm) with 25 cm of wall room along +x, and a
+        // 2 cm square 19 cm ahead of it near the wall: the neighbour's bounding circle comes
+        // within 17.4 cm, under the wall room, so it is swept and bounds the clearance.
+        let pair = [
+            square([0.2, 0.2], 0.05, 0.0),
+            square([0.45, 0.2], 0.01, 0.0),
+        ];
+        let c = clearance_of_first(&pair, V2::x());
+        assert!((c - 0.19).abs() < 1e-5, "{c}");
+    }
+
+    #[test]
+    fn near_footprints_are_swept_before_a_far_one_ends_the_search() {
+        // Along +y the first square has 33 cm of wall room and a neighbour 6 cm ahead; a
+        // third square across the bin lies 44 cm off, beyond every room: the search stops at
+        // it only after the nearer one, in either listing order.
+        let (a, b, far) = (
+            square([0.05, 0.05], 0.02, 0.0),
+            square([0.05, 0.15], 0.02, 0.0),
+            square([0.45, 0.35], 0.02, 0.0),
+        );
+        for squares in [[a, b, far], [a, far, b]] {
+            let c = clearance_of_first(&squares, V2::y());
+            assert!((c - 0.06).abs() < 1e-5, "{c}");
+        }
+    }
+
+    #[test]
+    fn a_long_plate_whose_end_is_near_is_swept_before_a_farther_small_box() {
+        // Along +x from a 2 cm square: a 30 cm plate's end 6 cm ahead (its bounding radius
+        // 15 cm, so its circle comes within 5.6 cm) across the upper half of the band, and a
+        // small box 8 cm ahead across the lower half. The plate bounds the clearance.
+        let rect = |c: [f32; 2], hx: f32, hy: f32| -> [[f32; 3]; 25] {
+            core::array::from_fn(|k| {
+                let (a, b) = ((k % 5) as f32 / 2.0 - 1.0, (k / 5) as f32 / 2.0 - 1.0);
+                [c[0] + hx * a, c[1] + hy * b, 0.04]
+            })
+        };
+        let scene = [
+            square([0.05, 0.2], 0.01, 0.0),
+            rect([0.27, 0.21], 0.15, 0.01),
+            rect([0.15, 0.19], 0.01, 0.009),
+        ];
+        let c = clearance_of_first(&scene, V2::x());
+        assert!((c - 0.06).abs() < 1e-5, "{c}");
+    }
+
+    #[test]
+    fn a_neighbour_behind_bounds_the_backward_clearance() {
+        // A neighbour 16 cm behind the first square (along -x), 3 cm from the x = 0 wall:
+        // the backward room along +x is that gap, not the wall's 23 cm, and equals the
+        // forward room along -x (`clearance_of_first` checks that).
+        let pair = [
+            square([0.25, 0.2], 0.02, 0.0),
+            square([0.05, 0.2], 0.02, 0.0),
+        ];
+        let forward = clearance_of_first(&pair, V2::x());
+        assert!((forward - 0.23).abs() < 1e-5, "{forward}");
+        let backward = clearance_of_first(&pair, -V2::x());
+        assert!((backward - 0.16).abs() < 1e-5, "{backward}");
+    }
+
+    #[test]
+    fn every_fan_of_more_than_thirty_two_directions_is_measured() {
+        // A square 8 cm under the far wall (y = 0.4) of the tote: its best ratios point away
+        // from that wall (28 cm or so ahead, 8 or so behind), directions between 180° and
+        // 360°, all in the second fan of 32; the first fan's point along +y or sideways.
+        let mut s: Scene<4, 32> = Scene::new(Bin::TOTE, Pusher::default()).unwrap();
+        s.add_cluster(&square([0.25, 0.3], 0.02, 0.0)).unwrap();
+        let config = Config {
+            clearance_directions: 64,
+            ..Config::default()
+        };
+        let ctx = Context {
+            scene: &s,
+            config: &config,
+        };
+        let push = plan(&ctx).unwrap();
+        let [dx, dy] = push.direction();
+        assert!(dy < -0.5, "{dx} {dy}");
+    }
+
+    #[test]
     fn a_footprint_grazing_the_swept_band_by_five_micrometres_is_met() {
         // Two squares turned 45°: their corners lie on their bounding circles (2.83 cm), and
         // the second sits 10 cm ahead and 5 µm less than the two radii to the side, so the
