@@ -7,7 +7,8 @@ usage: promise-corpus.py --status documented|fixed [--limit N] RUN_DIR... [--out
 For each push of each run's journal.jsonl that broke a promise, copies the heap file from
 RUN_DIR/broken/ into DIR (default sim-harness/tests/promises) and writes one
 PERCEPTION.SEED.POLICY.PROMISE.case.json per broken promise with the measurement and the cause of its
-kind (see core/README.md, "What the clearance checker promises, and what it cannot").
+kind (see core/README.md, "What the clearance checker promises, and what it cannot"); a scan
+case also records its `scan_cause` (the render's labels), which the test checks on replay.
 `cargo test -p budge-sim --test promises` replays them.
 
 --refresh replays the corpus (that test, with BUDGE_PROMISES_FIXED_BY set) and moves every
@@ -36,17 +37,39 @@ CAUSES = {
     ("truth", "lowered_clear"):
         "a resting object rocks into the fingers' margin (core/README.md, lowered pusher)",
     ("truth", "wall_margin"): "the pusher reaches within collision_margin of a wall",
-    ("scan", "first_contact_target"):
-        "the scan's cluster misses a hidden or merged neighbour, or the target's footprint "
-        "spans its heights (core/README.md, scan perception)",
-    ("scan", "target_travel"):
-        "a merged or partial cluster misplaces the target's contact; or a held target "
-        "stalls the pusher (core/README.md, scan perception)",
-    ("scan", "lowered_clear"):
-        "an object hidden from the camera (under an overhang or another object) has no "
-        "footprint where the pusher is lowered (core/README.md, scan perception)",
-    ("scan", "wall_margin"): "the pusher reaches within collision_margin of a wall",
 }
+
+# Scan cases, by the journal's `scan_cause` (the render's labels, `ScanCause::of`); a push
+# that broke as on ground truth takes the truth arm's cause of its promise.
+SCAN_CAUSES = {
+    "no_object":
+        "the pushed cluster shows no object: its points lie on the bin (core/README.md, scan "
+        "perception)",
+    "hidden_object":
+        "the object touched has no point in any cluster: hidden from the camera (under "
+        "another, or an overhang), or its cluster too small to keep; no footprint can have it "
+        "(core/README.md, scan perception)",
+    "merged_cluster":
+        "the segmentation merged touching objects into the pushed cluster: its contact part "
+        "is the hull of both, which bridges the gap between them, so the object met first is "
+        "met where the footprints did not say (core/README.md, scan perception)",
+    "part_lost":
+        "the object touched (the target itself, or a neighbour seen in a cluster) was met where "
+        "no footprint had it: a part lost from its cluster by the segmentation or a partial "
+        "view (core/README.md, scan perception)",
+}
+
+
+def cause_of(perception, promise, push):
+    if perception == "truth":
+        return CAUSES[("truth", promise)], None
+    scan_cause = push.get("scan_cause")
+    if scan_cause is None:
+        raise SystemExit("a scan journal without scan_cause: run validate with a binary that "
+                         "records it (sim-harness/src/validate/run.rs)")
+    if scan_cause == "as_on_truth":
+        return "as on ground truth: " + CAUSES[("truth", promise)], scan_cause
+    return SCAN_CAUSES[scan_cause], scan_cause
 
 
 def main():
@@ -83,6 +106,7 @@ def main():
                     seed = heap["seed"]
                     name = f"heap-{seed}.heap.json"
                     shutil.copyfile(d / "broken" / name, a.out / name)
+                    cause, scan_cause = cause_of(perception, promise, push)
                     case = {
                         "heap": name,
                         "policy": push["policy"],
@@ -90,8 +114,10 @@ def main():
                         "promise": promise,
                         "status": a.status,
                         "found": v["detail"],
-                        "cause": CAUSES[(perception, promise)],
+                        "cause": cause,
                     }
+                    if scan_cause is not None:
+                        case["scan_cause"] = scan_cause
                     path = a.out / f"{perception}.{seed}.{push['policy']}.{promise}.case.json"
                     path.write_text(json.dumps(case, indent=2) + "\n")
                     n += 1

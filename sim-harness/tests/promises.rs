@@ -6,7 +6,10 @@
 //! the planner now refuses the push), and a `documented` case is a limit the core's
 //! documentation states (`core/README.md`, "What the clearance checker promises, and what it
 //! cannot"): it must still break the same promise, so the documentation stays true; once it
-//! holds, move it to `fixed`.
+//! holds, move it to `fixed`. A scan case (`perception: scan`) replays with scan perception:
+//! the heap rendered from its seed's camera and segmented by the host's pipeline, as validate
+//! did; a documented one also records why it broke (`scan_cause`, by the render's labels),
+//! and must still break for that reason.
 //!
 //! `BUDGE_PROMISES_FIXED_BY="what fixed them" cargo test -p budge-sim --release --test
 //! promises` (what `scripts/promise-corpus.py --refresh` runs) moves every documented case
@@ -20,6 +23,8 @@ use budge_sim::objects::Library;
 use budge_sim::state::HeapState;
 use budge_sim::study::rollout::Perception;
 use budge_sim::study::{seed_for, Stream};
+use budge_sim::truth::TruthCluster;
+use budge_sim::validate::report::ScanCause;
 use budge_sim::validate::run::clusters_seen;
 use budge_sim::validate::{check_push, Promise, ValidateConfig, ValidateSettings};
 use serde::{Deserialize, Serialize};
@@ -44,7 +49,13 @@ struct Case {
     found: String,
     /// Why it broke, and what fixed it or where the limit is documented.
     cause: String,
+    /// With scan perception, the cause by the render's labels when it was found.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    scan_cause: Option<ScanCause>,
 }
+
+/// What the planner saw on one heap: its clusters and each cluster's objects.
+type Seen = (Vec<TruthCluster>, Vec<Vec<(u32, usize)>>);
 
 fn cases() -> Vec<(PathBuf, Case)> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/promises");
@@ -70,6 +81,8 @@ fn every_case_of_the_corpus_replays_as_its_status_says() {
     assert!(!cases.is_empty(), "the corpus is empty");
     let mut failures = Vec::new();
     let mut moved = 0;
+    // A heap's perception is the same for every case on it: render and segment it once.
+    let mut seen: std::collections::HashMap<(PathBuf, bool), Seen> = Default::default();
     for (path, case) in &mut cases {
         assert!(
             !case.found.is_empty() && !case.cause.is_empty(),
@@ -80,8 +93,11 @@ fn every_case_of_the_corpus_replays_as_its_status_says() {
         let state = HeapState::load(&heap).unwrap();
         let lib = Library::for_state(None, &state).unwrap();
         let shapes = build_shapes(&lib, &state).unwrap();
-        let (clusters, objects) =
-            clusters_seen(&state, &shapes, case.perception, state.seed).unwrap();
+        let (clusters, objects): &Seen = seen
+            .entry((heap.clone(), case.perception == Perception::Scan))
+            .or_insert_with(|| {
+                clusters_seen(&state, &shapes, case.perception, state.seed).unwrap()
+            });
         let policy = budge::Policy::from_name(&case.policy).unwrap();
         let config = ValidateConfig::new(ValidateSettings {
             seed: 0,
@@ -91,7 +107,7 @@ fn every_case_of_the_corpus_replays_as_its_status_says() {
         });
         let baseline = seed_for(state.seed, Stream::Baseline, 0);
         let checked = check_push(
-            &state, &shapes, &clusters, &objects, policy, &config, baseline,
+            &state, &shapes, clusters, objects, policy, &config, baseline,
         )
         .unwrap();
         let broken = checked
@@ -100,6 +116,16 @@ fn every_case_of_the_corpus_replays_as_its_status_says() {
             .as_ref()
             .is_some_and(|v| v.get(case.promise).is_broken());
         let name = path.file_name().unwrap().to_string_lossy();
+        let cause = ScanCause::of(&checked.check, objects);
+        if let (true, Some(was)) = (broken && case.status == Status::Documented, case.scan_cause) {
+            if cause != Some(was) {
+                failures.push(format!(
+                    "{name}: documented as broken by {}, now broken by {}: re-add it from a run",
+                    was.name(),
+                    cause.map_or("nothing", ScanCause::name)
+                ));
+            }
+        }
         let status = if case.status == Status::Fixed {
             Status::Fixed
         } else {

@@ -11,6 +11,7 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use super::promise::{classify, cluster_members, Verdicts};
+use super::report::ScanCause;
 use crate::episode::{plan_and_push_on, ExecutedPush, PolicyRun};
 use crate::error::SimError;
 use crate::heap::{sample_heap, HeapParams};
@@ -145,6 +146,10 @@ pub struct PushCheck {
     pub executed: Option<ExecutedPush>,
     /// The verdict on each promise (`None` when there was no push).
     pub verdicts: Option<Verdicts>,
+    /// With scan perception, why a push that broke a promise broke it, by the render's
+    /// labels ([`ScanCause::of`]; what the report counts and the corpus records).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scan_cause: Option<ScanCause>,
 }
 
 impl PushCheck {
@@ -224,6 +229,7 @@ pub fn check_push(
                         .get(run.target_cluster)
                         .map_or_else(Vec::new, |c| cluster_members(c)),
                 )),
+                scan_cause: None,
             },
             run: Some(run),
         },
@@ -237,6 +243,7 @@ pub fn check_push(
                 end: None,
                 executed: None,
                 verdicts: None,
+                scan_cause: None,
             },
             run: None,
         },
@@ -312,7 +319,7 @@ pub fn check_heap(
     let (clusters, cluster_objects) =
         clusters_seen(&heap.state, &heap.shapes, config.settings.perception, seed)?;
     let baseline = seed_for(seed, Stream::Baseline, 0);
-    let checked = check_pushes(
+    let mut checked = check_pushes(
         &heap.state,
         &heap.shapes,
         &clusters,
@@ -320,6 +327,11 @@ pub fn check_heap(
         config,
         baseline,
     )?;
+    if config.settings.perception == Perception::Scan {
+        for c in &mut checked {
+            c.check.scan_cause = ScanCause::of(&c.check, &cluster_objects);
+        }
+    }
     let line = HeapChecks {
         heap_index,
         seed,
