@@ -13,7 +13,8 @@
 //!
 //! `BUDGE_PROMISES_FIXED_BY="what fixed them" cargo test -p budge-sim --release --test
 //! promises` (what `scripts/promise-corpus.py --refresh` runs) moves every documented case
-//! that now holds to `fixed`, its cause saying what fixed it; a fixed case broken again
+//! that now holds to `fixed`, its cause saying what fixed it, and rewrites the cause of a
+//! documented scan case that still breaks but for another reason; a fixed case broken again
 //! still fails.
 
 use std::path::{Path, PathBuf};
@@ -81,6 +82,7 @@ fn every_case_of_the_corpus_replays_as_its_status_says() {
     assert!(!cases.is_empty(), "the corpus is empty");
     let mut failures = Vec::new();
     let mut moved = 0;
+    let mut recaused = 0;
     // A heap's perception is the same for every case on it: render and segment it once.
     let mut seen: std::collections::HashMap<(PathBuf, bool), Seen> = Default::default();
     for (path, case) in &mut cases {
@@ -118,12 +120,27 @@ fn every_case_of_the_corpus_replays_as_its_status_says() {
         let name = path.file_name().unwrap().to_string_lossy();
         let cause = ScanCause::of(&checked.check, objects);
         if let (true, Some(was)) = (broken && case.status == Status::Documented, case.scan_cause) {
-            if cause != Some(was) {
-                failures.push(format!(
-                    "{name}: documented as broken by {}, now broken by {}: re-add it from a run",
+            match (cause, &fixed_by) {
+                (Some(now), _) if now == was => {}
+                (Some(now), Some(reason)) => {
+                    // Still broken, for another reason since the change: say both.
+                    case.scan_cause = Some(now);
+                    case.cause = format!(
+                        "broken by {} since {reason} (documented before as {}: {})",
+                        now.name(),
+                        was.name(),
+                        case.cause
+                    );
+                    let text = serde_json::to_string_pretty(&case).unwrap() + "\n";
+                    std::fs::write(&*path, text).unwrap();
+                    recaused += 1;
+                }
+                _ => failures.push(format!(
+                    "{name}: documented as broken by {}, now broken by {}: \
+                     re-document it (promise-corpus.py --refresh)",
                     was.name(),
                     cause.map_or("nothing", ScanCause::name)
-                ));
+                )),
             }
         }
         let status = if case.status == Status::Fixed {
@@ -155,6 +172,7 @@ fn every_case_of_the_corpus_replays_as_its_status_says() {
     }
     if fixed_by.is_some() {
         eprintln!("{moved} documented cases now hold: moved to fixed");
+        eprintln!("{recaused} documented scan cases break for another cause now: cause rewritten");
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
