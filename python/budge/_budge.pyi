@@ -325,6 +325,9 @@ def segment(
     crease_reach: float = 0.003,
     crease_jump: float = 2.0,
     fragment_reach: float = 0.01,
+    crease_small_seed: float = 0.0,
+    crease_seam_step: float = 0.5,
+    crease_near_jump: float = 0.0,
     method: str = "auto",
 ) -> Segmentation:
     """Crops, removes the floor, clusters, splits clusters at creases, joins pieces below the minimum within ``fragment_reach`` of a cluster to it, and reduces, as ``budge segment``; ``SegmentError`` if nothing usable."""

@@ -124,6 +124,9 @@ impl Segmentation {
         d.set_item("crease_reach", p.crease_reach)?;
         d.set_item("crease_jump", p.crease_jump)?;
         d.set_item("fragment_reach", p.fragment_reach)?;
+        d.set_item("crease_small_seed", p.crease_small_seed)?;
+        d.set_item("crease_seam_step", p.crease_seam_step)?;
+        d.set_item("crease_near_jump", p.crease_near_jump)?;
         d.set_item("method", "auto")?;
         Ok(d)
     }
@@ -164,6 +167,9 @@ fn segment_params(kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<(SegmentParams
             "crease_reach" => p.crease_reach = value.extract()?,
             "crease_jump" => p.crease_jump = value.extract()?,
             "fragment_reach" => p.fragment_reach = value.extract()?,
+            "crease_small_seed" => p.crease_small_seed = value.extract()?,
+            "crease_seam_step" => p.crease_seam_step = value.extract()?,
+            "crease_near_jump" => p.crease_near_jump = value.extract()?,
             "method" => {
                 method = match value.extract::<String>()?.as_str() {
                     "auto" => ClusterMethod::Auto,

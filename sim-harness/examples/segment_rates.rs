@@ -1,11 +1,12 @@
 //! How often the host's segmentation merges touching objects into one cluster and splits one
 //! object into several, against the render's per-pixel object labels, on validate's heaps
-//! (same seeds, mesh split and cameras), for several crease angles and jump ratios side by
-//! side (`SegmentParams::crease_angle`, `crease_jump`).
+//! (same seeds, mesh split and cameras), for several crease angles, jump ratios and small-seed
+//! rules side by side (`SegmentParams::crease_angle`, `crease_jump`, `crease_small_seed`,
+//! `crease_seam_step`).
 //!
 //! ```sh
 //! cargo run --release -p budge-sim --example segment_rates -- --heaps 100 --seed 1 \
-//!     --meshes seen --angles 0,40,70 --jumps 0,2,3
+//!     --meshes seen --angles 0,40,70 --jumps 0,2,3 --small-seeds 0,0.25 --seam-steps 0.3,0.6
 //! ```
 //! A cluster is merged when a second object holds at least `MERGED_SHARE` (10 %) of its
 //! points (validate's rule); an object is split when it is the majority object of two or
@@ -40,9 +41,38 @@ struct Args {
     /// Jump ratios to compare, one run per (angle, jump) pair (0: no jump test).
     #[arg(long, value_delimiter = ',', default_value = "0,2")]
     jumps: Vec<f32>,
+    /// Small-seed shares of the minimum cluster size to compare (0: full-size seeds only).
+    #[arg(long, value_delimiter = ',', default_value = "0")]
+    small_seeds: Vec<f32>,
+    /// Seam step shares to compare, for each small-seed share above 0.
+    #[arg(long, value_delimiter = ',', default_value = "0.5")]
+    seam_steps: Vec<f32>,
+    /// Distances from a jump within which the angle test acts, m (0: everywhere).
+    #[arg(long, value_delimiter = ',', default_value = "0")]
+    near_jumps: Vec<f32>,
     /// Crease reach, m.
     #[arg(long, default_value_t = budge_host::segment::DEFAULT_CREASE_REACH)]
     reach: f32,
+}
+
+/// One segmentation setting compared.
+#[derive(Clone, Copy)]
+struct Setting {
+    angle: f32,
+    jump: f32,
+    small: f32,
+    seam: f32,
+    near: f32,
+}
+
+impl core::fmt::Display for Setting {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        write!(
+            f,
+            "{}/{}/{}/{}/{}",
+            self.angle, self.jump, self.small, self.seam, self.near
+        )
+    }
 }
 
 #[derive(Clone, Copy, Default)]
@@ -62,21 +92,42 @@ fn main() -> Result<(), Box<dyn core::error::Error>> {
         objects: ObjectSet::Named(args.meshes.select(&good)),
         ..HeapParams::default()
     };
-    let settings: Vec<(f32, f32)> = args
-        .angles
-        .iter()
-        .flat_map(|&a| args.jumps.iter().map(move |&j| (a, j)))
-        .collect();
+    let mut settings: Vec<Setting> = Vec::new();
+    for &angle in &args.angles {
+        for &jump in &args.jumps {
+            for &small in &args.small_seeds {
+                let seams: &[f32] = if small > 0.0 {
+                    &args.seam_steps
+                } else {
+                    &[0.0]
+                };
+                for &seam in seams {
+                    for &near in &args.near_jumps {
+                        settings.push(Setting {
+                            angle,
+                            jump,
+                            small,
+                            seam,
+                            near,
+                        });
+                    }
+                }
+            }
+        }
+    }
     let mut tallies = vec![Tally::default(); settings.len()];
     for i in 0..args.heaps {
         let seed = heap_seed(args.seed, i);
         let h = sample_heap(&lib, &heap, seed)?;
         let camera = Camera::sample(&h.state.bin, seed_for(seed, Stream::Camera, 0));
         let mut line = format!("heap {i}:");
-        for (t, &(angle, jump)) in tallies.iter_mut().zip(&settings) {
+        for (t, setting) in tallies.iter_mut().zip(&settings) {
             let params = SegmentParams {
-                crease_angle: angle,
-                crease_jump: jump,
+                crease_angle: setting.angle,
+                crease_jump: setting.jump,
+                crease_small_seed: setting.small,
+                crease_seam_step: setting.seam,
+                crease_near_jump: setting.near,
                 crease_reach: args.reach,
                 ..SegmentParams::default()
             };
@@ -108,18 +159,19 @@ fn main() -> Result<(), Box<dyn core::error::Error>> {
             t.objects += seen;
             t.split += split;
             line.push_str(&format!(
-                " [{angle}/{jump}: {} clusters, {merged} merged, {split} split]",
+                " [{setting}: {} clusters, {merged} merged, {split} split]",
                 objects.len()
             ));
         }
         eprintln!("{line}");
     }
-    println!("angle/jump  clusters  merged (rate)  objects  split (rate)  failed");
-    for (t, (angle, jump)) in tallies.iter().zip(&settings) {
+    println!("angle/jump/small/seam/near  clusters  merged (rate)  objects  split (rate)  failed");
+    for (t, setting) in tallies.iter().zip(&settings) {
         #[allow(clippy::cast_precision_loss)]
         let pct = |a: usize, b: usize| 100.0 * a as f64 / b.max(1) as f64;
         println!(
-            "{angle:5}/{jump:4}  {:8}  {:6} ({:5.2} %)  {:7}  {:5} ({:5.2} %)  {}",
+            "{:21}  {:8}  {:6} ({:5.2} %)  {:7}  {:5} ({:5.2} %)  {}",
+            setting.to_string(),
             t.clusters,
             t.merged,
             pct(t.merged, t.clusters),

@@ -19,6 +19,11 @@
 //! their nearest flooded point. A cluster with fewer than two seeds is left whole, so every
 //! point stays in some cluster.
 //!
+//! Two refinements, off by default (each split about as many single objects as it separated
+//! merged ones, `segment.rs`): the concavity test only near a jump
+//! ([`CreaseParams::near_jump`]), and seeds smaller than the minimum when their boundary is
+//! mostly a step ([`CreaseParams::small_seed`]).
+//!
 //! Only organised scans: the points must keep their pixels (not after voxels); otherwise the
 //! clusters are returned as they are.
 
@@ -46,6 +51,33 @@ pub struct CreaseParams {
     pub jump: f32,
     /// Smallest piece, points (the minimum cluster size).
     pub min_points: usize,
+    /// A region smaller than `min_points` but at least this share of it is a seed too when
+    /// its seam is mostly a step ([`CreaseParams::seam_step`]); 0 keeps only full-size seeds.
+    pub small_seed: f32,
+    /// Share of a small region's boundary (raster edges out of it) that must be jumps for
+    /// it to be a seed: a second object cut off by a step, not a fragment of the first.
+    pub seam_step: f32,
+    /// When above 0, m: the concavity test marks only points this near a jump (over the
+    /// surface), where a step seam runs on as a valley between the two objects.
+    pub near_jump: f32,
+}
+
+impl CreaseParams {
+    /// The fewest points of a seed: `min_points`, or its `small_seed` share when small
+    /// seeds are on (they need the jump test, which finds their seams).
+    #[allow(
+        clippy::cast_possible_truncation,
+        clippy::cast_sign_loss,
+        clippy::cast_precision_loss
+    )]
+    fn smallest_seed(&self) -> usize {
+        let min = self.min_points.max(1);
+        if self.small_seed > 0.0 && self.small_seed < 1.0 && self.jump > 1.0 {
+            ((min as f32 * self.small_seed).ceil() as usize).clamp(1, min)
+        } else {
+            min
+        }
+    }
 }
 
 /// A jump is at least this long, m: steps under it are noise or a surface's own texture.
@@ -100,7 +132,8 @@ pub fn split_at_creases(
     let pixels = w.checked_mul(h).filter(|&n| n <= NONE as usize);
     let on = (params.angle_deg > 0.0 && params.angle_deg < 90.0 || params.jump > 1.0)
         && params.reach > 0.0;
-    let candidate = |c: &Vec<u32>| c.len() >= 2 * params.min_points.max(1);
+    let smallest = params.smallest_seed();
+    let candidate = |c: &Vec<u32>| c.len() >= params.min_points.max(1) + smallest;
     let Some(pixels) = pixels.filter(|_| on && h > 1 && points.pixel.len() == points.len()) else {
         return clusters;
     };
@@ -249,10 +282,49 @@ fn split_one(
     params: &CreaseParams,
 ) -> Vec<Vec<u32>> {
     let n = cluster.len();
-    if !tan.is_finite() && !any_jump(raster, c, &cluster, params.jump) {
+    let near_only = params.near_jump > 0.0;
+    if (!tan.is_finite() || near_only) && !any_jump(raster, c, &cluster, params.jump) {
         return vec![cluster];
     }
     let local = |i: u32| raster.local[i as usize] as usize;
+    let r2 = params.tolerance * params.tolerance;
+    // Within `near_jump` of a jump, over raster neighbours within tolerance (breadth first
+    // from the jumps' ends, in pixels): where a step seam runs on as a valley.
+    let near: Option<Vec<bool>> = (near_only && tan.is_finite()).then(|| {
+        #[allow(clippy::cast_possible_truncation, clippy::cast_precision_loss)]
+        let radius = ((params.near_jump / params.reach * steps as f32).round() as u32).max(1);
+        let mut depth = vec![u32::MAX; n];
+        let mut frontier = Vec::new();
+        for (k, &i) in cluster.iter().enumerate() {
+            let ends = STEPS.iter().any(|&d| {
+                raster
+                    .along(i, d, 1, c)
+                    .is_some_and(|j| jump(raster, c, i, j, d, params.jump))
+            });
+            if ends {
+                depth[k] = 0;
+                frontier.push(k);
+            }
+        }
+        for level in 1..=radius {
+            let mut next = Vec::new();
+            for &k in &frontier {
+                let i = cluster[k];
+                for &d in &STEPS {
+                    if let Some(j) = raster.along(i, d, 1, c) {
+                        let kj = local(j);
+                        if depth[kj] == u32::MAX && dist2(&raster.point(i), &raster.point(j)) <= r2
+                        {
+                            depth[kj] = level;
+                            next.push(kj);
+                        }
+                    }
+                }
+            }
+            frontier = next;
+        }
+        depth.iter().map(|&d| d != u32::MAX).collect()
+    });
     // Farther than this from `p`, `a` or `b` is across a gap, not the same surface.
     let span2 = {
         let s = 6.0 * params.reach + params.tolerance;
@@ -263,7 +335,11 @@ fn split_one(
     } else {
         cluster
             .iter()
-            .map(|&i| {
+            .enumerate()
+            .map(|(k, &i)| {
+                if near.as_ref().is_some_and(|near| !near[k]) {
+                    return false;
+                }
                 let p = raster.point(i);
                 STEPS[..2].iter().any(|&d| {
                     let (Some(a), Some(b)) =
@@ -277,7 +353,6 @@ fn split_one(
             })
             .collect()
     };
-    let r2 = params.tolerance * params.tolerance;
     // Unmarked regions: raster neighbours (right, down) within tolerance.
     let mut dsu = Dsu::new(n);
     for (k, &i) in cluster.iter().enumerate() {
@@ -303,6 +378,36 @@ fn split_one(
             size[dsu.find(k as u32) as usize] += 1;
         }
     }
+    let min = params.min_points.max(1);
+    let smallest = params.smallest_seed();
+    // Small regions' seams: raster edges out of the region, and how many of them are jumps.
+    let mut seam = vec![(0u32, 0u32); if smallest < min { n } else { 0 }];
+    if smallest < min {
+        let root: Vec<u32> = (0..n as u32).map(|k| dsu.find(k)).collect();
+        for (k, &i) in cluster.iter().enumerate() {
+            let r = root[k] as usize;
+            if marked[k] || size[r] < smallest || size[r] >= min {
+                continue;
+            }
+            for &d in &STEPS {
+                let j = raster.along(i, d, 1, c);
+                if j.is_some_and(|j| !marked[local(j)] && root[local(j)] as usize == r) {
+                    continue;
+                }
+                seam[r].0 += 1;
+                if j.is_some_and(|j| jump(raster, c, i, j, d, params.jump)) {
+                    seam[r].1 += 1;
+                }
+            }
+        }
+    }
+    #[allow(clippy::cast_precision_loss)]
+    let seed = |r: usize| {
+        size[r] >= min
+            || size[r] >= smallest
+                && seam[r].0 > 0
+                && seam[r].1 as f32 >= params.seam_step * seam[r].0 as f32
+    };
     let mut piece_of_root = vec![NONE; n];
     let mut pieces = 0u32;
     let mut label = vec![NONE; n];
@@ -311,7 +416,7 @@ fn split_one(
             continue;
         }
         let r = dsu.find(k as u32) as usize;
-        if size[r] >= params.min_points.max(1) {
+        if seed(r) {
             if piece_of_root[r] == NONE {
                 piece_of_root[r] = pieces;
                 pieces += 1;
@@ -411,6 +516,9 @@ mod tests {
         tolerance: 0.004,
         jump: 2.0,
         min_points: 200,
+        small_seed: 0.0,
+        seam_step: 0.0,
+        near_jump: 0.0,
     };
 
     #[test]
@@ -441,6 +549,57 @@ mod tests {
             split_at_creases(&unorganised, clusters.clone(), &PARAMS),
             clusters
         );
+    }
+
+    #[test]
+    fn a_small_piece_is_kept_apart_only_when_its_seam_is_mostly_a_step() {
+        // A 40-column top and a 20-column lower piece (800 points) under the minimum of 1000.
+        let (points, clusters) = raster(60, 40, |u, _| if u < 40 { 0.0325 } else { 0.03 });
+        let params = CreaseParams {
+            min_points: 1000,
+            ..PARAMS
+        };
+        assert_eq!(
+            split_at_creases(&points, clusters.clone(), &params),
+            clusters
+        );
+        // Its boundary: 40 step edges at the seam, 80 to the raster's edge (no points).
+        let small = |seam_step| CreaseParams {
+            small_seed: 0.5,
+            seam_step,
+            ..params
+        };
+        let pieces = split_at_creases(&points, clusters.clone(), &small(0.3));
+        let mut sizes: Vec<usize> = pieces.iter().map(Vec::len).collect();
+        sizes.sort_unstable();
+        assert_eq!(sizes, [800, 1600]);
+        assert_eq!(
+            split_at_creases(&points, clusters.clone(), &small(0.4)),
+            clusters
+        );
+        // Under the small-seed share of the minimum: flooded.
+        let tiny = CreaseParams {
+            small_seed: 0.9,
+            ..small(0.3)
+        };
+        assert_eq!(split_at_creases(&points, clusters.clone(), &tiny), clusters);
+    }
+
+    #[test]
+    fn near_jump_keeps_the_angle_test_off_a_valley_with_no_step() {
+        // One trough of two 45 degree slopes: the angle test alone cuts it at its valley.
+        #[allow(clippy::cast_precision_loss)]
+        let (points, clusters) = raster(60, 40, |u, _| 0.03 + (u as f32 - 30.0).abs() * 7e-4);
+        let angle = CreaseParams {
+            angle_deg: 40.0,
+            ..PARAMS
+        };
+        assert!(split_at_creases(&points, clusters.clone(), &angle).len() > 1);
+        let near = CreaseParams {
+            near_jump: 0.004,
+            ..angle
+        };
+        assert_eq!(split_at_creases(&points, clusters.clone(), &near), clusters);
     }
 
     #[test]

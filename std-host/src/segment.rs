@@ -61,6 +61,19 @@ pub struct SegmentParams {
     /// drops them all, as PCL does.
     #[arg(long, default_value_t = DEFAULT_FRAGMENT_REACH, value_name = "M")]
     pub fragment_reach: f32,
+    /// A piece under the minimum cluster size but at least this share of it is kept apart
+    /// when its seam is mostly a step (`--crease-seam-step`); 0 floods every piece under the
+    /// minimum into its neighbour. Organised scans only.
+    #[arg(long, default_value_t = DEFAULT_CREASE_SMALL_SEED, value_name = "SHARE")]
+    pub crease_small_seed: f32,
+    /// Share of such a small piece's boundary (raster edges out of it) that must be steps.
+    #[arg(long, default_value_t = DEFAULT_CREASE_SEAM_STEP, value_name = "SHARE")]
+    pub crease_seam_step: f32,
+    /// When above 0, m: `--crease-angle` marks only points this near a step
+    /// (`--crease-jump`), where a step seam runs on as a valley; 0 applies it everywhere.
+    /// Organised scans only.
+    #[arg(long, default_value_t = DEFAULT_CREASE_NEAR_JUMP, value_name = "M")]
+    pub crease_near_jump: f32,
 }
 
 /// Default fragment reach, m (see `SegmentParams::fragment_reach`).
@@ -69,6 +82,27 @@ pub const DEFAULT_FRAGMENT_REACH: f32 = 0.01;
 /// Default jump ratio (see `SegmentParams::crease_jump`): a step at least twice the
 /// surface's own spacing on both sides.
 pub const DEFAULT_CREASE_JUMP: f32 = 2.0;
+
+/// Default small-seed share of the minimum cluster size (see
+/// `SegmentParams::crease_small_seed`): off. On validate's first 100 held-out heaps (seed 2,
+/// measured before the fragment stage)
+/// a quarter-size seed kept apart when 35 % of its boundary is a step merged as often as
+/// full-size seeds alone (77 of 625 clusters against 75 of 617) and split more objects (38
+/// of 582 against 31 of 581; `examples/segment_rates.rs`): the merged second objects are
+/// not small pieces behind a step.
+pub const DEFAULT_CREASE_SMALL_SEED: f32 = 0.0;
+
+/// Default share of a small piece's boundary that must be steps (see
+/// `SegmentParams::crease_seam_step`).
+pub const DEFAULT_CREASE_SEAM_STEP: f32 = 0.5;
+
+/// Default near-jump distance, m (see `SegmentParams::crease_near_jump`): 0, which with
+/// the angle test off changes nothing. The angle test at 60 degrees within 4 mm of a step,
+/// on validate's first 100 held-out heaps (seed 2, before the fragment stage), merged 61 of 663 clusters against 75 of
+/// 617 with the step cut alone, and split 45 of 615 objects against 31 of 581; on 40 seen
+/// heaps (seed 1) 27 of 309 against 31 of 274 merged, 54 of 240 against 35 of 233 split:
+/// as many objects split as merges undone, so it is not on.
+pub const DEFAULT_CREASE_NEAR_JUMP: f32 = 0.0;
 
 /// Default crease angle, degrees (see `SegmentParams::crease_angle`): off. On validate's
 /// heaps of seen meshes every angle tried (30 to 70 degrees) split three to four times as
@@ -97,6 +131,9 @@ impl Default for SegmentParams {
             crease_reach: DEFAULT_CREASE_REACH,
             crease_jump: DEFAULT_CREASE_JUMP,
             fragment_reach: DEFAULT_FRAGMENT_REACH,
+            crease_small_seed: DEFAULT_CREASE_SMALL_SEED,
+            crease_seam_step: DEFAULT_CREASE_SEAM_STEP,
+            crease_near_jump: DEFAULT_CREASE_NEAR_JUMP,
         }
     }
 }
@@ -147,6 +184,21 @@ impl SegmentParams {
                 "the crease jump ratio must be a finite number >= 0, not {}",
                 self.crease_jump
             ));
+        }
+        if !(self.crease_near_jump.is_finite() && self.crease_near_jump >= 0.0) {
+            return Err(format!(
+                "the crease near-jump distance must be a finite length >= 0 m, not {}",
+                self.crease_near_jump
+            ));
+        }
+        let shares = [
+            ("crease small-seed share", self.crease_small_seed),
+            ("crease seam step share", self.crease_seam_step),
+        ];
+        for (name, v) in shares {
+            if !(v.is_finite() && (0.0..=1.0).contains(&v)) {
+                return Err(format!("the {name} must be between 0 and 1, not {v}"));
+            }
         }
         let min = self.min_cluster_size.unwrap_or(2);
         if min < 2 || min > self.max_cluster_size {

@@ -239,6 +239,9 @@ pub fn segment_cloud(
         tolerance: params.cluster_tolerance,
         jump: params.crease_jump,
         min_points,
+        small_seed: params.crease_small_seed,
+        seam_step: params.crease_seam_step,
+        near_jump: params.crease_near_jump,
     };
     let mut clusters = finish(split_at_creases(&pts, clusters, &creases), 1, usize::MAX);
     timings.lap("crease", t);
