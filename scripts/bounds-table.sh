@@ -85,14 +85,14 @@ unit = next((kv(l.split()) for l in ulines if l.startswith("unit ")), None)
 cfg = next((kv(l.split()) for l in ulines if l.startswith("config ")), None)
 if unit is None or cfg is None:
     sys.exit(f"{units_log} lacks its 'unit' or 'config' line")
-gap, sweep, fan, check1, search1 = (int(unit[x]) for x in ("gap", "sweep", "fan", "check", "search"))
+gap, sweep, fan, check1, search1, pusher = (int(unit[x]) for x in ("gap", "sweep", "fan", "check", "search", "pusher"))
 nk = int(k)
 G, R = int(cfg["grid"]), int(cfg["refinements"])
 C, S, A = int(cfg["clearance_directions"]), int(cfg["search_directions"]), int(cfg["attempts"])
 F = G * G + 25 * R + 1                          # free-space evaluations per search
 fans = -(-C // 32)                              # max clearance: fans of at most 32 directions
 pairs = nk * (nk - 1) // 2                      # closest pair / cluster gaps
-check = check1 + (nk - 1) * (gap + sweep)       # a check: one gap and one sweep per other cluster
+check = check1 + (nk - 1) * pusher             # a check: the exact pusher tests per other cluster
 search = search1 + F * (nk - 1) * gap           # a search: n - 1 gaps per evaluation
 analytic = {
     "quasi_random": A * check,
@@ -133,14 +133,16 @@ table += ["", "Instructions per call on the Cortex-M4F. *Largest measured*: the 
           f"G = {G}, R = {R}, so F = G² + 25 R + 1 = {F} evaluations per free-space search; C = {C}, "
           f"S = {S}, A = {A}) times unit costs measured by the unit-cost image "
           "(`--features unit-costs`), each the largest over its cases: one GJK gap between two "
-          f"32-vertex footprints {n(gap)}, one GJK sweep {n(sweep)}, one pair of the maximum-clearance "
+          f"32-vertex footprints {n(gap)}, one pair of the maximum-clearance "
           f"fan (their Minkowski difference walked by the C directions both ways) {n(fan)}, "
-          f"one clearance check in a "
-          f"one-cluster scene {n(check1)} (so a check in an n-cluster scene is at most "
-          f"{n(check1)} + (n-1)(gap + sweep) = {n(check)}), one free-space search in a one-cluster "
+          f"one clearance check in a one-cluster scene {n(check1)}, the check's exact pusher tests "
+          f"against one 32-vertex footprint (within the margin at the start, travel to meet it) "
+          f"{n(pusher)} (so a check in an n-cluster scene is at most "
+          f"{n(check1)} + (n-1) pusher = {n(check)}), one free-space search in a one-cluster "
           f"scene {n(search1)} (so a search is at most {n(search1)} + F (n-1) gap = {n(search)}). "
           "It omits the policies' own bookkeeping between these steps (candidate construction, "
-          "cluster diffusion's label merges), and a GJK past the iterations measured here would "
+          "cluster diffusion's label merges, the chain's GJK sweeps of `TargetAtWall::StopChain`, "
+          f"one {n(sweep)}), and a GJK past the iterations measured here would "
           "exceed it: it is a product of measured unit costs, not a proof.", "",
           "| Call | Largest measured | Where | Mean over the corpus | Analytic bound | Counted as |",
           "| --- | --- | --- | --- | --- | --- |"]

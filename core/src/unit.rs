@@ -36,6 +36,27 @@ pub fn time_of_impact<const K: usize, const P: usize>(
     clearance::time_of_impact(&identity, &a.hull, &b.hull, V2::new(dir[0], dir[1]))
 }
 
+/// The clearance check's work per footprint near the pusher: whether the pusher lowered at
+/// `start` (facing unit `dir`) is within `margin` of footprint `j`, and how far it travels
+/// before meeting it, exactly (`clearance/pusher.rs`); `None` for an index that names no
+/// cluster.
+#[inline(never)]
+pub fn pusher_pass<const K: usize, const P: usize>(
+    scene: &Scene<K, P>,
+    j: usize,
+    start: [f32; 2],
+    dir: [f32; 2],
+    margin: f32,
+) -> Option<(bool, Option<f32>)> {
+    let f = scene.footprints().get(j)?;
+    let frame = clearance::Frame::new(
+        scene.pusher(),
+        V2::new(start[0], start[1]),
+        V2::new(dir[0], dir[1]),
+    );
+    Some((frame.within(&f.hull, margin), frame.sweep(&f.hull)))
+}
+
 /// The maximum-clearance policy's work for one pair: the Minkowski difference of footprint
 /// `j` less footprint `i`, walked by the fan of the first (at most 32) of `count` uniform
 /// directions, forward and backward. The smallest time of impact either way (m), infinite
@@ -128,6 +149,17 @@ mod tests {
         // The fan's nearest meeting is along +x (direction 0 of 16), 16 cm ahead.
         assert!(near(clearance_fan(&s, 0, 1, 16), 0.16));
         assert_eq!(clearance_fan(&s, 0, 2, 16), None);
+        // The pusher 5 cm left of the second square's face, pushing +x: met after 5 cm less
+        // its half thickness, within 6 cm of it but not 4.
+        let at = [0.23, 0.2];
+        let (within, met) = pusher_pass(&s, 1, at, [1.0, 0.0], 0.06).unwrap();
+        assert!(within && near(met, 0.05 - 0.008));
+        assert!(!pusher_pass(&s, 1, at, [1.0, 0.0], 0.04).unwrap().0);
+        assert_eq!(
+            pusher_pass(&s, 1, at, [-1.0, 0.0], 0.04),
+            Some((false, None))
+        );
+        assert_eq!(pusher_pass(&s, 2, at, [1.0, 0.0], 0.04), None);
         let config = Config::default();
         let ctx = Context {
             scene: &s,

@@ -1,6 +1,7 @@
 //! The unit-cost image (`--features unit-costs`): the largest instruction counts of one GJK
-//! gap, one sweep, one pair of the maximum-clearance fan, one clearance check and one
-//! free-space search, behind the README's analytic bounds.
+//! gap, one sweep, one pair of the maximum-clearance fan, one clearance check, the check's
+//! exact pusher tests against one footprint and one free-space search, behind the README's
+//! analytic bounds.
 
 use budge::Planner;
 use budge_corpus::record::Line;
@@ -64,6 +65,26 @@ pub(crate) fn unit_costs(out: &mut Out, planner: &Planner) {
         let span = spans[(k / 64) as usize % spans.len()];
         let offset = [b[0] - a[0] + span * d[0], b[1] - a[1] + span * d[1]];
         black_box(unit::gap(black_box(&pair), 0, 1, offset));
+    });
+    // The clearance check's exact work per footprint: the pusher lowered around the second
+    // disc (inside it, touching, near, far), facing it and turned 45° off, in 64 directions.
+    let margin = planner.config().collision_margin;
+    let pusher = largest(2 * 64 * spans.len() as u32, |k| {
+        let d = direction(k % 64, 64);
+        let span = spans[(k / 64) as usize % spans.len()] - 0.03;
+        let start = [b[0] - span * d[0], b[1] - span * d[1]];
+        let facing = if k / (64 * spans.len() as u32) == 0 {
+            d
+        } else {
+            direction(8 * (k % 8) + 8, 64)
+        };
+        black_box(unit::pusher_pass(
+            black_box(&pair),
+            1,
+            start,
+            facing,
+            margin,
+        ));
     });
     let sweep = largest(256, |k| {
         black_box(unit::time_of_impact(
@@ -134,6 +155,8 @@ pub(crate) fn unit_costs(out: &mut Out, planner: &Planner) {
         .dec(fan)
         .str(" check ")
         .dec(check)
+        .str(" pusher ")
+        .dec(pusher)
         .str(" search ")
         .dec(search);
     out.line(&l);

@@ -67,6 +67,8 @@ pub(crate) use distance::gap;
 pub(crate) use distance::time_of_impact;
 pub(crate) use height::height_for_top;
 pub use height::push_height;
+#[cfg(feature = "unit-costs")]
+pub(crate) use pusher::Frame;
 pub(crate) use sweep::{Difference, FAN_CAPACITY};
 pub(crate) use walls::{chain_room, footprint_room, max_travel};
 

@@ -20,7 +20,7 @@ use crate::geometry::{clamp, norm, perp, V2};
 use crate::scene::Pusher;
 
 /// The lowered pusher: its centre, the push direction and its half sizes.
-pub(super) struct Frame {
+pub(crate) struct Frame {
     origin: V2,
     dir: V2,
     side: V2,
@@ -32,7 +32,7 @@ pub(super) struct Frame {
 
 impl Frame {
     /// The pusher centred at `origin`, facing unit `dir`.
-    pub(super) fn new(pusher: &Pusher, origin: V2, dir: V2) -> Self {
+    pub(crate) fn new(pusher: &Pusher, origin: V2, dir: V2) -> Self {
         Self {
             origin,
             dir,
@@ -67,7 +67,7 @@ impl Frame {
 
     /// Travel along the push (m) before the rectangle meets `hull`: 0 when it already
     /// overlaps or touches it, `None` when it never does. Work: one pass over the edges.
-    pub(super) fn sweep<const N: usize>(&self, hull: &Hull<N>) -> Option<f32> {
+    pub(crate) fn sweep<const N: usize>(&self, hull: &Hull<N>) -> Option<f32> {
         let w = self.half_across;
         let vs = hull.vertices();
         let mut prev = self.local(vs.last()?);
@@ -105,7 +105,7 @@ impl Frame {
     /// Whether the rectangle comes closer than `margin` to `hull` (overlapping it included):
     /// `distance < margin`, never for `margin <= 0`. Work: one pass along the push and one
     /// across, which settle most hulls; then one pass over the edges.
-    pub(super) fn within<const N: usize>(&self, hull: &Hull<N>, margin: f32) -> bool {
+    pub(crate) fn within<const N: usize>(&self, hull: &Hull<N>, margin: f32) -> bool {
         let (t, w) = (self.half_along, self.half_across);
         if margin.is_nan() || margin <= 0.0 {
             return false;
