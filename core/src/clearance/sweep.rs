@@ -616,6 +616,28 @@ pub(crate) mod tests {
     }
 
     #[test]
+    fn edges_are_ordered_by_their_angle_from_plus_x() {
+        // Eight exact directions counter-clockwise from +x (0 to 7π/4): every pair in index
+        // order, whatever their lengths; parallel ones equal.
+        let dirs = [
+            (1.0, 0.0),
+            (1.0, 1.0),
+            (0.0, 1.0),
+            (-1.0, 1.0),
+            (-1.0, 0.0),
+            (-1.0, -1.0),
+            (0.0, -1.0),
+            (1.0, -1.0),
+        ]
+        .map(|(x, y)| V2::new(x, y));
+        for (i, &e) in dirs.iter().enumerate() {
+            for (j, &f) in dirs.iter().enumerate() {
+                assert_eq!(turn_order(e, 3.0 * f), i.cmp(&j), "{e:?} {f:?}");
+            }
+        }
+    }
+
+    #[test]
     fn segments_sweep_exactly() {
         let rays = fan(16);
         // Two collinear segments on one line: the difference is flat on a line through the
