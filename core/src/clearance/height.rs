@@ -9,7 +9,7 @@ use crate::footprint::Footprint;
 /// rounded or bevelled top edge: the contact pushes it down more than along, and in physics
 /// the fingers pass over it (at 2 mm, 79 of the 130 target-travel breaks of the promise
 /// corpus, `budge-sim validate`; none left at 6 mm on 200 heaps). Such an object is not pushed.
-pub(super) const MIN_FINGER_OVERLAP: f32 = 0.006;
+pub(crate) const MIN_FINGER_OVERLAP: f32 = 0.006;
 
 /// The height a target is pushed at: `push_height_fraction` of its top height, clamped to
 /// `min_push_height..=max_push_height`; `None` when that is not at least

@@ -26,9 +26,9 @@
 //!    friction: a neighbour wedged beside the target, or one resting on it, still holds it.
 //!
 //! First contact with the target (conditions 3 and 4) is found on its contact part
-//! ([`Footprint::contact`](crate::Footprint::contact)), the points at or above the push height the fingers can meet, so
-//! a low part of the target reaching under the fingers (a flange, a lying handle) neither
-//! counts as met nor as travel; obstacles and the lowered pusher are checked against whole
+//! ([`Footprint::contact`](crate::Footprint::contact)), the points at least the fingers' 6 mm overlap above the push
+//! height, so a low part of the target reaching under the fingers (a flange, a lying handle,
+//! a rounded foot the fingertips slide over) neither counts as met nor as travel; obstacles and the lowered pusher are checked against whole
 //! footprints, which contain every part the fingers could meet. A push above the height a
 //! footprint's contact part was built for (a scene built with another configuration than the
 //! planner's: use [`Scene::with_config`](crate::Scene::with_config)) is met on the whole footprint, the paper's model.
@@ -65,8 +65,8 @@ pub use check::check;
 pub(crate) use distance::gap;
 #[cfg(feature = "unit-costs")]
 pub(crate) use distance::time_of_impact;
-pub(crate) use height::height_for_top;
 pub use height::push_height;
+pub(crate) use height::{height_for_top, MIN_FINGER_OVERLAP};
 #[cfg(feature = "unit-costs")]
 pub(crate) use pusher::Frame;
 pub(crate) use sweep::{Difference, FAN_CAPACITY};

@@ -791,3 +791,34 @@ fn a_neighbour_that_gjk_missed_is_met_first() {
         Err(Inadmissible::FirstContact { cluster: 2 })
     );
 }
+
+#[test]
+fn the_target_is_met_where_it_stands_the_fingers_overlap_above_their_tips() {
+    // A target rising in steps toward +x, 4 cm wide: a ledge 3 mm above the fingertips from
+    // x 0.20, a step 7 mm above them from 0.23, its top (5 cm) from 0.26 to 0.28.
+    let c = Config::default();
+    let z = height_for_top(0.05, &c).unwrap();
+    let mut points = heapless::Vec::<[f32; 3], 16>::new();
+    for (x, h) in [
+        (0.20, z + 0.003),
+        (0.23, z + 0.007),
+        (0.26, 0.05),
+        (0.28, 0.05),
+    ] {
+        for y in [0.18, 0.22] {
+            points.push([x, y, h]).unwrap();
+        }
+    }
+    let mut s: Scene<4, 16> = Scene::new(BIN, Pusher::default()).unwrap();
+    s.add_cluster(&points).unwrap();
+    let f = &s.footprints()[0];
+    assert_eq!(f.contact_height, z);
+    assert_eq!(f.contact.support(-V2::x()), -0.23);
+    // Front face at 0.192: the ledge is passed over, the step met 3.8 cm on.
+    let (start, end) = ([0.184, 0.2, z], [0.25, 0.2, z]);
+    let contact = check(&s, &c, 0, start, end, Strictness::Full).unwrap();
+    assert!(
+        (contact.travel_to_contact - 0.038).abs() < 1e-5,
+        "{contact:?}"
+    );
+}

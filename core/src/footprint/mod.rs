@@ -99,8 +99,10 @@ pub struct Footprint {
     /// configuration, or its top when it is too low to push.
     pub contact_height: f32,
     /// The contact part: a polygon inside the floor projection of the points at or above
-    /// `contact_height` ([`Hull::inner_of_points_above_into`]'s corners are points). Fingers with
-    /// their tips at `contact_height` or lower meet the object no later than this polygon.
+    /// `contact_height` plus the fingers' 6 mm overlap (at most the top;
+    /// [`Hull::inner_of_points_above_into`]'s corners are points): where the target stands
+    /// that overlap above fingertips at `contact_height`, so they push it there rather than
+    /// pass over or press down a part just above their tips.
     pub contact: Hull<CONTACT_CAPACITY>,
     /// The hull's support values along -x, +x, -y, +y (m), kept because the wall distances
     /// of every free-space evaluation and carried target need them.
@@ -144,7 +146,10 @@ impl Footprint {
         };
         let (sum, bottom, top) = (survey.sum, survey.bottom, survey.top);
         let contact_height = crate::clearance::height_for_top(top, config).unwrap_or(top);
-        let all_reach = bottom >= contact_height;
+        // The fingers meet the target where its surface stands their overlap above their
+        // tips: a part within millimetres of the tips is passed over or pressed down.
+        let meets = (contact_height + crate::clearance::MIN_FINGER_OVERLAP).min(top);
+        let all_reach = bottom >= meets;
         let Some(shared) = Hull::from_survey_into(
             points,
             &survey,
@@ -154,8 +159,8 @@ impl Footprint {
         ) else {
             return false;
         };
-        // The highest point is at or above `contact_height` (at most `top`), so it exists.
-        if !shared && !Hull::inner_of_points_above_into(points, contact_height, &mut self.contact) {
+        // The highest point is at or above `meets` (at most `top`), so it exists.
+        if !shared && !Hull::inner_of_points_above_into(points, meets, &mut self.contact) {
             return false;
         }
         let n = points.len() as f32;
