@@ -6,20 +6,28 @@ usage: promise-corpus.py --status documented|fixed [--limit N] RUN_DIR... [--out
 
 For each push of each run's journal.jsonl that broke a promise, copies the heap file from
 RUN_DIR/broken/ into DIR (default sim-harness/tests/promises) and writes one
-PERCEPTION.SEED.POLICY.PROMISE.case.json per broken promise with the measurement and the cause of its
-kind (see core/README.md, "What the clearance checker promises, and what it cannot"); a scan
-case also records its `scan_cause` (the render's labels), which the test checks on replay.
+PERCEPTION.SEED.POLICY.PROMISE.case.json per broken promise with the measurement, the push as
+planned (its target, start and end: `push`, so a replay can tell the same push from another)
+and the cause of its kind (see core/README.md, "What the clearance checker promises, and what
+it cannot"); a scan case also records its `scan_cause` (the render's labels), which the test
+checks on replay.
+A heap file is never replaced: when the corpus has another heap file of the same seed (an older
+settle), the run's is added as heap-SEED.DIGEST.heap.json (the first 8 hex digits of its
+SHA-256) and its cases as PERCEPTION.SEED.DIGEST.POLICY.PROMISE.case.json, so the old cases
+keep the heap they broke on. A case already in the corpus (the same heap file, policy,
+perception and promise) is left as it is; if it recorded no push, the run's is added.
 `cargo test -p budge-sim --test promises` replays them.
 
 --refresh replays the corpus (that test, with BUDGE_PROMISES_FIXED_BY set) and moves every
-documented case that now holds to `fixed`, its cause saying what fixed it; a fixed case that
-breaks again still fails the test. Run it after a change meant to fix a cause.
+documented case that now holds to `fixed`, its cause saying what fixed it and whether the
+planner now plans the same push, another one or none (`fixed_as`); a fixed case that breaks
+again still fails the test. Run it after a change meant to fix a cause.
 """
 import argparse
+import hashlib
 import json
 import os
 import pathlib
-import shutil
 import subprocess
 
 CAUSES = {
@@ -95,7 +103,8 @@ def main():
     for d in a.dirs:
         lines = (d / "journal.jsonl").read_text().splitlines()
         perception = json.loads(lines[0])["settings"]["perception"]
-        n = 0
+        recorded = f"{d.resolve().parent.name}/{d.resolve().name}"
+        n = kept = filled = 0
         for text in lines[1:]:
             heap = json.loads(text)
             for push in heap["pushes"]:
@@ -104,8 +113,18 @@ def main():
                     if v["verdict"] != "broken" or (a.limit and n >= a.limit):
                         continue
                     seed = heap["seed"]
-                    name = f"heap-{seed}.heap.json"
-                    shutil.copyfile(d / "broken" / name, a.out / name)
+                    name, stem = heap_file(d / "broken" / f"heap-{seed}.heap.json", seed, a.out)
+                    planned = {"target": push["target_id"], "start": push["start"],
+                               "end": push["end"], "recorded": recorded}
+                    path = a.out / f"{perception}.{stem}.{push['policy']}.{promise}.case.json"
+                    if path.exists():
+                        case = json.loads(path.read_text())
+                        if "push" not in case:
+                            case["push"] = planned
+                            path.write_text(json.dumps(case, indent=2) + "\n")
+                            filled += 1
+                        kept += 1
+                        continue
                     cause, scan_cause = cause_of(perception, promise, push)
                     case = {
                         "heap": name,
@@ -118,10 +137,26 @@ def main():
                     }
                     if scan_cause is not None:
                         case["scan_cause"] = scan_cause
-                    path = a.out / f"{perception}.{seed}.{push['policy']}.{promise}.case.json"
+                    case["push"] = planned
                     path.write_text(json.dumps(case, indent=2) + "\n")
                     n += 1
-        print(f"{d}: {n} cases")
+        print(f"{d}: {n} cases added, {kept} already in the corpus ({filled} of them given "
+              f"their push)")
+
+
+def heap_file(src, seed, out):
+    """The corpus' name for the heap file `src` (copied in if new) and its case files' stem."""
+    data = src.read_bytes()
+    plain = out / f"heap-{seed}.heap.json"
+    if not plain.exists() or plain.read_bytes() == data:
+        if not plain.exists():
+            plain.write_bytes(data)
+        return plain.name, str(seed)
+    digest = hashlib.sha256(data).hexdigest()[:8]
+    other = out / f"heap-{seed}.{digest}.heap.json"
+    if not other.exists():
+        other.write_bytes(data)
+    return other.name, f"{seed}.{digest}"
 
 
 if __name__ == "__main__":
