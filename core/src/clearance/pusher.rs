@@ -339,13 +339,18 @@ pub(super) mod tests {
         }
     }
 
-    /// The hull of 2-40 points in an ellipse around `c`; a segment now and then.
-    fn random_hull(next: &mut impl FnMut() -> f32, c: [f32; 2]) -> Hull {
+    /// The hull of 2-40 points in an ellipse around `c` with semi-axes `scale` times 3-43 mm;
+    /// a segment now and then.
+    fn random_hull(next: &mut impl FnMut() -> f32, c: [f32; 2], scale: f32) -> Hull {
         let count = 2 + (next() * 39.0) as usize;
         let flat = next() < 0.1;
         let (rx, ry) = (
-            0.003 + 0.04 * next(),
-            if flat { 0.0 } else { 0.003 + 0.04 * next() },
+            scale * (0.003 + 0.04 * next()),
+            if flat {
+                0.0
+            } else {
+                scale * (0.003 + 0.04 * next())
+            },
         );
         let turn = 3.0 * next();
         let (s, co) = (libm::sinf(turn), libm::cosf(turn));
@@ -360,41 +365,90 @@ pub(super) mod tests {
         Hull::from_points(&points).unwrap()
     }
 
-    #[test]
-    fn sweep_and_distance_equal_a_brute_force() {
-        let mut next = xorshift(0x2545_f491);
-        let pusher = Pusher::default();
+    /// Compares `sweep`, `distance` and `within` with the brute forces on `count` random
+    /// poses of `pusher` about each origin: hulls of `scale` times the usual size, centres
+    /// and pusher centres spread over `spread` metres; `margins` for `within`. Returns how
+    /// many poses are met after some travel and how many come within a margin.
+    fn compare_with_brute_force(
+        seed: u32,
+        pusher: &Pusher,
+        origins: &[[f32; 2]],
+        spread: f32,
+        scale: f32,
+        margins: [f32; 2],
+        count: usize,
+    ) -> (usize, usize) {
+        let mut next = xorshift(seed);
         let (mut hits, mut near) = (0, 0);
-        // A bin at the origin and one 2.4 m out, where f32 spacing is 0.24 µm.
-        for origin in [[0.2, 0.2], [1.3, 2.0]] {
-            for _ in 0..1500 {
-                let c = [origin[0] + 0.1 * next(), origin[1] + 0.1 * next()];
-                let hull = random_hull(&mut next, c);
-                let o = V2::new(origin[0] + 0.1 * next(), origin[1] + 0.1 * next());
+        for origin in origins {
+            for _ in 0..count {
+                let c = [origin[0] + spread * next(), origin[1] + spread * next()];
+                let hull = random_hull(&mut next, c, scale);
+                let o = V2::new(origin[0] + spread * next(), origin[1] + spread * next());
                 let d = crate::geometry::direction(core::f32::consts::TAU * next());
-                let frame = Frame::new(&pusher, o, d);
-                let (rect, b) = (rectangle(&pusher, o, d), wide(&hull));
+                let frame = Frame::new(pusher, o, d);
+                let (rect, b) = (rectangle(pusher, o, d), wide(&hull));
                 let want = reference_sweep(&rect, &b, d);
                 let got = frame.sweep(&hull);
                 hits += usize::from(want.is_some_and(|t| t > 0.0));
+                let tolerance = 1e-6 * f64::from(scale);
                 match (got, want) {
                     (None, None) => {}
-                    (Some(g), Some(w)) => assert!((f64::from(g) - w).abs() < 1e-6, "{g} vs {w}"),
+                    (Some(g), Some(w)) => {
+                        assert!((f64::from(g) - w).abs() < tolerance, "{g} vs {w}");
+                    }
                     _ => panic!("sweep {got:?} vs {want:?}"),
                 }
                 let want = reference_distance(&rect, &b);
                 let got = frame.distance(&hull, f32::INFINITY);
-                assert!((f64::from(got) - want).abs() < 1e-6, "{got} vs {want}");
-                for margin in [0.003f32, 0.01] {
-                    if (want - f64::from(margin)).abs() > 1e-6 {
+                assert!((f64::from(got) - want).abs() < tolerance, "{got} vs {want}");
+                for margin in margins {
+                    if (want - f64::from(margin)).abs() > tolerance {
                         near += usize::from(want < f64::from(margin));
                         assert_eq!(frame.within(&hull, margin), want < f64::from(margin));
                     }
                 }
             }
         }
+        (hits, near)
+    }
+
+    #[test]
+    fn sweep_and_distance_equal_a_brute_force() {
+        // A bin at the origin and one 2.4 m out, where f32 spacing is 0.24 µm.
+        let (hits, near) = compare_with_brute_force(
+            0x2545_f491,
+            &Pusher::default(),
+            &[[0.2, 0.2], [1.3, 2.0]],
+            0.1,
+            1.0,
+            [0.003, 0.01],
+            1500,
+        );
         // Most poses are met along the push, and many come within a margin.
         assert!(hits > 500 && near > 300, "{hits} {near}");
+    }
+
+    #[test]
+    fn sweep_and_distance_equal_a_brute_force_for_a_pusher_two_metres_wide() {
+        // A pusher 2 m wide and 4 cm thick among hulls up to 0.9 m across, 3 m out: the
+        // hulls near it lie up to a metre off its centre, where a product of coordinates is
+        // no longer smaller than their sum.
+        let wide_pusher = Pusher {
+            width: 2.0,
+            thickness: 0.04,
+            height: 0.045,
+        };
+        let (hits, near) = compare_with_brute_force(
+            0x9e37_79b9,
+            &wide_pusher,
+            &[[3.0, 3.0]],
+            2.0,
+            10.0,
+            [0.003, 0.05],
+            1500,
+        );
+        assert!(hits > 300 && near > 200, "{hits} {near}");
     }
 
     fn square_hull(c: [f32; 2], half: f32) -> Hull {

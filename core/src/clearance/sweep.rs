@@ -615,6 +615,79 @@ pub(crate) mod tests {
         assert_eq!(forward[8], f32::INFINITY);
     }
 
+    fn convex_of(points: &[[f32; 2]]) -> Vec<[f32; 2]> {
+        let mut out = heapless::Vec::new();
+        convex(points, 1.0, &mut out);
+        out.iter().map(|v| [v.x, v.y]).collect()
+    }
+
+    #[test]
+    fn convex_starts_at_the_lowest_leftmost_vertex_and_drops_clockwise_turns() {
+        let square = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
+        // From any vertex, and with two vertices tied on the least y: from (0, 0).
+        for k in 0..4 {
+            let turned: Vec<_> = (0..4).map(|i| square[(i + k) % 4]).collect();
+            assert_eq!(convex_of(&turned), square, "from vertex {k}");
+        }
+        // Negated: (-1, -1) is the lowest-leftmost of -square.
+        let mut out = heapless::Vec::new();
+        convex(&square, -1.0, &mut out);
+        assert_eq!(out[0], V2::new(-1.0, -1.0));
+        // A dent (a clockwise turn at (0.5, 0.9)) is dropped; a collinear vertex is kept.
+        let dented = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.5, 0.9], [0.0, 1.0]];
+        assert_eq!(convex_of(&dented), square);
+        let collinear = [[0.0, 0.0], [0.5, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
+        assert_eq!(convex_of(&collinear), collinear);
+        // A last vertex turning clockwise into the first is dropped when the loop closes.
+        let closing = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0], [0.1, 0.5]];
+        assert_eq!(convex_of(&closing), square);
+        // Repeats are dropped, the first vertex repeated last too; a single point stays.
+        let repeated = [
+            [0.0, 0.0],
+            [1.0, 0.0],
+            [1.0, 0.0],
+            [1.0, 1.0],
+            [0.0, 1.0],
+            [0.0, 0.0],
+        ];
+        assert_eq!(convex_of(&repeated), square);
+        assert_eq!(convex_of(&[[0.3, 0.2]]), [[0.3, 0.2]]);
+        assert_eq!(convex_of(&[[0.3, 0.2], [0.3, 0.2]]), [[0.3, 0.2]]);
+    }
+
+    #[test]
+    fn a_run_turning_through_more_than_pi_is_walked_edge_by_edge() {
+        // Chain points seen from the origin from -0.57° through 90° to 180.57°: the origin
+        // 1 cm inside the segment joining the ends, as when rounding puts it just inside
+        // `M`'s boundary. Each ray is answered by the edge whose ends it lies between.
+        let points = [V2::new(1.0, -0.01), V2::new(0.0, 1.0), V2::new(-1.0, -0.01)];
+        let chain = Chain {
+            point: |l: usize| points[l],
+            edge: |l: usize| points[l] - points[l + 1],
+            edges: 2,
+        };
+        let rays = fan(16);
+        let mut times = [f32::INFINITY; 16];
+        chain.walk(&rays, &mut times);
+        let wide = |v: V2| [f64::from(v.x), f64::from(v.y)];
+        for (k, r) in rays.iter().enumerate() {
+            let want = (0..2)
+                .filter_map(|l| {
+                    ray_segment([0.0, 0.0], wide(*r), wide(points[l]), wide(points[l + 1]))
+                })
+                .reduce(f64::min);
+            assert!(
+                agrees(times[k], want, 1.0),
+                "ray {k}: {} vs {want:?}",
+                times[k]
+            );
+        }
+        // Along +x and -x (beyond the ends' cone, within the chain's) the edges are met.
+        assert!((times[0] - 1.0 / 1.01).abs() < 1e-6, "{}", times[0]);
+        assert!((times[8] - 1.0 / 1.01).abs() < 1e-6, "{}", times[8]);
+        assert_eq!(times[12], f32::INFINITY);
+    }
+
     #[test]
     fn edges_are_ordered_by_their_angle_from_plus_x() {
         // Eight exact directions counter-clockwise from +x (0 to 7π/4): every pair in index

@@ -822,3 +822,61 @@ fn the_target_is_met_where_it_stands_the_fingers_overlap_above_their_tips() {
         "{contact:?}"
     );
 }
+
+/// A 10 m square bin at the origin, the largest a scene takes.
+const TEN_METRES: Bin = Bin {
+    min: [0.0, 0.0],
+    max: [10.0, 10.0],
+    wall_height: 0.12,
+};
+
+#[test]
+fn a_footprint_metres_across_within_the_margin_of_the_start_overlaps_it() {
+    // A 4 m plate whose corner (3, 3) is 2.2 mm from the pusher's front-left corner: its
+    // centre is 2 m off along both axes, where the squared distance (8.1 m²) is a sum, not
+    // a product (16 m²), and its bounding circle (2.83 m) is wider than a metre.
+    let mut s: Scene<4, 16> = Scene::new(TEN_METRES, Pusher::default()).unwrap();
+    s.add_cluster(&square(5.0, 5.0, 2.0, 0.04)).unwrap();
+    s.add_cluster(&square(3.3, 2.95, 0.02, 0.04)).unwrap();
+    let c = Config::default();
+    let z = push_height(&s.footprints()[1], &c).unwrap();
+    let (start, end) = ([2.99, 2.989, z], [3.35, 2.989, z]);
+    assert_eq!(
+        check(&s, &c, 1, start, end, Strictness::Full),
+        Err(Inadmissible::StartOverlaps { cluster: 0 })
+    );
+    // 1.2 cm farther from the corner along each axis, the start is clear of the plate.
+    let (start, end) = ([2.98, 2.98, z], [3.35, 2.98, z]);
+    assert!(!matches!(
+        check(&s, &c, 1, start, end, Strictness::Full),
+        Err(Inadmissible::StartOverlaps { .. })
+    ));
+}
+
+#[test]
+fn a_box_within_the_margin_of_a_two_metre_pushers_end_overlaps_it() {
+    // The pusher's bounding circle is half its diagonal, 1 m: a box 2 mm beyond the end of
+    // its width, 1.02 m from its centre, is within the 3 mm margin.
+    let pusher = Pusher {
+        width: 2.0,
+        thickness: 0.016,
+        height: 0.045,
+    };
+    let mut s: Scene<4, 16> = Scene::new(TEN_METRES, pusher).unwrap();
+    s.add_cluster(&square(5.0, 6.022, 0.02, 0.04)).unwrap();
+    s.add_cluster(&square(5.3, 5.0, 0.02, 0.04)).unwrap();
+    let c = Config::default();
+    let z = push_height(&s.footprints()[1], &c).unwrap();
+    assert_eq!(
+        check(&s, &c, 1, [5.0, 5.0, z], [5.35, 5.0, z], Strictness::Full),
+        Err(Inadmissible::StartOverlaps { cluster: 0 })
+    );
+    // 2 mm farther out it is clear of the margin.
+    let mut s: Scene<4, 16> = Scene::new(TEN_METRES, pusher).unwrap();
+    s.add_cluster(&square(5.0, 6.026, 0.02, 0.04)).unwrap();
+    s.add_cluster(&square(5.3, 5.0, 0.02, 0.04)).unwrap();
+    assert!(!matches!(
+        check(&s, &c, 1, [5.0, 5.0, z], [5.35, 5.0, z], Strictness::Full),
+        Err(Inadmissible::StartOverlaps { .. })
+    ));
+}
