@@ -12,8 +12,11 @@ registry prefix cut, the function that frame belongs to (hash cut) and the panic
 called, e.g. `parry2d-0.25.3/src/query/gjk/gjk.rs:407 in parry2d::query::gjk::gjk::closest_points
 -> core::panicking::panic`. Keying by function and entry point, not only by file and line, keeps
 a key such as `gjk.rs:0` (addr2line's line for code merged across lines) from admitting a new
-panic elsewhere. With --check, every key must be listed in ALLOWLIST (one key a line, `#`
-comments), else the exit code is 1.
+panic elsewhere; counting the sites per key keeps it from admitting a new one in the same
+function (new code that inlines `gjk::result` once more, say).
+With --check, ALLOWLIST lists each key with its number of sites, `N  KEY` a line (`#`
+comments): the exit code is 1 when a key is not listed or has more or fewer sites than listed
+(fewer: lower the count, so that it admits no new one).
 The count is the last line: `panic_sites N`.
 """
 import os
@@ -86,9 +89,9 @@ def main():
              if callee in panicky and machinery.match(callee)]
     allowed = None
     if "--check" in args:
-        with open(args[args.index("--check") + 1]) as f:
-            allowed = {l.split("#")[0].strip() for l in f} - {""}
+        allowed = read_allowlist(args[args.index("--check") + 1])
     unlisted = []
+    found = defaultdict(int)
     for addr, caller, callee in sorted(sites):
         chain = subprocess.run([addr2line, "-e", elf, "-i", "-f", "-C", hex(addr)],
                                check=True, capture_output=True, text=True).stdout.strip().splitlines()
@@ -101,6 +104,7 @@ def main():
         for code, text in (("_$LT$", "<"), ("$LT$", "<"), ("$GT$", ">"), ("$u20$", " "), ("$C$", ","), ("..", "::")):
             function = function.replace(code, text)
         key = f"{location} in {function} -> {callee}"
+        found[key] += 1
         mark = ""
         if allowed is not None and key not in allowed:
             unlisted.append(key)
@@ -110,9 +114,37 @@ def main():
         for i in range(0, len(chain) - 1, 2):
             print(f"    {chain[i + 1]}  ({chain[i][:100]})")
     print(f"panic_sites {len(sites)}")
+    failed = False
     if unlisted:
         print(f"{len(unlisted)} panic site(s) not in the allowlist: {sorted(set(unlisted))}")
+        failed = True
+    for key, count in sorted((allowed or {}).items()):
+        if key in found and found[key] != count:
+            print(f"{found[key]} panic site(s) where the allowlist lists {count}: {key}")
+            failed = True
+        elif key not in found:
+            print(f"no panic site where the allowlist lists {count}: {key}")
+            failed = True
+    if failed:
         sys.exit(1)
+
+
+def read_allowlist(path):
+    """{key: number of sites} from `N  KEY` lines; exits naming a malformed or repeated line."""
+    allowed = {}
+    with open(path) as f:
+        for number, line in enumerate(f, start=1):
+            entry = line.split("#")[0].strip()
+            if not entry:
+                continue
+            m = re.match(r"^(\d+)\s+(\S.*)$", entry)
+            if not m or int(m.group(1)) == 0:
+                sys.exit(f"{path}:{number}: expected 'N  KEY' (N sites, N >= 1): {entry!r}")
+            key = m.group(2)
+            if key in allowed:
+                sys.exit(f"{path}:{number}: key listed twice: {key}")
+            allowed[key] = int(m.group(1))
+    return allowed
 
 
 if __name__ == "__main__":

@@ -31,6 +31,9 @@ echo "--- host build against this firmware run"
 BUDGE_FIRMWARE_LOG="$PWD/firmware/target/firmware.log" \
   cargo test --release -p budge-tests --test firmware_bits
 
+echo "--- panic-site allowlist check (made-up firmwares: a new site at a listed line fails)"
+python3 scripts/panic-sites-test.py
+
 echo "--- panic-never"
 allowed="$(grep -cvE '^\s*(#|$)' firmware/panic-allowlist.txt || true)"
 if [[ "$allowed" == "0" ]]; then
