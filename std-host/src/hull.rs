@@ -7,48 +7,103 @@
 /// which hull crates do not return, and the core's footprint must see exactly those points.
 pub fn hull_indices<P>(points: &[P], xy: impl Fn(&P) -> [f32; 2]) -> Vec<usize> {
     let flat: Vec<[f32; 2]> = points.iter().map(xy).collect();
-    // Sorted by (x, y, index) in `f32::total_cmp` order, as integer keys: the same order as
-    // comparing the floats, without a comparison closure per step (a cluster has thousands).
-    let mut keyed: Vec<(u64, usize)> = flat
-        .iter()
-        .enumerate()
-        .map(|(i, p)| {
-            (
-                (u64::from(total_order_key(p[0])) << 32) | u64::from(total_order_key(p[1])),
-                i,
-            )
-        })
-        .collect();
-    keyed.sort_unstable();
-    let mut order: Vec<usize> = keyed.into_iter().map(|(_, i)| i).collect();
-    order.dedup_by(|a, b| flat[*a] == flat[*b]);
-    if order.len() < 3 {
-        return order;
+    FloorOrder::new(&flat).hull(|i| flat[i])
+}
+
+/// Points in the monotone chain's order: by (x, y) in `f32::total_cmp` order, then index.
+/// Kept so that the hull of a set grown by more points is found without sorting the set
+/// again ([`FloorOrder::merge`]): the sort is most of a hull's work.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct FloorOrder {
+    /// (x key << 32 | y key, index), ascending: integer keys compare as the floats do,
+    /// without a comparison closure per step (a cluster has thousands of points).
+    keyed: Vec<(u64, usize)>,
+}
+
+impl FloorOrder {
+    /// The order of `flat`'s points (index = position in `flat`).
+    pub fn new(flat: &[[f32; 2]]) -> Self {
+        let mut keyed: Vec<(u64, usize)> = flat
+            .iter()
+            .enumerate()
+            .map(|(i, p)| (xy_key(*p), i))
+            .collect();
+        keyed.sort_unstable();
+        Self { keyed }
     }
-    let cross = |o: usize, a: usize, b: usize| -> f64 {
-        let (o, a, b) = (flat[o], flat[a], flat[b]);
-        (f64::from(a[0]) - f64::from(o[0])) * (f64::from(b[1]) - f64::from(o[1]))
-            - (f64::from(a[1]) - f64::from(o[1])) * (f64::from(b[0]) - f64::from(o[0]))
-    };
-    let mut hull: Vec<usize> = Vec::with_capacity(2 * order.len());
-    for pass in 0..2 {
-        let start = hull.len();
-        let iter: Box<dyn Iterator<Item = &usize>> = if pass == 0 {
-            Box::new(order.iter())
-        } else {
-            Box::new(order.iter().rev())
-        };
-        for &p in iter {
-            while hull.len() >= start + 2
-                && cross(hull[hull.len() - 2], hull[hull.len() - 1], p) <= 0.0
-            {
-                hull.pop();
+
+    /// The order of the union of two point sets, given the index each point of `self` and
+    /// of `other` takes in the union (both ascending, as when two raster-ordered index lists
+    /// merge): a linear merge, equal to [`FloorOrder::new`] of the union.
+    ///
+    /// # Panics
+    /// If an index of either order is beyond its `at` list.
+    #[must_use]
+    pub fn merge(self, at: &[usize], other: Self, other_at: &[usize]) -> Self {
+        // Ascending `at` keeps each side sorted after renumbering: equal keys keep their
+        // index order.
+        let a = self.keyed.into_iter().map(|(k, i)| (k, at[i]));
+        let b = other.keyed.into_iter().map(|(k, i)| (k, other_at[i]));
+        let mut keyed = Vec::with_capacity(at.len() + other_at.len());
+        let (mut a, mut b) = (a.peekable(), b.peekable());
+        loop {
+            let next = match (a.peek(), b.peek()) {
+                (Some(x), Some(y)) => {
+                    if x <= y {
+                        a.next()
+                    } else {
+                        b.next()
+                    }
+                }
+                (Some(_), None) => a.next(),
+                (None, _) => b.next(),
+            };
+            match next {
+                Some(e) => keyed.push(e),
+                None => break,
             }
-            hull.push(p);
         }
-        hull.pop();
+        Self { keyed }
     }
-    hull
+
+    /// The hull of the ordered points, whose index `i` lies at `xy(i)`, as
+    /// [`hull_indices`] gives it.
+    pub fn hull(&self, xy: impl Fn(usize) -> [f32; 2]) -> Vec<usize> {
+        let mut order: Vec<(usize, [f32; 2])> =
+            self.keyed.iter().map(|&(_, i)| (i, xy(i))).collect();
+        order.dedup_by(|a, b| a.1 == b.1);
+        if order.len() < 3 {
+            return order.into_iter().map(|(i, _)| i).collect();
+        }
+        let cross = |o: [f32; 2], a: [f32; 2], b: [f32; 2]| -> f64 {
+            (f64::from(a[0]) - f64::from(o[0])) * (f64::from(b[1]) - f64::from(o[1]))
+                - (f64::from(a[1]) - f64::from(o[1])) * (f64::from(b[0]) - f64::from(o[0]))
+        };
+        let mut hull: Vec<(usize, [f32; 2])> = Vec::with_capacity(2 * order.len());
+        for pass in 0..2 {
+            let start = hull.len();
+            let iter: Box<dyn Iterator<Item = &(usize, [f32; 2])>> = if pass == 0 {
+                Box::new(order.iter())
+            } else {
+                Box::new(order.iter().rev())
+            };
+            for &p in iter {
+                while hull.len() >= start + 2
+                    && cross(hull[hull.len() - 2].1, hull[hull.len() - 1].1, p.1) <= 0.0
+                {
+                    hull.pop();
+                }
+                hull.push(p);
+            }
+            hull.pop();
+        }
+        hull.into_iter().map(|(i, _)| i).collect()
+    }
+}
+
+/// The sort key of a point: its x key above its y key.
+fn xy_key(p: [f32; 2]) -> u64 {
+    (u64::from(total_order_key(p[0])) << 32) | u64::from(total_order_key(p[1]))
 }
 
 /// An unsigned key whose order is `f32::total_cmp`'s: that function's own mapping (negative

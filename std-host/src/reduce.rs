@@ -18,6 +18,17 @@ use crate::hull::floor_hull_indices;
 /// Reduces `points` to at most `capacity` points as the module doc describes.
 /// A cluster that already fits is returned unchanged.
 pub fn reduce_cluster(points: &[[f32; 3]], capacity: usize) -> Vec<[f32; 3]> {
+    reduce_with_hull(points, capacity, || floor_hull_indices(points))
+}
+
+/// [`reduce_cluster`] for a caller that already has the cluster's floor hull:
+/// `floor_hull` gives `floor_hull_indices(points)` (called only if the cluster is over
+/// `capacity`).
+pub fn reduce_with_hull(
+    points: &[[f32; 3]],
+    capacity: usize,
+    floor_hull: impl FnOnce() -> Vec<usize>,
+) -> Vec<[f32; 3]> {
     let n = points.len();
     if n <= capacity {
         return points.to_vec();
@@ -34,7 +45,7 @@ pub fn reduce_cluster(points: &[[f32; 3]], capacity: usize) -> Vec<[f32; 3]> {
             *count += 1;
         }
     };
-    let hull = floor_hull_indices(points);
+    let hull = floor_hull();
     let hull_budget = capacity / 2;
     if hull.len() <= hull_budget {
         for &i in &hull {

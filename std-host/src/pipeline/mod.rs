@@ -19,7 +19,8 @@ use crate::cloud::{CameraToBin, Cloud};
 use crate::cluster::{finish, grid_clusters, kdtree_clusters, organised_clusters, ClusterList};
 use crate::crease::{split_at_creases, CreaseParams};
 use crate::frame::BinPoints;
-use crate::reduce::reduce_cluster;
+use crate::hull::floor_hull_indices;
+use crate::reduce::reduce_with_hull;
 use crate::scene_file::{
     BinSpec, ClusterSpec, PusherSpec, SceneFile, SceneFileError, SCENE_FORMAT_VERSION,
 };
@@ -246,12 +247,14 @@ pub fn segment_cloud(
     let mut clusters = finish(split_at_creases(&pts, clusters, &creases), 1, usize::MAX);
     timings.lap("crease", t);
     let t = Instant::now();
-    let too_small = join_fragments(
+    let joined = join_fragments(
         &mut clusters,
         too_small,
         &pts.points_bin,
         params.fragment_reach,
     );
+    let too_small = joined.left;
+    let mut hulls = joined.hulls.map(Vec::into_iter);
     timings.lap("fragments", t);
     let min_rule = match params.min_cluster_size {
         Some(n) => format!("{n} points (--min-cluster-size)"),
@@ -297,8 +300,12 @@ pub fn segment_cloud(
     let mut dropped = Vec::new();
     for (rank, c) in clusters.iter().enumerate() {
         let points: Vec<[f32; 3]> = c.iter().map(|&i| pts.points_bin[i as usize]).collect();
+        // The fragments stage's hull of this cluster, else reduction finds it.
+        let hull = hulls.as_mut().and_then(Iterator::next);
         if rank < MAX_CLUSTERS {
-            let r = reduce_cluster(&points, MAX_POINTS);
+            let r = reduce_with_hull(&points, MAX_POINTS, || {
+                hull.unwrap_or_else(|| floor_hull_indices(&points))
+            });
             kept.push(summarise(&points, r.len()));
             reduced.push(r);
         } else {
