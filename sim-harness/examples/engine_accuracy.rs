@@ -30,7 +30,8 @@
 //! as validate sampled it, the policy's segment as journaled; validate's frictions): every
 //! stalled `target_travel` break and evenly spread controls, with what the run recorded.
 //! `replay` executes them as validate does (the 5 N force limit over 33 ms, validate's
-//! settling) at a time step and substeps, and says per case whether it stalled, how far the
+//! settling) at a time step and substeps (`--level-normals`: with
+//! `SimParams::pusher_level_normals`), and says per case whether it stalled, how far the
 //! target travelled and whether that equals the journal.
 
 use std::path::{Path, PathBuf};
@@ -554,6 +555,7 @@ fn replay_journal_cases(
     dir: &Path,
     dt: f32,
     iterations: usize,
+    level_normals: bool,
 ) -> Result<(), Box<dyn core::error::Error>> {
     let cases: Vec<Case> = serde_json::from_str(&std::fs::read_to_string(dir.join("cases.json"))?)?;
     let defaults = PushParams::default();
@@ -567,6 +569,7 @@ fn replay_journal_cases(
         force_window_steps: window,
         sim: SimParams {
             bin_friction: defaults.sim.bin_friction,
+            pusher_level_normals: level_normals,
             ..sim_params(dt, iterations)
         },
         ..defaults
@@ -684,6 +687,10 @@ enum Args {
         /// Solver iterations per step.
         #[arg(long, default_value_t = 10)]
         iterations: usize,
+        /// The pusher's mostly vertical contact normals turned level
+        /// (`SimParams::pusher_level_normals`).
+        #[arg(long)]
+        level_normals: bool,
     },
 }
 
@@ -707,6 +714,7 @@ fn main() -> Result<(), Box<dyn core::error::Error>> {
             dir,
             dt,
             iterations,
-        } => replay_journal_cases(&lib, &dir, dt, iterations),
+            level_normals,
+        } => replay_journal_cases(&lib, &dir, dt, iterations, level_normals),
     }
 }

@@ -5,7 +5,9 @@
 //!
 //! Each variant `K:D:F` runs the push with the pusher's contacts K times stiffer
 //! (`SimParams::pusher_stiffening`), its motion at dt / D (`PushParams::motion_dt_divisor`) and
-//! contacts at F Hz (`SimParams::contact_frequency`); `1:1:30` is the default physics.
+//! contacts at F Hz (`SimParams::contact_frequency`), and with a fourth field `L` the pusher's
+//! mostly vertical contact normals turned level (`SimParams::pusher_level_normals`); `1:1:30`
+//! is the default physics.
 //!
 //! `cargo run --release -p budge-sim --example stall_replay -- [--status documented|fixed|all]
 //! [--variants K:D:F,...] [--limit N]` replays the corpus' truth travel cases;
@@ -28,7 +30,7 @@ use budge_sim::validate::{check_push, Promise, ValidateConfig, ValidateSettings}
 /// policy under every variant: broken promises per variant, and the pushes whose travel
 /// verdict differs from the first variant's.
 fn population(
-    variants: &[(f32, usize, f32)],
+    variants: &[(f32, usize, f32, bool)],
     names: &[String],
     heaps: usize,
     first: usize,
@@ -48,7 +50,7 @@ fn population(
     let mut totals = vec![[0usize; 7]; variants.len()];
     for i in first..first + heaps {
         let mut verdicts = Vec::new();
-        for (k, &(f, d, hz)) in variants.iter().enumerate() {
+        for (k, &(f, d, hz, level)) in variants.iter().enumerate() {
             let mut config = ValidateConfig::new(ValidateSettings {
                 seed,
                 heaps: first + heaps,
@@ -60,6 +62,7 @@ fn population(
                 ..HeapParams::default()
             };
             config.push.sim.pusher_stiffening = f;
+            config.push.sim.pusher_level_normals = level;
             config.push.sim.contact_frequency = hz;
             config.push.motion_dt_divisor = d;
             let (line, _, _) = check_heap(&lib, &config, i).expect("heap");
@@ -314,9 +317,9 @@ fn main() {
             .cloned()
     };
     let status = arg("--status").unwrap_or_else(|| "documented".into());
-    // Each variant K:D:F: pusher contacts K times stiffer, the pusher's motion at dt / D
-    // (`PushParams::motion_dt_divisor`), contacts at F Hz.
-    let variants: Vec<(f32, usize, f32)> = arg("--variants")
+    // Each variant K:D:F[:L]: pusher contacts K times stiffer, the pusher's motion at dt / D
+    // (`PushParams::motion_dt_divisor`), contacts at F Hz; L: level pusher normals.
+    let variants: Vec<(f32, usize, f32, bool)> = arg("--variants")
         .unwrap_or_else(|| "1:1:30".into())
         .split(',')
         .map(|v| {
@@ -325,6 +328,7 @@ fn main() {
                 f[0].parse().expect("K"),
                 f[1].parse().expect("D"),
                 f[2].parse().expect("F"),
+                f.get(3).is_some_and(|l| *l == "L"),
             )
         })
         .collect();
@@ -387,7 +391,7 @@ fn main() {
             case.heap.trim_end_matches(".heap.json"),
             case.policy
         );
-        for (k, &(f, d, hz)) in variants.iter().enumerate() {
+        for (k, &(f, d, hz, level)) in variants.iter().enumerate() {
             let mut config = ValidateConfig::new(ValidateSettings {
                 seed: 0,
                 heaps: 1,
@@ -395,6 +399,7 @@ fn main() {
                 objects: "corpus".into(),
             });
             config.push.sim.pusher_stiffening = f;
+            config.push.sim.pusher_level_normals = level;
             config.push.sim.contact_frequency = hz;
             config.push.motion_dt_divisor = d;
             let baseline = seed_for(state.seed, Stream::Baseline, 0);

@@ -458,3 +458,54 @@ fn backing_off_a_stall_keeps_a_box_upright_under_stiff_contacts() {
     assert!(upright < 2.0, "tilt {upright} deg with the back-off");
     assert!((front - bin.max[0]).abs() < 0.002, "box front at {front} m");
 }
+
+/// `SimParams::pusher_level_normals`: a corpus stall with the force on the pusher mostly up
+/// (truth heap 10063927519047464468, free space: the target moved 6.7 mm, 9.4 N up at the
+/// stall) runs on and carries the target along, as pybullet 3.2.7 carries it (VALIDATE.md,
+/// "The same pushes in pybullet"); the guarded descent onto a box still stalls above the
+/// push height, and a cube pushed into a wall still stalls there.
+#[test]
+fn level_pusher_normals_push_a_piece_under_the_fingertips_along() {
+    use budge_sim::heap::build_shapes;
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/promises");
+    let state = HeapState::load(&dir.join("heap-10063927519047464468.heap.json")).unwrap();
+    let lib = Library::for_state(None, &state).unwrap();
+    let shapes = build_shapes(&lib, &state).unwrap();
+    let pusher = budge::Pusher::default();
+    let seg = Segment {
+        start: [0.356_388_45, 0.198_198_81, 0.01],
+        end: [0.198_196_84, 0.222_186_7, 0.01],
+    };
+    let params = |level: bool| PushParams {
+        sim: SimParams {
+            pusher_level_normals: level,
+            ..SimParams::default()
+        },
+        ..PushParams::default()
+    };
+    let plain = execute_push(&state, &shapes, seg, &pusher, &params(false)).unwrap();
+    let [back, _, up] = plain.stall_force.expect("rapier's normals stall");
+    assert!(up > -back, "force at the stall {:?}", plain.stall_force);
+    let along = plain.motion_of(3).unwrap().along;
+    assert!(along < 9e-3, "the target moved {along} m");
+    let level = execute_push(&state, &shapes, seg, &pusher, &params(true)).unwrap();
+    assert!(
+        level.stalled_at.is_none(),
+        "stalled at {:?}",
+        level.stalled_at
+    );
+    let along = level.motion_of(3).unwrap().along;
+    assert!(along > 0.05, "the target moved {along} m");
+
+    let lib = Library::bundled().unwrap();
+    let (state, shapes) = cube_at(&lib, 0.15);
+    let onto = Segment {
+        start: [0.15, 0.2, 0.01],
+        end: [0.2, 0.2, 0.01],
+    };
+    let out = execute_push(&state, &shapes, onto, &pusher, &params(true)).unwrap();
+    let at = out.stalled_at.expect("lowered onto the box");
+    assert!(at[2] > 0.01, "stalled at {at:?}");
+    let (_, _, stalled) = tile_under_pushed_cube(params(true).sim);
+    assert!(stalled.is_some(), "the push should stall at the wall");
+}

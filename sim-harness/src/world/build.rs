@@ -37,6 +37,7 @@ impl World {
                 params.allowed_linear_error,
                 params.floor_max_stiffening,
                 params.pusher_stiffening,
+                params.pusher_level_normals,
             ),
             steps: 0,
         };
@@ -123,13 +124,14 @@ impl World {
             .active_collision_types(
                 ActiveCollisionTypes::default() | ActiveCollisionTypes::KINEMATIC_FIXED,
             );
-        if self.params.pusher_stiffening > 1.0 {
+        let hooked = self.params.pusher_stiffening > 1.0 || self.params.pusher_level_normals;
+        if hooked {
             c = c.active_hooks(ActiveHooks::MODIFY_SOLVER_CONTACTS);
         }
         let ch = self
             .colliders
             .insert_with_parent(c.build(), h, &mut self.bodies);
-        if self.params.pusher_stiffening > 1.0 {
+        if hooked {
             self.floor_contacts.pusher = Some(ch);
         }
         h

@@ -24,7 +24,9 @@
 //! velocity is proportional to it. A cube flat on the floor (four corners, m / m_eff = 4 at
 //! each) keeps rapier's own softness; so do contacts between objects and with the walls. The
 //! same hook scales the pusher's contacts' corrected penetration by
-//! `SimParams::pusher_stiffening` (1, rapier's own, by default). The load is what the other
+//! `SimParams::pusher_stiffening` (1, rapier's own, by default), and with
+//! `SimParams::pusher_level_normals` (off by default) turns the pusher's mostly vertical
+//! normals with objects level while it pushes. The load is what the other
 //! bodies (objects, the pusher) press a body down with at the last step; the floor's own
 //! force on it is left out on purpose, so a body bouncing or rocking on the floor is never
 //! stiffened by its own impacts (a version that used it kept
@@ -32,6 +34,8 @@
 //! the floor at the last step, speculative ones (within the prediction distance, not touching)
 //! included. Held-out mesh 954 alone on the floor rests up to 3 mm deep at a contact neither
 //! the load nor the lever explains (sim README, "Contact stiffness and sinking").
+
+use core::f32::consts::FRAC_1_SQRT_2;
 
 use rapier3d::prelude::*;
 
@@ -47,6 +51,9 @@ pub(super) struct FloorContacts {
     pub pusher: Option<ColliderHandle>,
     /// Stiffening factor of the pusher's contacts; 1 leaves them as rapier makes them.
     pub pusher_factor: f32,
+    /// Turn the pusher's mostly vertical contact normals with objects horizontal while it
+    /// moves level (`SimParams::pusher_level_normals`).
+    pub pusher_level: bool,
     /// Each dynamic body touching the floor at the last step: its load factor 1 + load /
     /// weight and how many floor contacts it had (every other body has factor 1 and none).
     bodies: Vec<FloorBody>,
@@ -67,6 +74,7 @@ impl FloorContacts {
         allowed_error: f32,
         max_factor: f32,
         pusher_factor: f32,
+        pusher_level: bool,
     ) -> Self {
         Self {
             floor,
@@ -74,6 +82,7 @@ impl FloorContacts {
             max_factor,
             pusher: None,
             pusher_factor,
+            pusher_level,
             bodies: Vec::new(),
         }
     }
@@ -143,6 +152,44 @@ impl FloorContacts {
     }
 }
 
+impl FloorContacts {
+    /// A pusher-object manifold's normal, when more vertical than 45 degrees while the pusher
+    /// moves level, turned into the pusher's horizontal direction of motion (the normal
+    /// points from the first collider to the second): the fingers' bottom face over a piece
+    /// of the target drives it along, as a rigid finger over a rigid floor does, instead of
+    /// pressing it into the floor (`SimParams::pusher_level_normals`).
+    fn level_pusher_normal(&self, context: &mut ContactModificationContext) {
+        let pusher_first = Some(context.collider1) == self.pusher;
+        let (pusher, other) = if pusher_first {
+            (context.rigid_body1, context.rigid_body2)
+        } else {
+            (context.rigid_body2, context.rigid_body1)
+        };
+        // This step's motion: the kinematic target set for it less the pose now.
+        let Some(v) = pusher
+            .and_then(|h| context.bodies.get(h))
+            .map(|b| b.next_position().translation.vector - b.position().translation.vector)
+        else {
+            return;
+        };
+        let dynamic = other
+            .and_then(|h| context.bodies.get(h))
+            .is_some_and(RigidBody::is_dynamic);
+        let level = vector![v.x, v.y, 0.0];
+        let speed = level.norm();
+        // Lowering and raising keep rapier's normals (the guarded descent stops on them).
+        if !dynamic
+            || speed <= 0.0
+            || v.z.abs() > 1e-3 * speed
+            || context.normal.z.abs() <= FRAC_1_SQRT_2
+        {
+            return;
+        }
+        let along = level / speed;
+        *context.normal = if pusher_first { along } else { -along };
+    }
+}
+
 impl PhysicsHooks for FloorContacts {
     fn modify_solver_contacts(&self, context: &mut ContactModificationContext) {
         if self.pusher.is_some()
@@ -153,6 +200,9 @@ impl PhysicsHooks for FloorContacts {
                 if excess < 0.0 {
                     contact.dist = self.pusher_factor * excess - self.allowed_error;
                 }
+            }
+            if self.pusher_level {
+                self.level_pusher_normal(context);
             }
             return;
         }

@@ -30,6 +30,12 @@ pub struct SimParams {
     /// The pusher's contacts are made this many times stiffer than rapier's softness
     /// relative to the touched body's effective mass (`world::floor`); 1 leaves rapier's.
     pub pusher_stiffening: f32,
+    /// The pusher's contacts with objects push along the floor only: while it moves level, a
+    /// pusher-object contact whose normal is more vertical than 45 degrees takes the pusher's
+    /// horizontal direction of motion as its normal (`world::floor`), so a piece reaching
+    /// under the fingertips is pushed along instead of pressed into the floor. Off: rapier's
+    /// normals (VALIDATE.md, "The same pushes in pybullet").
+    pub pusher_level_normals: bool,
     /// Gravity along -z, m/s^2.
     pub gravity: f32,
     /// Friction of floor and walls (combined with an object's by averaging).
@@ -77,6 +83,7 @@ impl Default for SimParams {
             // stiffness and sinking").
             floor_max_stiffening: 30.0,
             pusher_stiffening: 1.0,
+            pusher_level_normals: false,
             gravity: 9.81,
             bin_friction: 0.5,
             rest_linear_speed: 1e-2,
