@@ -35,12 +35,18 @@ command -v cargo-mutants >/dev/null || cargo install cargo-mutants --locked --ve
 # as caught) leave the missed ones to be judged against the record's equivalent list.
 export PROPTEST_RNG_SEED=20261213
 status=0
+rm -rf target/mutants.out
 cargo mutants --in-place --in-diff "$diff" -p budge --features unit-costs --profile release \
   --timeout 180 --output target || status=$?
 case "$status" in
   0 | 2 | 3) ;;
   *) echo "cargo mutants failed (exit $status)"; exit "$status" ;;
 esac
-python3 scripts/mutants-accept.py check target
+if [[ -f target/mutants.out/outcomes.json ]]; then
+  python3 scripts/mutants-accept.py check target
+else
+  # The changed lines hold no mutant (tests only, say): cargo-mutants writes no outcomes.
+  echo "cargo mutants found no mutant in the changed lines"
+fi
 cargo mutants --list --json -p budge >target/mutants-list.json
 python3 scripts/mutants-accept.py stale target/mutants-list.json
