@@ -470,6 +470,83 @@ pub(super) mod tests {
     }
 
     #[test]
+    fn a_hull_touching_the_pushers_back_face_is_met_at_once() {
+        // Dyadic sizes, so the back face and the square's front edge are both exactly at
+        // x = 0.2421875: touching is meeting, after no travel, wherever the square lies
+        // across the band.
+        let pusher = Pusher {
+            width: 0.03125,
+            thickness: 0.015625,
+            height: 0.045,
+        };
+        let frame = Frame::new(&pusher, V2::new(0.25, 0.25), V2::x());
+        for y in [0.25, 0.25 + 0.015625, 0.25 - 0.015625] {
+            let behind = square_hull([0.2421875 - 0.03125, y], 0.03125);
+            assert_eq!(frame.sweep(&behind), Some(0.0), "{y}");
+            assert_eq!(frame.distance(&behind, f32::INFINITY), 0.0, "{y}");
+        }
+        // 1/1024 m further back it is apart, and never met moving forward.
+        let apart = square_hull([0.2421875 - 0.03125 - 0.0009765625, 0.25], 0.03125);
+        assert_eq!(frame.sweep(&apart), None);
+    }
+
+    #[test]
+    fn a_hull_exactly_the_margin_from_the_pushers_corner_is_not_within_it() {
+        // Dyadic sizes: the square's corner 3/256 m along and 4/256 m across from the
+        // pusher's corner, 5/256 m from it exactly in f32; the extents along either axis
+        // are under the margin, so only the distance decides.
+        let pusher = Pusher {
+            width: 0.03125,
+            thickness: 0.015625,
+            height: 0.045,
+        };
+        let frame = Frame::new(&pusher, V2::new(0.25, 0.25), V2::x());
+        let corner = [
+            0.25 + 0.0078125 + 3.0 / 256.0,
+            0.25 + 0.015625 + 4.0 / 256.0,
+        ];
+        let square = square_hull([corner[0] + 0.03125, corner[1] + 0.03125], 0.03125);
+        let margin = 5.0 / 256.0;
+        assert_eq!(frame.distance(&square, f32::INFINITY), margin);
+        assert!(!frame.within(&square, margin));
+        assert!(frame.within(&square, 0.02));
+    }
+
+    #[test]
+    fn a_vertex_on_the_pushers_axis_ahead_is_not_counted_as_a_crossing() {
+        // A triangle ahead whose apex lies exactly on the pusher's axis (c = 0), one
+        // neighbour above it and one below: the axis passes through the apex and the far
+        // edge, two crossings, so the pusher is outside and the distance is the apex's.
+        let frame = Frame::new(&Pusher::default(), V2::new(0.25, 0.25), V2::x());
+        let points = [[0.35, 0.25, 0.05], [0.45, 0.2, 0.05], [0.45, 0.3, 0.05]];
+        let triangle = Hull::from_points(&points).unwrap();
+        let want = 0.35 - 0.25 - 0.5 * Pusher::default().thickness;
+        let got = frame.distance(&triangle, f32::INFINITY);
+        assert!((got - want).abs() < 1e-6, "{got} vs {want}");
+        // The mirror image, the apex behind the pusher.
+        let points = [[0.15, 0.25, 0.05], [0.05, 0.3, 0.05], [0.05, 0.2, 0.05]];
+        let triangle = Hull::from_points(&points).unwrap();
+        let got = frame.distance(&triangle, f32::INFINITY);
+        assert!((got - want).abs() < 1e-6, "{got} vs {want}");
+    }
+
+    #[test]
+    fn sweep_and_distance_equal_a_brute_force_for_hulls_around_the_pusher() {
+        // Hulls 3-43 cm across about the pusher's centre: the pusher often lies wholly
+        // inside one, no edge within reach, which only the crossing count tells.
+        let (hits, near) = compare_with_brute_force(
+            0x6c07_8965,
+            &Pusher::default(),
+            &[[0.25, 0.2]],
+            0.3,
+            10.0,
+            [0.003, 0.01],
+            1500,
+        );
+        assert!(hits > 100 && near > 300, "{hits} {near}");
+    }
+
+    #[test]
     fn a_segment_across_the_pusher_overlaps_it_with_no_vertex_inside() {
         let points = [[0.15, 0.2, 0.05], [0.25, 0.2, 0.05]];
         let segment = Hull::from_points(&points).unwrap();

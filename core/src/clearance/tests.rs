@@ -880,3 +880,65 @@ fn a_box_within_the_margin_of_a_two_metre_pushers_end_overlaps_it() {
         Err(Inadmissible::StartOverlaps { .. })
     ));
 }
+
+#[test]
+fn a_neighbour_on_the_push_line_is_met_first_in_every_direction() {
+    // Sixteen directions about the bin's centre: a box on the line 4 cm from the start,
+    // the target 9 cm out. The band prune must measure across the push in every one, not
+    // only along the axes (x / dir.x is infinite along y).
+    let c = Config::default();
+    let centre = V2::new(0.25, 0.2);
+    for k in 0..16 {
+        let d = crate::geometry::direction(k as f32 * core::f32::consts::TAU / 16.0);
+        let s = centre - 0.09 * d;
+        let e = centre + 0.03 * d;
+        let on = s + 0.04 * d;
+        let target = square(centre.x, centre.y, 0.02, 0.04);
+        let z = 0.02;
+        let (start, end) = ([s.x, s.y, z], [e.x, e.y, z]);
+        let blocked = scene(&[target, square(on.x, on.y, 0.008, 0.04)]);
+        assert_eq!(
+            check(&blocked, &c, 0, start, end, Strictness::Full),
+            Err(Inadmissible::FirstContact { cluster: 1 }),
+            "direction {k}"
+        );
+        assert!(
+            check(&scene(&[target]), &c, 0, start, end, Strictness::Full).is_ok(),
+            "{k}"
+        );
+    }
+}
+
+#[test]
+fn a_neighbour_in_the_band_of_a_two_metre_pusher_is_met_first() {
+    // A pusher 2 m wide, then one 2 m thick: a box 0.6 m off the push line, inside the
+    // first one's 1 m half-width, and a box on the line just beyond the second one's
+    // front, each met before the target. A band or front computed for a pusher under a
+    // metre would skip them.
+    let c = Config::default();
+    let wide = Pusher {
+        width: 2.0,
+        thickness: 0.016,
+        height: 0.045,
+    };
+    let mut s: Scene<4, 16> = Scene::new(TEN_METRES, wide).unwrap();
+    s.add_cluster(&square(3.4, 5.0, 0.05, 0.04)).unwrap();
+    s.add_cluster(&square(3.1, 5.6, 0.02, 0.04)).unwrap();
+    let z = push_height(&s.footprints()[0], &c).unwrap();
+    assert_eq!(
+        check(&s, &c, 0, [3.0, 5.0, z], [3.6, 5.0, z], Strictness::Full),
+        Err(Inadmissible::FirstContact { cluster: 1 })
+    );
+    let thick = Pusher {
+        width: 0.02,
+        thickness: 2.0,
+        height: 0.045,
+    };
+    let mut s: Scene<4, 16> = Scene::new(TEN_METRES, thick).unwrap();
+    s.add_cluster(&square(4.4, 5.0, 0.05, 0.04)).unwrap();
+    s.add_cluster(&square(4.08, 5.0, 0.02, 0.04)).unwrap();
+    assert_eq!(
+        check(&s, &c, 0, [3.0, 5.0, z], [3.6, 5.0, z], Strictness::Full),
+        Err(Inadmissible::FirstContact { cluster: 1 })
+    );
+}
