@@ -118,7 +118,8 @@ for l in lines:
         insn_rows.append((what, n(w[2]), f"scene {w[4]} ({kinds.get(w[4], '?')})", n(w[6]), bound, how))
 rows += [
     ("Panic sites left on the planning path", site_count,
-     "all in parry2d 0.25.3's GJK, listed with reasons in `firmware/panic-allowlist.txt`"),
+     "listed with reasons in `firmware/panic-allowlist.txt`" if site_count != "0" else
+     "none: `scripts/panic-sites.py` finds no call that can reach the panic handler"),
     ("Corpus", f"{scenes} scenes, {plans} plans ({ok} pushes)",
      "`firmware/corpus/scenes.bin`; every bit equal to the host build"),
 ]
@@ -132,8 +133,8 @@ table += ["", "Instructions per call on the Cortex-M4F. *Largest measured*: the 
           f"loop bounds of `Planner::plan` at full capacity (n = {k} clusters, default config: "
           f"G = {G}, R = {R}, so F = G² + 25 R + 1 = {F} evaluations per free-space search; C = {C}, "
           f"S = {S}, A = {A}) times unit costs measured by the unit-cost image "
-          "(`--features unit-costs`), each the largest over its cases: one GJK gap between two "
-          f"32-vertex footprints {n(gap)}, one pair of the maximum-clearance "
+          "(`--features unit-costs`), each the largest over its cases: one exact gap between two "
+          f"32-vertex footprints (their Minkowski difference and a pass over its edges) {n(gap)}, one pair of the maximum-clearance "
           f"fan (their Minkowski difference walked by the C directions both ways) {n(fan)}, "
           f"one clearance check in a one-cluster scene {n(check1)}, the check's exact pusher tests "
           f"against one 32-vertex footprint (within the margin at the start, travel to meet it) "
@@ -141,9 +142,10 @@ table += ["", "Instructions per call on the Cortex-M4F. *Largest measured*: the 
           f"{n(check1)} + (n-1) pusher = {n(check)}), one free-space search in a one-cluster "
           f"scene {n(search1)} (so a search is at most {n(search1)} + F (n-1) gap = {n(search)}). "
           "It omits the policies' own bookkeeping between these steps (candidate construction, "
-          "cluster diffusion's label merges, the chain's GJK sweeps of `TargetAtWall::StopChain`, "
-          f"one {n(sweep)}), and a GJK past the iterations measured here would "
-          "exceed it: it is a product of measured unit costs, not a proof.", "",
+          "cluster diffusion's label merges, the chain's exact sweeps of `TargetAtWall::StopChain`, "
+          f"one {n(sweep)}). Every unit is a fixed number of passes over at most 64 vertices "
+          "(no iteration to convergence), but the bound is a product of measured unit costs, "
+          "not a proof.", "",
           "| Call | Largest measured | Where | Mean over the corpus | Analytic bound | Counted as |",
           "| --- | --- | --- | --- | --- | --- |"]
 table += [f"| {a} | {b} | {c} | {d} | {e} | {f} |" for a, b, c, d, e, f in insn_rows]

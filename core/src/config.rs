@@ -8,7 +8,7 @@ use core::fmt;
 pub enum Proximity {
     /// Distance between centroids, the paper's approximation "for computational efficiency".
     Centroid,
-    /// Gap between floor footprints (GJK on the convex hulls): two long objects side by side
+    /// Gap between floor footprints (exact, between the convex hulls): two long objects side by side
     /// are close even when their centroids are far apart. The default.
     Footprint,
 }
@@ -27,7 +27,7 @@ pub enum TargetAtWall {
     /// chain its carried hull meets, and theirs in turn) stops `collision_margin` short of
     /// the walls too: a push into a neighbour that lies against a wall jams as well. Not the
     /// default: it shortens one of the promise corpus' 75 stalled pushes (still stalled) and
-    /// refuses none, and it costs up to `n (n - 1)` more GJK sweeps per candidate (README, "What the
+    /// refuses none, and it costs up to `n (n - 1)` more exact sweeps per candidate (README, "What the
     /// clearance checker promises").
     StopChain,
     /// The paper's behaviour: a push is clipped only so that the pusher stays in the bin, and

@@ -1,8 +1,8 @@
 //! Small 2D helpers shared by the planning modules (bin frame, metres).
 
 #[cfg(test)]
-use nalgebra::{Complex, Translation2, UnitComplex};
-use nalgebra::{Isometry2, Point2, Vector2};
+use nalgebra::{Complex, Isometry2, Translation2, UnitComplex};
+use nalgebra::{Point2, Vector2};
 
 pub(crate) type V2 = Vector2<f32>;
 pub(crate) type P2 = Point2<f32>;
@@ -52,11 +52,6 @@ pub(crate) fn pose(centre: V2, dir: V2) -> Isometry2<f32> {
         Translation2::new(centre.x, centre.y),
         UnitComplex::new_unchecked(Complex::new(dir.x, dir.y)),
     )
-}
-
-/// Pure translation.
-pub(crate) fn shift(by: V2) -> Isometry2<f32> {
-    Isometry2::translation(by.x, by.y)
 }
 
 /// `v` limited to `lo..=hi`. Unlike `f32::clamp` it has no assertion (and so no panic

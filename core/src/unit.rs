@@ -4,12 +4,13 @@
 
 use crate::clearance;
 use crate::config::Config;
-use crate::geometry::{shift, V2};
+use crate::geometry::V2;
 use crate::policy::Context;
 use crate::scene::Scene;
 
-/// GJK gap (m) between footprint `i` moved by `offset` and footprint `j`, as the free-space
-/// search measures it; `None` for an index that names no cluster.
+/// Exact gap (m) between footprint `i` moved by `offset` and footprint `j`, as the free-space
+/// search and the footprint proximity measure it (their Minkowski difference and the point's
+/// distance to it); `None` for an index that names no cluster.
 #[inline(never)]
 pub fn gap<const K: usize, const P: usize>(
     scene: &Scene<K, P>,
@@ -18,12 +19,16 @@ pub fn gap<const K: usize, const P: usize>(
     offset: [f32; 2],
 ) -> Option<f32> {
     let (a, b) = (scene.footprints().get(i)?, scene.footprints().get(j)?);
-    let by = V2::new(offset[0], offset[1]);
-    Some(clearance::gap(&shift(-by), &a.hull, &b.hull))
+    Some(clearance::gap(
+        &a.hull,
+        V2::new(offset[0], offset[1]),
+        &b.hull,
+    ))
 }
 
-/// GJK sweep (m): how far footprint `i` travels along unit `dir` before touching `j`, as
-/// the maximum-clearance policy measures it.
+/// Exact sweep (m): how far footprint `i` travels along unit `dir` before touching `j`, as
+/// the chain of `TargetAtWall::StopChain` measures it (their Minkowski difference entered by
+/// a ray).
 #[inline(never)]
 pub fn time_of_impact<const K: usize, const P: usize>(
     scene: &Scene<K, P>,
@@ -32,8 +37,7 @@ pub fn time_of_impact<const K: usize, const P: usize>(
     dir: [f32; 2],
 ) -> Option<f32> {
     let (a, b) = (scene.footprints().get(i)?, scene.footprints().get(j)?);
-    let identity = nalgebra::Isometry2::identity();
-    clearance::time_of_impact(&identity, &a.hull, &b.hull, V2::new(dir[0], dir[1]))
+    clearance::time_of_impact(&a.hull, V2::zeros(), &b.hull, V2::new(dir[0], dir[1]))
 }
 
 /// The clearance check's work per footprint near the pusher: whether the pusher lowered at

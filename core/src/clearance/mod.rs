@@ -39,8 +39,10 @@
 //! miss once its bounds agree to a relative `sqrt(eps)`, and on the firmware corpus it admitted a push
 //! that meets a neighbour 3.9 mm in, 7.6 mm before the target. The maximum-clearance policy's
 //! sweeps of one footprint past another are exact too (`sweep.rs`: one Minkowski difference
-//! per pair, walked by a whole fan of directions); footprint-to-footprint distances and the
-//! chain's carries (`TargetAtWall::StopChain`) are GJK's.
+//! per pair, walked by a whole fan of directions), and so are footprint-to-footprint gaps and
+//! the chain's carries (`TargetAtWall::StopChain`): the point's distance to, or a ray's entry
+//! into, the pair's Minkowski difference (`distance.rs`), in place of GJK, which was off by
+//! up to 1.6 cm in the checker's sweeps.
 //!
 //! What these conditions cannot promise (the target's own motion; objects a scan does not
 //! show) is listed in the crate's README,
@@ -49,8 +51,8 @@
 //!
 //! Layout: [`check`] (the conditions, in `check.rs`), the pusher against a hull (`pusher.rs`),
 //! the push height (`height.rs`), the bin's walls (`walls.rs`: the pusher inside the bin,
-//! travel and room to a wall), the GJK queries between footprints (`distance.rs`) and the exact
-//! fan sweeps (`sweep.rs`); this file holds the verdict types.
+//! travel and room to a wall), the gap and sweep between two footprints (`distance.rs`) and the
+//! exact fan sweeps (`sweep.rs`); this file holds the verdict types.
 
 use core::fmt;
 
@@ -69,7 +71,7 @@ pub use height::push_height;
 pub(crate) use height::{height_for_top, MIN_FINGER_OVERLAP};
 #[cfg(feature = "unit-costs")]
 pub(crate) use pusher::Frame;
-pub(crate) use sweep::{Difference, FAN_CAPACITY};
+pub(crate) use sweep::{Difference, Nearby, FAN_CAPACITY};
 pub(crate) use walls::{chain_room, footprint_room, max_travel};
 
 /// Why a push is not admissible.

@@ -71,68 +71,78 @@ impl Difference {
     pub(crate) fn set(&mut self, a: &Hull, b: &Hull) {
         convex(b.vertices(), 1.0, &mut self.p);
         convex(a.vertices(), -1.0, &mut self.q);
-        self.steps.clear();
-        self.facing = 0;
-        let (p, q) = (&self.p, &self.q);
-        let (np, nq) = (p.len(), q.len());
-        let at = |c: &[V2], k: usize| c.get(wrap(k, c.len())).copied().unwrap_or_else(V2::zeros);
-        let (mut i, mut j) = (0, 0);
-        // Each step takes at least one edge, so at most np + nq vertices: within capacity.
-        while i < np || j < nq {
-            let (vp, vq) = (at(p, i), at(q, j));
-            let (ep, eq) = (at(p, i + 1) - vp, at(q, j + 1) - vq);
-            let _ = self.steps.push([wrap(i, np) as u8, wrap(j, nq) as u8]);
-            let (take_p, take_q) = if i == np {
-                (false, true)
-            } else if j == nq {
-                (true, false)
-            } else {
-                match turn_order(ep, eq) {
-                    core::cmp::Ordering::Less => (true, false),
-                    core::cmp::Ordering::Greater => (false, true),
-                    core::cmp::Ordering::Equal => (true, true),
-                }
-            };
-            let mut edge = V2::zeros();
-            if take_p {
-                edge += ep;
-                i += 1;
-            }
-            if take_q {
-                edge += eq;
-                j += 1;
-            }
-            if cross(vp + vq, edge) < 0.0 {
-                self.facing |= 1u64.wrapping_shl(self.steps.len() as u32 - 1);
-            }
+        self.facing = merge(&self.p, &self.q, &mut self.steps);
+    }
+
+    fn view(&self) -> View<'_> {
+        View {
+            p: &self.p,
+            q: &self.q,
+            steps: &self.steps,
         }
     }
 
     /// Vertex `k` (cyclically), times `sign`.
     fn vertex(&self, k: usize, sign: f32) -> V2 {
-        let [i, j] = self.step(k);
-        let at = |c: &[V2], i: u8| c.get(usize::from(i)).copied().unwrap_or_else(V2::zeros);
-        (at(&self.p, i) + at(&self.q, j)) * sign
+        self.view().vertex(k) * sign
     }
 
     /// Edge `k` (cyclically), from vertex `k` to `k + 1`, times `sign`: the edges the merge
     /// took, as the hulls' own vertex differences.
     fn edge(&self, k: usize, sign: f32) -> V2 {
-        let ([i, j], [i2, j2]) = (self.step(k), self.step(k + 1));
-        let at = |c: &[V2], i: u8| c.get(usize::from(i)).copied().unwrap_or_else(V2::zeros);
-        let mut e = V2::zeros();
-        if i2 != i {
-            e += at(&self.p, i2) - at(&self.p, i);
-        }
-        if j2 != j {
-            e += at(&self.q, j2) - at(&self.q, j);
-        }
-        e * sign
+        self.view().edge(k) * sign
     }
 
-    fn step(&self, k: usize) -> [u8; 2] {
+    /// Distance (m) from `x` to `M`, 0 when `x` is in it: the gap between `a` moved by `x`
+    /// and `b`, exactly. See [`View::distance`] for `below`.
+    pub(crate) fn distance(&self, x: V2, below: f32) -> f32 {
+        self.view().distance(x, below)
+    }
+
+    /// Where the ray from `origin` along unit `dir` enters `M` (its parameter, at least 0: 0
+    /// when `origin` is in `M`), `None` when it misses. From outside, the ray enters through
+    /// an edge that faces `origin` and whose ends lie on either side of the ray, as the fan
+    /// walk finds it (`hit`); each vertex's side is computed once, so a ray through a vertex
+    /// is seen by one of its edges. A half-plane clip would be shorter, but on a flat `M`
+    /// (two nearly parallel segments) its strip runs past `M`'s ends and reports hits there.
+    /// Work: one pass over `M`'s edges; a second only when no edge faces `origin`.
+    pub(crate) fn ray(&self, origin: V2, dir: V2) -> Option<f32> {
         let n = self.steps.len();
-        self.steps.get(wrap(k, n)).copied().unwrap_or([0, 0])
+        if n == 0 {
+            return None;
+        }
+        let from = |k: usize| self.vertex(k, 1.0) - origin;
+        let mut entry: Option<f32> = None;
+        let mut faced = false;
+        let (mut a, mut side_a) = (from(0), cross(from(0), dir));
+        for k in 0..n {
+            let (b, e) = (from(k + 1), self.edge(k, 1.0));
+            let side_b = cross(b, dir);
+            // Facing: `origin` strictly right of the edge, outside `M`.
+            if cross(e, -a) < 0.0 {
+                faced = true;
+                if side_a <= 0.0 && side_b >= 0.0 {
+                    let t = hit(a, b, e, dir);
+                    entry = Some(entry.map_or(t, |s| s.min(t)));
+                }
+            }
+            (a, side_a) = (b, side_b);
+        }
+        if faced {
+            return entry;
+        }
+        // No edge faces `origin`: it is in `M`, or `M` is flat and `origin` on its line,
+        // where the ray meets `M` along that line or not at all.
+        let (lo, hi) = (0..n).map(from).fold(
+            (V2::repeat(f32::INFINITY), V2::repeat(f32::NEG_INFINITY)),
+            |(lo, hi), v| (lo.inf(&v), hi.sup(&v)),
+        );
+        if lo.x <= 0.0 && lo.y <= 0.0 && hi.x >= 0.0 && hi.y >= 0.0 {
+            return Some(0.0);
+        }
+        (0..n)
+            .filter_map(|k| ray_segment(origin, dir, self.vertex(k, 1.0), self.vertex(k + 1, 1.0)))
+            .reduce(f32::min)
     }
 
     /// The vertices, counter-clockwise.
@@ -348,12 +358,219 @@ impl<U: Fn(usize) -> V2, E: Fn(usize) -> V2> Chain<U, E> {
     /// projection on `r`, so it lies between those of the ends: limiting it there changes
     /// only rounding, and gives the nearer end for an edge along the ray itself.
     fn hit(&self, l: usize, r: V2) -> f32 {
-        let (a, b, e) = ((self.point)(l), (self.point)(l + 1), (self.edge)(l));
-        let (ta, tb) = (r.dot(&a), r.dot(&b));
-        let (lo, hi) = (ta.min(tb), ta.max(tb));
-        let den = cross(r, e);
-        let t = if den < 0.0 { cross(b, e) / den } else { lo };
-        t.max(lo).min(hi).max(0.0)
+        hit((self.point)(l), (self.point)(l + 1), (self.edge)(l), r)
+    }
+}
+
+/// Merges convex polygons `p` and `q` (counter-clockwise from their lowest vertex) into the
+/// steps of their Minkowski sum (`steps` of [`Difference`]); returns the edges that face the
+/// origin as a bit mask. Work: `|p| + |q|` steps, each taking the edge of smaller angle in
+/// [0, 2π), parallel edges together.
+fn merge(p: &[V2], q: &[V2], steps: &mut heapless::Vec<[u8; 2], CAPACITY>) -> u64 {
+    steps.clear();
+    let mut facing = 0u64;
+    let (np, nq) = (p.len(), q.len());
+    let at = |c: &[V2], k: usize| c.get(wrap(k, c.len())).copied().unwrap_or_else(V2::zeros);
+    let (mut i, mut j) = (0, 0);
+    // Each step takes at least one edge, so at most np + nq vertices: within capacity.
+    while i < np || j < nq {
+        let (vp, vq) = (at(p, i), at(q, j));
+        let (ep, eq) = (at(p, i + 1) - vp, at(q, j + 1) - vq);
+        let _ = steps.push([wrap(i, np) as u8, wrap(j, nq) as u8]);
+        let (take_p, take_q) = if i == np {
+            (false, true)
+        } else if j == nq {
+            (true, false)
+        } else {
+            match turn_order(ep, eq) {
+                core::cmp::Ordering::Less => (true, false),
+                core::cmp::Ordering::Greater => (false, true),
+                core::cmp::Ordering::Equal => (true, true),
+            }
+        };
+        let mut edge = V2::zeros();
+        if take_p {
+            edge += ep;
+            i += 1;
+        }
+        if take_q {
+            edge += eq;
+            j += 1;
+        }
+        if cross(vp + vq, edge) < 0.0 {
+            facing |= 1u64.wrapping_shl(steps.len() as u32 - 1);
+        }
+    }
+    facing
+}
+
+/// A Minkowski sum as its two convex polygons and merge steps, borrowed: a [`Difference`]'s,
+/// or one of [`Nearby`]'s, which share one `q`.
+struct View<'a> {
+    p: &'a [V2],
+    q: &'a [V2],
+    steps: &'a [[u8; 2]],
+}
+
+impl View<'_> {
+    /// Vertex `k` (cyclically).
+    fn vertex(&self, k: usize) -> V2 {
+        let [i, j] = self.step(k);
+        let at = |c: &[V2], i: u8| c.get(usize::from(i)).copied().unwrap_or_else(V2::zeros);
+        at(self.p, i) + at(self.q, j)
+    }
+
+    /// Edge `k` (cyclically), from vertex `k` to `k + 1`: the edges the merge took, as the
+    /// hulls' own vertex differences.
+    fn edge(&self, k: usize) -> V2 {
+        let ([i, j], [i2, j2]) = (self.step(k), self.step(k + 1));
+        let at = |c: &[V2], i: u8| c.get(usize::from(i)).copied().unwrap_or_else(V2::zeros);
+        let mut e = V2::zeros();
+        if i2 != i {
+            e += at(self.p, i2) - at(self.p, i);
+        }
+        if j2 != j {
+            e += at(self.q, j2) - at(self.q, j);
+        }
+        e
+    }
+
+    fn step(&self, k: usize) -> [u8; 2] {
+        let n = self.steps.len();
+        self.steps.get(wrap(k, n)).copied().unwrap_or([0, 0])
+    }
+
+    /// Distance (m) from `x` to the sum, 0 when `x` is in it: the least distance to an edge
+    /// that faces `x`, exactly when it is under `below`, else `below` or more (a caller that
+    /// keeps the least of several gaps needs none at or above its least so far). An edge
+    /// whose line is `below` or farther from `x` needs no distance to its ends. Work: one
+    /// pass over the edges; a second only when the sum is flat and `x` on its line.
+    fn distance(&self, x: V2, below: f32) -> f32 {
+        let n = self.steps.len();
+        let Some(&[i0, j0]) = self.steps.first() else {
+            return below;
+        };
+        let at = |c: &[V2], i: u8| c.get(usize::from(i)).copied().unwrap_or_else(V2::zeros);
+        let (p, q) = (self.p, self.q);
+        let mut v = at(p, i0) + at(q, j0);
+        let mut step = [i0, j0];
+        let bound = below * below;
+        let mut nearest = f32::INFINITY;
+        let mut faced = false;
+        for k in 1..=n {
+            let [i2, j2] = self.steps.get(k).copied().unwrap_or([i0, j0]);
+            let [i, j] = step;
+            let mut e = V2::zeros();
+            if i2 != i {
+                e += at(p, i2) - at(p, i);
+            }
+            if j2 != j {
+                e += at(q, j2) - at(q, j);
+            }
+            let w = x - v;
+            let side = cross(e, w);
+            if side < 0.0 {
+                faced = true;
+                // The line's distance squared is side² / |e|², never above the segment's: a
+                // line clearly farther than the bound or the nearest so far is passed over.
+                let len2 = e.norm_squared();
+                if side * side < bound.min(nearest) * len2 * LINE_SLACK {
+                    nearest = nearest.min(segment_distance2(w, e));
+                }
+            }
+            v = at(p, i2) + at(q, j2);
+            step = [i2, j2];
+        }
+        if faced {
+            return libm::sqrtf(nearest).min(below);
+        }
+        // No edge faces `x`: it is in the sum, or the sum is flat and `x` on its line.
+        let (lo, hi) = (0..n).map(|k| self.vertex(k)).fold(
+            (V2::repeat(f32::INFINITY), V2::repeat(f32::NEG_INFINITY)),
+            |(lo, hi), v| (lo.inf(&v), hi.sup(&v)),
+        );
+        if lo.x <= x.x && lo.y <= x.y && hi.x >= x.x && hi.y >= x.y {
+            return 0.0;
+        }
+        let nearest = (0..n)
+            .map(|k| segment_distance2(x - self.vertex(k), self.edge(k)))
+            .fold(f32::INFINITY, f32::min);
+        below.min(libm::sqrtf(nearest))
+    }
+}
+
+/// Factor over the rounding of an edge line's squared distance (a few ulps): a line within
+/// it of the bound still has its segment measured, so the result is the same bits as
+/// without the bound whenever it is under it.
+const LINE_SLACK: f32 = 1.0 + 1.0e-5;
+
+/// Most footprints [`Nearby`] keeps a Minkowski difference with: consecutive points of a
+/// free-space search mostly measure the same few neighbours (over the firmware corpus' searches
+/// 38.5 % of gaps needed a new difference with one kept, 13.0 % with four, 8.8 % with all).
+pub(crate) const NEARBY: usize = 4;
+
+/// The Minkowski differences `b ⊕ (−a)` of one footprint `a` with the last [`NEARBY`] others
+/// it was measured against, least recently used replaced first: `−a` is made convex once.
+/// 1.9 KB.
+pub(crate) struct Nearby {
+    q: heapless::Vec<V2, HULL_CAPACITY>,
+    slots: [Slot; NEARBY],
+    clock: u32,
+}
+
+struct Slot {
+    of: Option<usize>,
+    used: u32,
+    p: heapless::Vec<V2, HULL_CAPACITY>,
+    steps: heapless::Vec<[u8; 2], CAPACITY>,
+}
+
+impl Nearby {
+    /// For footprint hull `a`.
+    pub(crate) fn new(a: &Hull) -> Self {
+        let mut q = heapless::Vec::new();
+        convex(a.vertices(), -1.0, &mut q);
+        let slot = || Slot {
+            of: None,
+            used: 0,
+            p: heapless::Vec::new(),
+            steps: heapless::Vec::new(),
+        };
+        Self {
+            q,
+            slots: core::array::from_fn(|_| slot()),
+            clock: 0,
+        }
+    }
+
+    /// [`Difference::distance`] from `x` to the difference with footprint `j`'s hull `b`,
+    /// made when it is not kept. The same bits as a [`Difference`] of the two.
+    pub(crate) fn distance(&mut self, j: usize, b: &Hull, x: V2, below: f32) -> f32 {
+        self.clock = self.clock.wrapping_add(1);
+        let k = match self.slots.iter().position(|s| s.of == Some(j)) {
+            Some(k) => k,
+            None => {
+                let k = (0..NEARBY)
+                    .min_by_key(|&k| self.slots.get(k).map_or(0, |s| s.used))
+                    .unwrap_or(0);
+                if let Some(s) = self.slots.get_mut(k) {
+                    convex(b.vertices(), 1.0, &mut s.p);
+                    merge(&s.p, &self.q, &mut s.steps);
+                    s.of = Some(j);
+                }
+                k
+            }
+        };
+        let Some(s) = self.slots.get_mut(k) else {
+            return below;
+        };
+        s.used = self.clock;
+        View {
+            p: &s.p,
+            q: &self.q,
+            steps: &s.steps,
+        }
+        .distance(x, below)
     }
 }
 
@@ -367,6 +584,47 @@ fn wrap(mut k: usize, n: usize) -> usize {
 
 fn cross(a: V2, b: V2) -> f32 {
     a.x * b.y - a.y * b.x
+}
+
+/// Where the ray from `origin` along unit `dir` first meets the segment `a b`: across it, or
+/// along it (at once from within its span, else at its nearer end ahead).
+fn ray_segment(origin: V2, dir: V2, a: V2, b: V2) -> Option<f32> {
+    let (e, w) = (b - a, a - origin);
+    let den = cross(dir, e);
+    if den == 0.0 {
+        if cross(w, dir) != 0.0 {
+            return None;
+        }
+        let (ta, tb) = (dir.dot(&w), dir.dot(&(b - origin)));
+        let (lo, hi) = (ta.min(tb), ta.max(tb));
+        return (hi >= 0.0).then_some(lo.max(0.0));
+    }
+    let (t, s) = (cross(w, e) / den, cross(w, dir) / den);
+    (t >= 0.0 && (0.0..=1.0).contains(&s)).then_some(t)
+}
+
+/// Distance along unit `r` from the origin to where it crosses the edge from `a` to `b`
+/// (along `e`, the edge as the merge took it), for `r` between the ends seen from the
+/// origin: limited to the ends' projections on `r`, which changes only rounding and gives
+/// the nearer end for an edge along the ray.
+fn hit(a: V2, b: V2, e: V2, r: V2) -> f32 {
+    let (ta, tb) = (r.dot(&a), r.dot(&b));
+    let (lo, hi) = (ta.min(tb), ta.max(tb));
+    let den = cross(r, e);
+    let t = if den < 0.0 { cross(b, e) / den } else { lo };
+    t.max(lo).min(hi).max(0.0)
+}
+
+/// Squared distance from the origin of `w` (a point less the segment's start) to the
+/// segment along `e` from that start.
+fn segment_distance2(w: V2, e: V2) -> f32 {
+    let len2 = e.norm_squared();
+    let t = if len2 > 0.0 {
+        (w.dot(&e) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (w - e * t).norm_squared()
 }
 
 #[cfg(test)]
@@ -522,6 +780,203 @@ pub(crate) mod tests {
             None => got == f32::INFINITY,
             Some(w) => (f64::from(got) - w).abs() <= 1e-6 * scale.max(1.0) + 2e-7,
         }
+    }
+
+    /// Distance (f64) from `p` to the segment `q r`.
+    fn point_segment(p: D2, q: D2, r: D2) -> f64 {
+        let (e, w) = (sub(r, q), sub(p, q));
+        let len2 = e[0] * e[0] + e[1] * e[1];
+        let t = if len2 > 0.0 {
+            ((w[0] * e[0] + w[1] * e[1]) / len2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let d = [w[0] - t * e[0], w[1] - t * e[1]];
+        (d[0] * d[0] + d[1] * d[1]).sqrt()
+    }
+
+    /// Brute force in f64: 0 when they meet, else the least vertex-to-edge distance either
+    /// way.
+    pub(crate) fn reference_gap(a: &Hull, b: &Hull) -> f64 {
+        let (a, b) = (wide(a), wide(b));
+        if meet(&a, &b) {
+            return 0.0;
+        }
+        let mut best = f64::INFINITY;
+        for (p, poly) in a.iter().map(|p| (p, &b)).chain(b.iter().map(|p| (p, &a))) {
+            for k in 0..poly.len() {
+                best = best.min(point_segment(*p, poly[k], poly[(k + 1) % poly.len()]));
+            }
+        }
+        best
+    }
+
+    /// `h` moved by `by`.
+    fn moved(h: &Hull, by: V2) -> Hull {
+        let points: Vec<[f32; 2]> = h
+            .vertices()
+            .iter()
+            .map(|v| [v[0] + by.x, v[1] + by.y])
+            .collect();
+        hull(&points)
+    }
+
+    #[test]
+    fn the_gap_and_the_ray_equal_a_brute_force_on_random_pairs() {
+        // Pairs apart, touching and overlapping, in a bin at the origin and 2.4 m out; each
+        // moved by a random offset (the free-space search's question) and swept from it
+        // along a random direction (the chain's).
+        let mut next = xorshift(0x5eed_1234);
+        let (mut apart, mut met, mut grazes) = (0, 0, 0);
+        for k in 0..3000 {
+            let base = if k % 2 == 0 { 0.2 } else { 2.4 };
+            let a = random_hull(&mut next, [base, base]);
+            let c = [base + 0.16 * (next() - 0.5), base + 0.16 * (next() - 0.5)];
+            let b = random_hull(&mut next, c);
+            let offset = V2::new(0.1 * (next() - 0.5), 0.1 * (next() - 0.5));
+            let m = Difference::of(&a, &b);
+            let got = m.distance(offset, f32::INFINITY);
+            let want = reference_gap(&moved(&a, offset), &b);
+            apart += usize::from(want > 1e-4);
+            assert!(
+                (f64::from(got) - want).abs() <= 1e-6,
+                "pair {k}: {got} against {want}"
+            );
+            let dir = direction(core::f32::consts::TAU * next());
+            let ray = m.ray(offset, dir);
+            let want = reference(&moved(&a, offset), &b, dir);
+            met += usize::from(want.is_some_and(|t| t > 0.0));
+            match (ray, want) {
+                (Some(t), Some(w)) => assert!(
+                    (f64::from(t) - w).abs() <= 1e-6,
+                    "pair {k}: ray {t} against {w}"
+                ),
+                (None, None) => {}
+                // A graze: the ray touches `M` at one point, up to rounding.
+                (Some(t), None) => {
+                    let touch = reference_gap(&moved(&a, offset + dir * t), &b);
+                    assert!(touch <= 1e-6, "pair {k}: ray {t} against a miss");
+                    grazes += 1;
+                }
+                (None, Some(w)) => {
+                    assert!(
+                        m.distance(offset + dir * w as f32, f32::INFINITY) <= 1e-6,
+                        "pair {k}: {w}"
+                    );
+                    grazes += 1;
+                }
+            }
+        }
+        assert!(apart > 1000 && met > 300, "{apart} apart, {met} met");
+        assert!(grazes <= 3, "{grazes} grazes");
+    }
+
+    #[test]
+    fn nearby_keeps_the_bits_of_a_difference_and_stops_at_its_bound() {
+        // One hull against seven others, visited in an order that keeps some and replaces
+        // others (more than NEARBY of them): every gap is the bits of a fresh difference's,
+        // and with a bound it is the least of the two, to the bit.
+        let mut next = xorshift(0x0dd_ba11);
+        let a = random_hull(&mut next, [0.3, 0.3]);
+        let others: Vec<Hull> = (0..7)
+            .map(|_| {
+                let c = [0.3 + 0.2 * (next() - 0.5), 0.3 + 0.2 * (next() - 0.5)];
+                random_hull(&mut next, c)
+            })
+            .collect();
+        let mut near = Nearby::new(&a);
+        let (mut under, mut over) = (0, 0);
+        for k in 0..2000 {
+            let j = if k % 3 == 0 {
+                (next() * 7.0) as usize % 7
+            } else {
+                (k / 5) % 3
+            };
+            let x = V2::new(0.2 * (next() - 0.5), 0.2 * (next() - 0.5));
+            let exact = Difference::of(&a, &others[j]).distance(x, f32::INFINITY);
+            let below = if k % 2 == 0 {
+                f32::INFINITY
+            } else {
+                0.08 * next()
+            };
+            let got = near.distance(j, &others[j], x, below);
+            assert_eq!(
+                got.to_bits(),
+                exact.min(below).to_bits(),
+                "{k}: {got} {exact} {below}"
+            );
+            if exact < below {
+                under += 1;
+            } else {
+                over += 1;
+            }
+        }
+        assert!(under > 500 && over > 200, "{under} under, {over} over");
+    }
+
+    #[test]
+    fn nearly_parallel_segments_are_missed_past_their_ends() {
+        // Two 1 cm segments of the firmware corpus (scene 184, footprints 0 and 3), parallel
+        // but for rounding: their difference is a parallelogram a fraction of a micrometre
+        // wide, 2 cm long. A half-plane clip of the ray took the strip along it for the
+        // difference and reported hits up to 1 m past its ends, for 22 of 64 directions.
+        let a = hull(&[[-0.028845608, 0.048156813], [-0.018845608, 0.05115681]]);
+        let b = hull(&[[0.09042135, -0.124616295], [0.10042135, -0.1216163]]);
+        let m = Difference::of(&a, &b);
+        let mut hits = 0;
+        for k in 0..256 {
+            let dir = direction(core::f32::consts::TAU * k as f32 / 256.0);
+            let want = reference(&a, &b, dir);
+            match (m.ray(V2::zeros(), dir), want) {
+                (Some(t), Some(w)) => {
+                    assert!((f64::from(t) - w).abs() <= 1e-6, "{k}: {t} against {w}");
+                    hits += 1;
+                }
+                (got, want) => assert_eq!(got.is_some(), want.is_some(), "{k}: {got:?}"),
+            }
+        }
+        // The difference subtends 5.4 degrees from the origin: 4 of 256 rays meet it.
+        assert_eq!(hits, 4);
+    }
+
+    #[test]
+    fn a_flat_difference_is_measured_along_and_across_its_line() {
+        // Two collinear segments 1 cm apart on y = 0.1: their difference is the segment
+        // x in [0.01, 0.05] on y = 0.
+        let a = hull(&[[0.0, 0.1], [0.02, 0.1]]);
+        let b = hull(&[[0.03, 0.1], [0.05, 0.1]]);
+        let m = Difference::of(&a, &b);
+        let near = |got: f32, want: f32| (got - want).abs() < 1e-7;
+        assert!(
+            near(m.distance(V2::zeros(), f32::INFINITY), 0.01),
+            "{}",
+            m.distance(V2::zeros(), f32::INFINITY)
+        );
+        assert!(near(m.distance(V2::new(0.03, 0.0), f32::INFINITY), 0.0));
+        assert!(near(m.distance(V2::new(0.08, 0.0), f32::INFINITY), 0.03));
+        assert!(near(m.distance(V2::new(0.03, 0.02), f32::INFINITY), 0.02));
+        // Along the line: met after 1 cm; backward never; from inside at once.
+        assert!(near(m.ray(V2::zeros(), V2::x()).unwrap(), 0.01));
+        assert_eq!(m.ray(V2::zeros(), -V2::x()), None);
+        assert_eq!(m.ray(V2::new(0.03, 0.0), V2::x()), Some(0.0));
+        // Across it from 2 cm above its middle: met after 2 cm.
+        let down = m.ray(V2::new(0.03, 0.02), -V2::y()).unwrap();
+        assert!(near(down, 0.02), "{down}");
+        // Beside its end, and parallel to it 2 cm off its line (two parallel segments side
+        // by side, as in the corpus): missed, though every edge's half-plane is crossed.
+        assert_eq!(m.ray(V2::new(0.08, 0.02), -V2::y()), None);
+        let beside = hull(&[[0.03, 0.12], [0.05, 0.12]]);
+        let side = Difference::of(&a, &beside);
+        assert_eq!(side.ray(V2::zeros(), V2::x()), None);
+        assert!(near(
+            side.distance(V2::zeros(), f32::INFINITY),
+            0.01 * 5f32.sqrt()
+        ));
+        assert_eq!(Difference::empty().ray(V2::zeros(), V2::x()), None);
+        assert_eq!(
+            Difference::empty().distance(V2::zeros(), f32::INFINITY),
+            f32::INFINITY
+        );
     }
 
     #[test]

@@ -1,4 +1,4 @@
-use super::distance::{pusher_shape, time_of_impact};
+use super::distance::{gjk_time_of_impact, pusher_shape};
 use super::height::{is_obstacle, MIN_FINGER_OVERLAP};
 use super::pusher::Frame;
 use super::walls::{chain_room, corners, footprint_room, max_travel};
@@ -42,7 +42,7 @@ fn time_of_impact_is_the_gap_along_the_direction() {
     assert!((g - (0.23 - 0.158)).abs() < 1e-6, "{g}");
     // GJK agrees where it converges.
     let to_local = pose(V2::new(0.15, 0.2), V2::x()).inverse();
-    let gjk = time_of_impact(&to_local, &pusher_shape(s.pusher()), hull, V2::x()).unwrap();
+    let gjk = gjk_time_of_impact(&to_local, &pusher_shape(s.pusher()), hull, V2::x()).unwrap();
     assert!((gjk - t).abs() < 1e-5, "{gjk}");
 }
 

@@ -4,7 +4,7 @@
 
 use super::distance::time_of_impact;
 use crate::footprint::Footprint;
-use crate::geometry::{perp, shift, LENGTH_EPS, V2};
+use crate::geometry::{perp, LENGTH_EPS, V2};
 use crate::scene::{Bin, Pusher, Scene};
 
 /// True when the pusher centred at `centre`, facing `dir`, is inside the bin by `margin`.
@@ -84,7 +84,7 @@ pub(crate) const STACKED_OVERLAP: f32 = 0.005;
 ///
 /// Work: the footprints are taken in the order they join (nearest first, as Dijkstra's
 /// shortest paths, at most `K` rounds); each joined one is tested against the others by
-/// bounding circles and one GJK time of impact where the circles could meet within the carry
+/// bounding circles and one exact time of impact where the circles could meet within the carry
 /// that is left, at most `K * (K - 1) / 2` of them.
 pub(crate) fn chain_room<const K: usize, const P: usize>(
     scene: &Scene<K, P>,
@@ -155,7 +155,6 @@ const PRUNE_SLACK: f32 = 1.0e-5;
 fn carry_contact(a: &Footprint, b: &Footprint, dir: V2) -> Option<f32> {
     // Start `a` that far behind itself: meeting `b` at once from there is an overlap deeper
     // than a touch.
-    let behind = shift(dir * STACKED_OVERLAP);
-    let t = time_of_impact(&behind, &a.hull, &b.hull, dir)?;
+    let t = time_of_impact(&a.hull, -dir * STACKED_OVERLAP, &b.hull, dir)?;
     (t > 0.0).then(|| (t - STACKED_OVERLAP).max(0.0))
 }

@@ -36,6 +36,19 @@ impl<const N: usize> Hull<N> {
         0.5 * twice
     }
 
+    /// Whether `p` lies strictly left of every edge: inside the hull, off its boundary. A
+    /// segment or a point holds nothing. Work: one pass over the edges, stopped at the first
+    /// that `p` is not left of.
+    pub(crate) fn holds_strictly(&self, p: V2) -> bool {
+        let next = self.vertices.iter().cycle().skip(1);
+        self.vertices.len() >= 3
+            && self
+                .vertices
+                .iter()
+                .zip(next)
+                .all(|(a, b)| (b[0] - a[0]) * (p.y - a[1]) - (b[1] - a[1]) * (p.x - a[0]) > 0.0)
+    }
+
     /// Support value `max_v v · dir` (m), the hull's extent along `dir`.
     pub(crate) fn support(&self, dir: V2) -> f32 {
         self.vertices

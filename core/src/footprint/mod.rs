@@ -2,8 +2,8 @@
 //!
 //! The footprint is the convex hull of the cluster's points projected on the floor, held in a
 //! fixed capacity of [`HULL_CAPACITY`] vertices. It implements parry2d's
-//! [`SupportMap`](parry2d::shape::SupportMap), so parry's GJK answers distance and
-//! time-of-impact queries on it without allocating.
+//! [`SupportMap`](parry2d::shape::SupportMap) (the free-space search's extreme points); gaps
+//! and sweeps between footprints are exact, on their Minkowski difference (`clearance`).
 //!
 //! Beside it each footprint keeps its contact part ([`Footprint::contact`]): a polygon inside
 //! the floor projection of the points at or above the cluster's push height, the part the

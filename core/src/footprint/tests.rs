@@ -21,6 +21,45 @@ fn hull_of_grid_is_its_four_corners() {
 }
 
 #[test]
+fn a_hull_holds_strictly_its_interior_only() {
+    // A 4 cm by 2 cm rectangle at (0.1, 0.2) and a triangle: inside, on an edge, at a corner,
+    // outside beside each edge; a segment holds nothing, not even its own midpoint.
+    let rect = [
+        [0.1, 0.2, 0.0],
+        [0.14, 0.2, 0.0],
+        [0.14, 0.22, 0.0],
+        [0.1, 0.22, 0.0],
+    ];
+    let hull = Hull::from_points(&rect).unwrap();
+    let at = |x: f32, y: f32| hull.holds_strictly(V2::new(x, y));
+    assert!(at(0.12, 0.21) && at(0.1001, 0.2001) && at(0.1399, 0.2199));
+    for (x, y) in [
+        (0.12, 0.2),
+        (0.14, 0.21),
+        (0.12, 0.22),
+        (0.1, 0.21),
+        (0.1, 0.2),
+    ] {
+        assert!(!at(x, y), "on the boundary: {x} {y}");
+    }
+    for (x, y) in [
+        (0.12, 0.19),
+        (0.15, 0.21),
+        (0.12, 0.23),
+        (0.09, 0.21),
+        (0.2, 0.3),
+    ] {
+        assert!(!at(x, y), "outside: {x} {y}");
+    }
+    let tri = Hull::from_points(&[[0.0, 0.0, 0.0], [0.04, 0.0, 0.0], [0.0, 0.03, 0.0]]).unwrap();
+    assert!(tri.holds_strictly(V2::new(0.01, 0.01)));
+    // Beyond the hypotenuse, inside the box: only the third edge rules it out.
+    assert!(!tri.holds_strictly(V2::new(0.03, 0.02)));
+    let seg = Hull::from_points(&[[0.0, 0.0, 0.0], [0.02, 0.0, 0.0]]).unwrap();
+    assert!(!seg.holds_strictly(V2::new(0.01, 0.0)));
+}
+
+#[test]
 fn collinear_points_give_a_segment() {
     let pts = [[0.0, 0.0, 0.0], [0.01, 0.0, 0.0], [0.02, 0.0, 0.0]];
     let hull = Hull::from_points(&pts).unwrap();

@@ -13,8 +13,8 @@ use super::{footprint_gap, Best, Context, PlanError, Policy, PushAction};
 use crate::clearance::{self, Strictness};
 use crate::geometry::{cosine, norm, unit, V2};
 
-/// Work: at most `n²/2` GJKs for the gaps (pairs whose bounding circles or boxes keep them
-/// apart by the link gap need none), at most `n - 1` merge rounds of `n²/2` comparisons, at
+/// Work: at most `n²/2` exact gaps (pairs whose bounding circles or boxes keep them apart by
+/// the link gap need none), at most `n - 1` merge rounds of `n²/2` comparisons, at
 /// most `n` free-space searches, `n` candidates and checks. Stack: an `n x n` gap table of
 /// `K² f32`.
 pub(super) fn plan<const K: usize, const P: usize>(
@@ -79,18 +79,18 @@ pub(super) fn plan<const K: usize, const P: usize>(
     best.finish()
 }
 
-/// Slack (m) on the bounds that spare a gap's GJK: a pair is left unlinked without one only
-/// when its bounding circles or boxes are a millimetre farther apart than the link gap,
-/// far above the rounding of the bounds and of GJK's answer.
+/// Slack (m) on the bounds that spare a gap: a pair is left unlinked without one only when
+/// its bounding circles or boxes are a millimetre farther apart than the link gap, far above
+/// the rounding of the bounds and of the gap.
 const LINK_SLACK: f32 = 1.0e-3;
 
 /// Step 1: the cluster label of each object (the smallest member index), linking the pair
 /// at the smallest footprint gap under `cluster_link_gap` whose clusters together hold at
 /// most `max_cluster_size` objects, until no pair links. Entries past `n` are unused.
 ///
-/// A GJK gap is the distance between two points of the hulls, so never below the gap of
-/// their bounding circles or axis-aligned boxes: a pair those keep beyond the link gap
-/// cannot link and needs no GJK (its gap is left infinite).
+/// A gap is the distance between two points of the hulls, so never below the gap of their
+/// bounding circles or axis-aligned boxes: a pair those keep beyond the link gap cannot link
+/// and needs no gap computed (it is left infinite).
 pub(super) fn cluster_labels<const K: usize, const P: usize>(
     ctx: &Context<'_, K, P>,
 ) -> [usize; K] {

@@ -2,9 +2,9 @@
 //! point p_i of the bin that maximises the clearance of object `i` minus `λ |p - c_i|²`.
 
 use super::Context;
-use crate::clearance;
+use crate::clearance::Nearby;
 use crate::config::Proximity;
-use crate::geometry::{clamp, norm, shift, LENGTH_EPS, V2};
+use crate::geometry::{clamp, norm, LENGTH_EPS, V2};
 use parry2d::shape::SupportMap;
 
 impl<const K: usize, const P: usize> Context<'_, K, P> {
@@ -13,7 +13,9 @@ impl<const K: usize, const P: usize> Context<'_, K, P> {
     ///
     /// Search: a `G x G` grid of cell centres over the bin, then `R` refinements of 5 x 5
     /// points around the best at a quarter of the previous spacing: `G² + 25 R` evaluations,
-    /// each at most `n` distances (GJKs in footprint mode, pruned by bounding circles).
+    /// each at most `n` distances (in footprint mode exact gaps, each a Minkowski difference
+    /// unless the last one measured is the same pair's, and a pass over its edges; pruned by
+    /// bounding circles, boxes and the centre line).
     pub(crate) fn free_space_point(&self, i: usize) -> Option<V2> {
         let f = self.scene.footprints().get(i)?;
         let bin = self.scene.bin();
@@ -27,11 +29,12 @@ impl<const K: usize, const P: usize> Context<'_, K, P> {
                 bin.min[1] + (f32::from(b) + 0.5) * step_y,
             )
         };
-        let mut best = (c, self.free_space_score(i, c, f32::NEG_INFINITY));
+        let mut near = Nearby::new(&f.hull);
+        let mut best = (c, self.free_space_score(i, c, f32::NEG_INFINITY, &mut near));
         for a in 0..g {
             for b in 0..g {
                 let p = cell(a, b);
-                let s = self.free_space_score(i, p, best.1);
+                let s = self.free_space_score(i, p, best.1, &mut near);
                 if s > best.1 {
                     best = (p, s);
                 }
@@ -47,7 +50,7 @@ impl<const K: usize, const P: usize> Context<'_, K, P> {
                         clamp(centre.x + f32::from(a) * step_x, bin.min[0], bin.max[0]),
                         clamp(centre.y + f32::from(b) * step_y, bin.min[1], bin.max[1]),
                     );
-                    let s = self.free_space_score(i, p, best.1);
+                    let s = self.free_space_score(i, p, best.1, &mut near);
                     if s > best.1 {
                         best = (p, s);
                     }
@@ -82,14 +85,14 @@ impl<const K: usize, const P: usize> Context<'_, K, P> {
     /// keeps a point only when it beats the best strictly), and the winner's score is
     /// computed in full.
     ///
-    /// In footprint mode two bounds spare GJKs without changing a result: the gap to another
+    /// In footprint mode two bounds spare gaps without changing a result: the gap to another
     /// object is at most the distance between the centroids (each lies in its hull), so the
-    /// nearest centroid bounds the score from above before any GJK; and a GJK is skipped when
-    /// the bounding circles or the axis-aligned boxes already keep the gap at or above the
+    /// nearest centroid bounds the score from above before any gap; and a gap is skipped when
+    /// the bounding circles or the axis-aligned boxes already keep it at or above the
     /// clearance, or when the two hulls' separation along the line between their centres
-    /// does (a GJK gap is the distance between two points of the shapes, never below any
-    /// separation). The nearest object is measured first, as it lowers the clearance most.
-    fn free_space_score(&self, i: usize, p: V2, bar: f32) -> f32 {
+    /// does (a gap is never below any separation). The nearest object is measured first, as
+    /// it lowers the clearance most. `near` keeps the last few pairs' Minkowski differences.
+    fn free_space_score(&self, i: usize, p: V2, bar: f32, near: &mut Nearby) -> f32 {
         let fs = self.scene.footprints();
         let Some(f) = fs.get(i) else {
             return f32::NEG_INFINITY;
@@ -130,8 +133,7 @@ impl<const K: usize, const P: usize> Context<'_, K, P> {
         let Some((first, d2)) = nearest else {
             return clear - penalty;
         };
-        // GJK stops within a relative 1.1e-3 of the gap; 1 % more bounds its answer too.
-        let above = libm::sqrtf(d2) * GJK_UPPER_FACTOR + PRUNE_SLACK;
+        let above = libm::sqrtf(d2) + PRUNE_SLACK;
         if above.min(clear) - penalty <= bar {
             return above.min(clear) - penalty;
         }
@@ -162,9 +164,9 @@ impl<const K: usize, const P: usize> Context<'_, K, P> {
             }
             // And the two hulls' extreme points along the line between the centres: their
             // separation along it (exact for the hulls: nearly the gap itself for round
-            // footprints, where circles and boxes leave every GJK of a stacked heap to run)
+            // footprints, where circles and boxes leave every gap of a stacked heap to run)
             // bounds the gap from below, and their distance from above (both are points of
-            // the shapes), so the score may fall to the bar without a GJK.
+            // the shapes), so the score may fall to the bar without a gap.
             if between > LENGTH_EPS {
                 let axis = (o.centre() - p) / between;
                 let front = f.hull.local_support_point(&axis).coords + offset;
@@ -173,22 +175,19 @@ impl<const K: usize, const P: usize> Context<'_, K, P> {
                 if apart.dot(&axis) - PRUNE_SLACK >= clear {
                     continue;
                 }
-                let above = (norm(apart) * GJK_UPPER_FACTOR + PRUNE_SLACK).min(clear);
+                let above = (norm(apart) + PRUNE_SLACK).min(clear);
                 if above - penalty <= bar {
                     return above - penalty;
                 }
             }
-            clear = clear.min(clearance::gap(&shift(-offset), &f.hull, &o.hull));
+            clear = clear.min(near.distance(j, &o.hull, offset, clear));
         }
         clear - penalty
     }
 }
 
-/// Slack (m) on the bounds that skip a GJK, above the rounding of the bounds themselves.
+/// Slack (m) on the bounds that skip a gap, above the rounding of the bounds and the gaps.
 const PRUNE_SLACK: f32 = 1.0e-5;
-
-/// Factor on a centroid distance that keeps it above the GJK gap it bounds.
-const GJK_UPPER_FACTOR: f32 = 1.01;
 
 #[cfg(test)]
 mod tests {
@@ -236,7 +235,7 @@ mod tests {
         clear - c.free_space_lambda * (p - c0).norm_squared()
     }
 
-    /// At each point: the score with no bar is the objective by hand (GJK's tolerance), and
+    /// At each point: the score with no bar is the objective by hand (to rounding), and
     /// with a bar it is that same value, bit for bit, when it beats the bar, else at most the
     /// bar (what the search relies on to stop early).
     fn scores_keep_their_contract(
@@ -252,10 +251,15 @@ mod tests {
         let ctx = Context { scene: &s, config };
         for (i, _) in boxes.iter().enumerate() {
             for &p in points {
-                let full = ctx.free_space_score(i, p, f32::NEG_INFINITY);
+                let full = ctx.free_space_score(
+                    i,
+                    p,
+                    f32::NEG_INFINITY,
+                    &mut Nearby::new(&s.footprints()[i].hull),
+                );
                 let expected = by_hand(&bin, boxes, i, p, config);
                 assert!(
-                    (full - expected).abs() < 2e-4,
+                    (full - expected).abs() < 1e-6,
                     "{i} at {p:?}: {full} against {expected}"
                 );
                 let near = [
@@ -266,7 +270,8 @@ mod tests {
                     .into_iter()
                     .chain([-3.0, -1.0, 0.0, 0.5, 1.0, 1.54, 1.6, 1.7, 2.0, 3.0])
                 {
-                    let s = ctx.free_space_score(i, p, bar);
+                    let s =
+                        ctx.free_space_score(i, p, bar, &mut Nearby::new(&s.footprints()[i].hull));
                     if full > bar {
                         assert_eq!(s, full, "{i} at {p:?}, bar {bar}");
                     } else {

@@ -8,8 +8,9 @@
 //!
 //! The free-space point that three policies share is in `free_space_point.rs`.
 //!
-//! Work bounds below use `n` clusters (at most `K`), `H` = `HULL_CAPACITY` and "one GJK" =
-//! at most 100 iterations over `2 H` vertices. A clearance check costs at most `2 n` GJKs.
+//! Work bounds below use `n` clusters (at most `K`), `H` = `HULL_CAPACITY` and "one gap" =
+//! one Minkowski difference of two hulls (`2 H` merge steps) and one pass over its at most
+//! `2 H` edges. A clearance check costs at most `n` exact pusher tests.
 
 mod boundary_shear;
 mod cluster_diffusion;
@@ -178,14 +179,14 @@ impl Planner {
     /// same bits on every target.
     ///
     /// Worst-case work, with `n` clusters, `G` = `free_space_grid`, `R` =
-    /// `free_space_refinements`, `F = G² + 25 R` free-space evaluations of `n` GJKs each, `S` =
+    /// `free_space_refinements`, `F = G² + 25 R` free-space evaluations of `n` gaps each, `S` =
     /// `search_directions`, `C` = `clearance_directions`, `A` = `quasi_random_attempts`:
     /// - quasi-random: `A` clearance checks;
-    /// - boundary shear: `n²/2` GJKs, 2 free-space searches, 4 checks;
-    /// - free space: `n²/2` GJKs, 2 free-space searches, `2 S` checks;
+    /// - boundary shear: `n²/2` gaps, 2 free-space searches, 4 checks;
+    /// - free space: `n²/2` gaps, 2 free-space searches, `2 S` checks;
     /// - maximum clearance: `n ⌈C/32⌉ (n - 1)` exact pair sweeps (a Minkowski difference of at
     ///   most `2 H` vertices walked by up to 32 directions both ways), at most `n C` checks;
-    /// - cluster diffusion: `n²/2` GJKs, `n` union rounds of `n²` comparisons, `n` free-space
+    /// - cluster diffusion: `n²/2` gaps, `n` union rounds of `n²` comparisons, `n` free-space
     ///   searches, `n` checks.
     // A real call, never inlined: its stack frames lie below the caller's, where the
     // firmware measures them per call (and a caller can size its stack per call).
@@ -381,6 +382,10 @@ impl<const K: usize, const P: usize> Context<'_, K, P> {
         let mut best: Option<(usize, usize, f32)> = None;
         for i in 0..n {
             for j in (i + 1)..n {
+                // No distance is below 0: the first pair at 0 is the answer.
+                if best.is_some_and(|(_, _, b)| b <= 0.0) {
+                    return best.map(|(i, j, _)| (i, j));
+                }
                 let d = self.distance(i, j);
                 if best.is_none_or(|(_, _, b)| d < b) {
                     best = Some((i, j, d));
@@ -391,9 +396,14 @@ impl<const K: usize, const P: usize> Context<'_, K, P> {
     }
 }
 
-/// Gap between two footprints (m), 0 when they overlap.
+/// Gap between two footprints (m), 0 when they overlap. A centroid strictly inside the other
+/// hull is an overlap found without their Minkowski difference: in a stacked heap every pair
+/// is one.
 pub(crate) fn footprint_gap(a: &crate::Footprint, b: &crate::Footprint) -> f32 {
-    clearance::gap(&nalgebra::Isometry2::identity(), &a.hull, &b.hull)
+    if b.hull.holds_strictly(a.centre()) || a.hull.holds_strictly(b.centre()) {
+        return 0.0;
+    }
+    clearance::gap(&a.hull, V2::zeros(), &b.hull)
 }
 
 #[cfg(test)]

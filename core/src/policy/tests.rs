@@ -686,6 +686,29 @@ fn the_best_candidate_keeps_the_first_of_equal_scores_and_counts_every_offer() {
 }
 
 #[test]
+fn the_closest_pair_is_an_overlapping_one_found_after_pairs_apart() {
+    // Box 0 lies 10 cm from the others; boxes 1 and 2 overlap (gap 0), box 3 touches none:
+    // the search goes on past (0, 1) and stops at (1, 2), which nothing can beat.
+    let s = scene(&[
+        box_points(0.10, 0.10, 0.02, 0.02, 0.04),
+        box_points(0.30, 0.10, 0.02, 0.02, 0.04),
+        box_points(0.31, 0.11, 0.02, 0.02, 0.04),
+        box_points(0.30, 0.30, 0.02, 0.02, 0.04),
+    ]);
+    for proximity in [Proximity::Footprint, Proximity::Centroid] {
+        let config = Config {
+            proximity,
+            ..Config::default()
+        };
+        let ctx = Context {
+            scene: &s,
+            config: &config,
+        };
+        assert_eq!(ctx.closest_pair(), Some((1, 2)), "{proximity:?}");
+    }
+}
+
+#[test]
 fn the_closest_pair_is_the_first_of_equally_close_pairs() {
     let b = box_points(0.25, 0.2, 0.02, 0.02, 0.04);
     let triple = scene(&[b, b, b]);
@@ -1079,7 +1102,7 @@ fn an_object_exactly_a_millimetre_from_its_free_space_point_sits_on_it() {
 
 #[test]
 fn clusters_link_by_their_gap_whatever_the_objects_sizes_order_or_place() {
-    // The pair bounds that spare a link's GJK must never keep a pair under the 5 cm link gap
+    // The pair bounds that spare a link's gap must never keep a pair under the 5 cm link gap
     // apart. Three cases, each linked:
     let labels = |s: &Scene<8, 32>| {
         let config = Config::default();

@@ -1,8 +1,7 @@
 //! The validated planning input: bin, pusher and footprints. The only place input is checked.
 //!
 //! Raw numbers come in through [`Scene::new`] and [`Scene::add_cluster`]; once inside, every
-//! value is finite and in range, so nothing downstream (parry's GJK asserts on non-finite
-//! floats) ever sees a bad one.
+//! value is finite and in range, so nothing downstream ever sees a bad one.
 //!
 //! Layout: the [`Scene`] itself here, the [`Bin`] (`bin.rs`) and [`Pusher`] (`pusher.rs`)
 //! with their checks, the input limits (`limits.rs`) and [`SceneError`] (`error.rs`).
