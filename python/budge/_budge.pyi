@@ -328,6 +328,7 @@ def segment(
     crease_small_seed: float = 0.0,
     crease_seam_step: float = 0.5,
     crease_near_jump: float = 0.0,
+    crease_fold: float = 60.0,
     method: str = "auto",
 ) -> Segmentation:
     """Crops, removes the floor, clusters, splits clusters at creases, joins pieces below the minimum within ``fragment_reach`` of a cluster to it, and reduces, as ``budge segment``; ``SegmentError`` if nothing usable."""

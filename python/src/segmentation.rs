@@ -127,6 +127,7 @@ impl Segmentation {
         d.set_item("crease_small_seed", p.crease_small_seed)?;
         d.set_item("crease_seam_step", p.crease_seam_step)?;
         d.set_item("crease_near_jump", p.crease_near_jump)?;
+        d.set_item("crease_fold", p.crease_fold)?;
         d.set_item("method", "auto")?;
         Ok(d)
     }
@@ -170,6 +171,7 @@ fn segment_params(kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<(SegmentParams
             "crease_small_seed" => p.crease_small_seed = value.extract()?,
             "crease_seam_step" => p.crease_seam_step = value.extract()?,
             "crease_near_jump" => p.crease_near_jump = value.extract()?,
+            "crease_fold" => p.crease_fold = value.extract()?,
             "method" => {
                 method = match value.extract::<String>()?.as_str() {
                     "auto" => ClusterMethod::Auto,

@@ -55,6 +55,18 @@ struct Args {
     /// (`SegmentParams::fragment_reach`; 0: pieces below the minimum size dropped, as PCL).
     #[arg(long, value_delimiter = ',', default_value = "0,0.01")]
     reaches: Vec<f32>,
+    /// Segmentation settings to compare instead of `--reaches`, separated by `;`, each as
+    /// the host's segmentation flags (`""` is the defaults), e.g.
+    /// `--variants ';--crease-angle 60 --crease-near-jump 0.004'`.
+    #[arg(long, value_delimiter = ';')]
+    variants: Vec<String>,
+}
+
+/// One setting's flags, parsed as `budge segment` parses them.
+#[derive(Parser)]
+struct Variant {
+    #[command(flatten)]
+    params: SegmentParams,
 }
 
 const CLASSES: [&str; 7] = [
@@ -137,6 +149,28 @@ fn main() -> Result<(), Box<dyn core::error::Error>> {
         objects: args.meshes.name().into(),
     });
     config.heap = heap.clone();
+    let settings: Vec<(String, SegmentParams)> = if args.variants.is_empty() {
+        args.reaches
+            .iter()
+            .map(|&fragment_reach| {
+                let params = SegmentParams {
+                    fragment_reach,
+                    ..SegmentParams::default()
+                };
+                (format!("fragment reach {fragment_reach} m"), params)
+            })
+            .collect()
+    } else {
+        args.variants
+            .iter()
+            .map(|v| {
+                let flags = core::iter::once("variant").chain(v.split_whitespace());
+                Variant::try_parse_from(flags)
+                    .map(|p| (format!("[{v}]"), p.params))
+                    .map_err(|e| format!("variant {v:?}: {e}"))
+            })
+            .collect::<Result<_, _>>()?
+    };
     // Heaps in parallel, each one's settings in order; the sums do not depend on the order.
     let per_heap: Vec<Vec<Tally>> = (0..args.heaps)
         .into_par_iter()
@@ -144,22 +178,18 @@ fn main() -> Result<(), Box<dyn core::error::Error>> {
             let seed = heap_seed(args.seed, i);
             let h = sample_heap(&lib, &heap, seed).map_err(|e| e.to_string())?;
             let camera = Camera::sample(&h.state.bin, seed_for(seed, Stream::Camera, 0));
-            args.reaches
+            settings
                 .iter()
-                .map(|&fragment_reach| {
-                    let params = SegmentParams {
-                        fragment_reach,
-                        ..SegmentParams::default()
-                    };
+                .map(|(_, params)| {
                     let mut t = Tally::default();
-                    heap_tally(&h, &camera, &params, &config, i, seed, &mut t)
+                    heap_tally(&h, &camera, params, &config, i, seed, &mut t)
                         .map_err(|e| e.to_string())?;
                     Ok(t)
                 })
                 .collect()
         })
         .collect::<Result<_, _>>()?;
-    let mut tallies = vec![Tally::default(); args.reaches.len()];
+    let mut tallies = vec![Tally::default(); settings.len()];
     for heap in &per_heap {
         for (sum, t) in tallies.iter_mut().zip(heap) {
             sum.add(t);
@@ -171,11 +201,11 @@ fn main() -> Result<(), Box<dyn core::error::Error>> {
         args.seed,
         args.meshes.name()
     );
-    for (t, h) in tallies.iter().zip(&args.reaches) {
+    for (t, (name, _)) in tallies.iter().zip(&settings) {
         #[allow(clippy::cast_precision_loss)]
         let pct = 100.0 * t.kept_all as f64 / t.pushes.max(1) as f64;
         println!(
-            "fragment reach {h} m: {} pushes, {} kept every promise ({pct:.2} %); broken: lowered_clear {}, first contact {}, travel {}, wall {}; causes: {}; lowered onto a part lost: {}",
+            "{name}: {} pushes, {} kept every promise ({pct:.2} %); broken: lowered_clear {}, first contact {}, travel {}, wall {}; causes: {}; lowered onto a part lost: {}",
             t.pushes,
             t.kept_all,
             t.broken[0],

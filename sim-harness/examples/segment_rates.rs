@@ -50,6 +50,9 @@ struct Args {
     /// Distances from a jump within which the angle test acts, m (0: everywhere).
     #[arg(long, value_delimiter = ',', default_value = "0")]
     near_jumps: Vec<f32>,
+    /// Fold angles to compare, degrees (`SegmentParams::crease_fold`; 0: off).
+    #[arg(long, value_delimiter = ',', default_value = "0")]
+    folds: Vec<f32>,
     /// Crease reach, m.
     #[arg(long, default_value_t = budge_host::segment::DEFAULT_CREASE_REACH)]
     reach: f32,
@@ -63,14 +66,15 @@ struct Setting {
     small: f32,
     seam: f32,
     near: f32,
+    fold: f32,
 }
 
 impl core::fmt::Display for Setting {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         write!(
             f,
-            "{}/{}/{}/{}/{}",
-            self.angle, self.jump, self.small, self.seam, self.near
+            "{}/{}/{}/{}/{}/{}",
+            self.angle, self.jump, self.small, self.seam, self.near, self.fold
         )
     }
 }
@@ -103,13 +107,16 @@ fn main() -> Result<(), Box<dyn core::error::Error>> {
                 };
                 for &seam in seams {
                     for &near in &args.near_jumps {
-                        settings.push(Setting {
-                            angle,
-                            jump,
-                            small,
-                            seam,
-                            near,
-                        });
+                        for &fold in &args.folds {
+                            settings.push(Setting {
+                                angle,
+                                jump,
+                                small,
+                                seam,
+                                near,
+                                fold,
+                            });
+                        }
                     }
                 }
             }
@@ -128,6 +135,7 @@ fn main() -> Result<(), Box<dyn core::error::Error>> {
                 crease_small_seed: setting.small,
                 crease_seam_step: setting.seam,
                 crease_near_jump: setting.near,
+                crease_fold: setting.fold,
                 crease_reach: args.reach,
                 ..SegmentParams::default()
             };
@@ -165,7 +173,9 @@ fn main() -> Result<(), Box<dyn core::error::Error>> {
         }
         eprintln!("{line}");
     }
-    println!("angle/jump/small/seam/near  clusters  merged (rate)  objects  split (rate)  failed");
+    println!(
+        "angle/jump/small/seam/near/fold  clusters  merged (rate)  objects  split (rate)  failed"
+    );
     for (t, setting) in tallies.iter().zip(&settings) {
         #[allow(clippy::cast_precision_loss)]
         let pct = |a: usize, b: usize| 100.0 * a as f64 / b.max(1) as f64;

@@ -19,6 +19,11 @@
 //! their nearest flooded point. A cluster with fewer than two seeds is left whole, so every
 //! point stays in some cluster.
 //!
+//! A third test, on by default: raster neighbours are cut apart where the surface folds
+//! concave between them by more than [`CreaseParams::fold_deg`], each side's normal from its
+//! own side's points only, so a seam where two objects meet at one height (no step) in a
+//! valley is cut, while a convex edge of one object is not.
+//!
 //! Two refinements, off by default (each split about as many single objects as it separated
 //! merged ones, `segment.rs`): the concavity test only near a jump
 //! ([`CreaseParams::near_jump`]), and seeds smaller than the minimum when their boundary is
@@ -60,6 +65,9 @@ pub struct CreaseParams {
     /// When above 0, m: the concavity test marks only points this near a jump (over the
     /// surface), where a step seam runs on as a valley between the two objects.
     pub near_jump: f32,
+    /// When above 0, degrees: raster neighbours are also cut apart where the surface folds
+    /// concave between them by more than this ([`fold`]); 0 turns the test off.
+    pub fold_deg: f32,
 }
 
 impl CreaseParams {
@@ -130,7 +138,9 @@ pub fn split_at_creases(
 ) -> ClusterList {
     let (w, h) = (points.width, points.height);
     let pixels = w.checked_mul(h).filter(|&n| n <= NONE as usize);
-    let on = (params.angle_deg > 0.0 && params.angle_deg < 90.0 || params.jump > 1.0)
+    let on = (params.angle_deg > 0.0 && params.angle_deg < 90.0
+        || params.jump > 1.0
+        || params.fold_deg > 0.0)
         && params.reach > 0.0;
     let smallest = params.smallest_seed();
     let candidate = |c: &Vec<u32>| c.len() >= params.min_points.max(1) + smallest;
@@ -248,6 +258,93 @@ fn jump(raster: &Raster, c: u32, i: u32, j: u32, d: (isize, isize), ratio: f32) 
     gap2 > ratio * ratio * side
 }
 
+/// One side's surface normal at point `i`, up (z >= 0), not normalised: the tangent from
+/// `back` to `i` along the line, and the tangent across it through `i` (centred where both
+/// neighbours are in the cluster, else one-sided); `None` where a side has no points.
+fn side_normal(
+    raster: &Raster,
+    c: u32,
+    i: u32,
+    along: [f32; 3],
+    e: (isize, isize),
+    steps: isize,
+) -> Option<[f32; 3]> {
+    let p = raster.point(i);
+    let fwd = raster.along(i, e, steps, c).map(|k| raster.point(k));
+    let bwd = raster.along(i, e, -steps, c).map(|k| raster.point(k));
+    let across = match (fwd, bwd) {
+        (Some(a), Some(b)) => sub(a, b),
+        (Some(a), None) => sub(a, p),
+        (None, Some(b)) => sub(p, b),
+        (None, None) => return None,
+    };
+    let n = cross(along, across);
+    Some(if n[2] < 0.0 { [-n[0], -n[1], -n[2]] } else { n })
+}
+
+fn sub(a: [f32; 3], b: [f32; 3]) -> [f32; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+fn cross(a: [f32; 3], b: [f32; 3]) -> [f32; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+fn dot(a: [f32; 3], b: [f32; 3]) -> f32 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+/// Whether the surface folds concave between point `i` and its raster neighbour `j` (one
+/// pixel along `d`) by more than the angle whose cosine is `cos_max`: the normal on `i`'s
+/// side from the points up to `steps` pixels behind `i`, the normal on `j`'s side from those
+/// ahead of `j`, so neither mixes the two surfaces of a seam. Concave as LCCP's convexity
+/// criterion says: the normals turn towards each other, (n_i - n_j) . (a - b) < 0 for `a`
+/// behind `i` and `b` ahead of `j`. Points farther than `span2` (squared) are across a gap.
+#[allow(clippy::too_many_arguments)]
+fn fold(
+    raster: &Raster,
+    c: u32,
+    i: u32,
+    j: u32,
+    d: (isize, isize),
+    steps: isize,
+    cos_max: f32,
+    span2: f32,
+) -> bool {
+    let (Some(a), Some(b)) = (raster.along(i, d, -steps, c), raster.along(j, d, steps, c)) else {
+        return false;
+    };
+    let (pa, pi, pj, pb) = (
+        raster.point(a),
+        raster.point(i),
+        raster.point(j),
+        raster.point(b),
+    );
+    if dist2(&pa, &pi) > span2 || dist2(&pb, &pj) > span2 {
+        return false;
+    }
+    let e = (d.1, d.0);
+    let (Some(ni), Some(nj)) = (
+        side_normal(raster, c, i, sub(pi, pa), e, steps),
+        side_normal(raster, c, j, sub(pb, pj), e, steps),
+    ) else {
+        return false;
+    };
+    let (li, lj) = (dot(ni, ni).sqrt(), dot(nj, nj).sqrt());
+    if li <= 0.0 || lj <= 0.0 {
+        return false;
+    }
+    let (ni, nj) = (
+        [ni[0] / li, ni[1] / li, ni[2] / li],
+        [nj[0] / lj, nj[1] / lj, nj[2] / lj],
+    );
+    dot(ni, nj) < cos_max && dot(sub(ni, nj), sub(pa, pb)) < 0.0
+}
+
 /// Whether any raster edge of cluster `c` is a [`jump`]: most clusters have none, and this
 /// pass (a point's right and lower neighbours, by pixel arithmetic, the full test only for
 /// edges of at least [`MIN_JUMP`]) is cheaper than the regions' union-find.
@@ -283,7 +380,9 @@ fn split_one(
 ) -> Vec<Vec<u32>> {
     let n = cluster.len();
     let near_only = params.near_jump > 0.0;
-    if (!tan.is_finite() || near_only) && !any_jump(raster, c, &cluster, params.jump) {
+    let folds = params.fold_deg > 0.0 && params.fold_deg < 180.0;
+    let cos_fold = params.fold_deg.to_radians().cos();
+    if !folds && (!tan.is_finite() || near_only) && !any_jump(raster, c, &cluster, params.jump) {
         return vec![cluster];
     }
     let local = |i: u32| raster.local[i as usize] as usize;
@@ -353,6 +452,11 @@ fn split_one(
             })
             .collect()
     };
+    // A raster edge is cut where it steps onto another surface or folds concave.
+    let cut = |i: u32, j: u32, d: (isize, isize)| {
+        jump(raster, c, i, j, d, params.jump)
+            || folds && fold(raster, c, i, j, d, steps, cos_fold, span2)
+    };
     // Unmarked regions: raster neighbours (right, down) within tolerance.
     let mut dsu = Dsu::new(n);
     for (k, &i) in cluster.iter().enumerate() {
@@ -362,10 +466,7 @@ fn split_one(
         for &d in &STEPS[..2] {
             if let Some(j) = raster.along(i, d, 1, c) {
                 let kj = local(j);
-                if !marked[kj]
-                    && dist2(&raster.point(i), &raster.point(j)) <= r2
-                    && !jump(raster, c, i, j, d, params.jump)
-                {
+                if !marked[kj] && dist2(&raster.point(i), &raster.point(j)) <= r2 && !cut(i, j, d) {
                     let (ra, rb) = (dsu.find(k as u32), dsu.find(kj as u32));
                     dsu.link(ra, rb);
                 }
@@ -395,7 +496,7 @@ fn split_one(
                     continue;
                 }
                 seam[r].0 += 1;
-                if j.is_some_and(|j| jump(raster, c, i, j, d, params.jump)) {
+                if j.is_some_and(|j| cut(i, j, d)) {
                     seam[r].1 += 1;
                 }
             }
@@ -519,6 +620,7 @@ mod tests {
         small_seed: 0.0,
         seam_step: 0.0,
         near_jump: 0.0,
+        fold_deg: 0.0,
     };
 
     #[test]
@@ -633,6 +735,65 @@ mod tests {
             split_at_creases(&points, clusters.clone(), &PARAMS),
             clusters
         );
+    }
+
+    /// The fold test at the host's default angle, no other cut.
+    const FOLD: CreaseParams = CreaseParams {
+        jump: 0.0,
+        fold_deg: crate::segment::DEFAULT_CREASE_FOLD,
+        ..PARAMS
+    };
+
+    /// A flat top for columns under 30, then a face rising at `deg` degrees (+) or falling (-).
+    #[allow(clippy::cast_precision_loss)]
+    fn fold_at_30(deg: f32) -> impl Fn(usize, usize) -> f32 {
+        let slope = deg.to_radians().tan() * 7e-4;
+        move |u, _| 0.03 + u.saturating_sub(30) as f32 * slope
+    }
+
+    #[test]
+    fn a_seam_folding_concave_past_the_fold_angle_splits_the_cluster_there() {
+        // A box's flat top against a neighbour's face leaning at 75 degrees, meeting at one
+        // height: no step (0.7 mm at the seam), a valley of 75 degrees.
+        const { assert!(FOLD.fold_deg > 0.0 && FOLD.fold_deg < 75.0) };
+        let (points, clusters) = raster(60, 40, fold_at_30(75.0));
+        assert_eq!(
+            split_at_creases(&points, clusters.clone(), &PARAMS),
+            clusters
+        );
+        let pieces = split_at_creases(&points, clusters.clone(), &FOLD);
+        assert_eq!(pieces.len(), 2);
+        let column = |i: u32| points.pixel[i as usize] as usize % 60;
+        for piece in &pieces {
+            let flat = column(piece[0]) < 30;
+            // The seam's own column may go either way; every other column stays on its side.
+            assert!(piece
+                .iter()
+                .all(|&i| column(i) == 30 || (column(i) < 30) == flat));
+            assert!((29 * 40..=31 * 40).contains(&piece.len()));
+        }
+    }
+
+    #[test]
+    fn one_object_folded_convex_or_gently_stays_whole() {
+        const { assert!(FOLD.fold_deg > 30.0) };
+        // A ridge falling away at 75 degrees (a box's edge seen over its corner), and a
+        // valley of 30 degrees (one bent object): neither is a concave fold past the angle.
+        for deg in [-75.0, 30.0] {
+            let (points, clusters) = raster(60, 40, fold_at_30(deg));
+            assert_eq!(
+                split_at_creases(&points, clusters.clone(), &FOLD),
+                clusters,
+                "{deg}"
+            );
+        }
+        // A convex cap of 3 cm radius.
+        #[allow(clippy::cast_precision_loss)]
+        let (points, clusters) = raster(60, 40, |u, v| {
+            let (x, y) = ((u as f32 - 30.0) * 7e-4, (v as f32 - 20.0) * 7e-4);
+            (0.03f32 * 0.03 - x * x - y * y).sqrt()
+        });
+        assert_eq!(split_at_creases(&points, clusters.clone(), &FOLD), clusters);
     }
 
     #[test]

@@ -74,6 +74,11 @@ pub struct SegmentParams {
     /// Organised scans only.
     #[arg(long, default_value_t = DEFAULT_CREASE_NEAR_JUMP, value_name = "M")]
     pub crease_near_jump: f32,
+    /// A cluster is also split between raster neighbours where its surface folds concave:
+    /// the normals on either side (each from its own side's points, `--crease-reach` along
+    /// the line) differ by more than this, degrees; 0 turns it off. Organised scans only.
+    #[arg(long, default_value_t = DEFAULT_CREASE_FOLD, value_name = "DEG")]
+    pub crease_fold: f32,
 }
 
 /// Default fragment reach, m (see `SegmentParams::fragment_reach`).
@@ -103,6 +108,16 @@ pub const DEFAULT_CREASE_SEAM_STEP: f32 = 0.5;
 /// heaps (seed 1) 27 of 309 against 31 of 274 merged, 54 of 240 against 35 of 233 split:
 /// as many objects split as merges undone, so it is not on.
 pub const DEFAULT_CREASE_NEAR_JUMP: f32 = 0.0;
+
+/// Default fold angle, degrees (see `SegmentParams::crease_fold`). On validate's first 100
+/// held-out heaps (seed 2, with the step cut and fragments) 60 degrees merged 70 of 629
+/// clusters against 77 of 617 without it and split 31 of 593 objects against 31 of 581;
+/// 45-55 degrees undid more merges but split more objects (45: 63 merged, 49 split), 70-80
+/// fewer of both. On 100 seen heaps (seed 1) 60 degrees merged 55 of 655 against 62 of 630
+/// and split 81 of 563 against 69 of 552 (80: 57 merged, 72 split). Through validate's 1,000
+/// held-out scan heaps it raised the pushes that keep every promise from 96.19 to 96.51 %
+/// (merged-cluster breaks 100 -> 81; `sim-harness/VALIDATE.md`), so it is on.
+pub const DEFAULT_CREASE_FOLD: f32 = 60.0;
 
 /// Default crease angle, degrees (see `SegmentParams::crease_angle`): off. On validate's
 /// heaps of seen meshes every angle tried (30 to 70 degrees) split three to four times as
@@ -134,6 +149,7 @@ impl Default for SegmentParams {
             crease_small_seed: DEFAULT_CREASE_SMALL_SEED,
             crease_seam_step: DEFAULT_CREASE_SEAM_STEP,
             crease_near_jump: DEFAULT_CREASE_NEAR_JUMP,
+            crease_fold: DEFAULT_CREASE_FOLD,
         }
     }
 }
@@ -189,6 +205,12 @@ impl SegmentParams {
             return Err(format!(
                 "the crease near-jump distance must be a finite length >= 0 m, not {}",
                 self.crease_near_jump
+            ));
+        }
+        if !(self.crease_fold.is_finite() && (0.0..180.0).contains(&self.crease_fold)) {
+            return Err(format!(
+                "the crease fold angle must be at least 0 and under 180 degrees, not {}",
+                self.crease_fold
             ));
         }
         let shares = [

@@ -243,6 +243,7 @@ pub fn segment_cloud(
         small_seed: params.crease_small_seed,
         seam_step: params.crease_seam_step,
         near_jump: params.crease_near_jump,
+        fold_deg: params.crease_fold,
     };
     let mut clusters = finish(split_at_creases(&pts, clusters, &creases), 1, usize::MAX);
     timings.lap("crease", t);
