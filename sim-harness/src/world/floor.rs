@@ -25,7 +25,7 @@
 //! each) keeps rapier's own softness; so do contacts between objects and with the walls. The
 //! same hook scales the pusher's contacts' corrected penetration by
 //! `SimParams::pusher_stiffening` (1, rapier's own, by default), and with
-//! `SimParams::pusher_level_normals` (off by default) turns the pusher's mostly vertical
+//! `SimParams::pusher_level_normals` (on by default) turns the pusher's mostly vertical
 //! normals with objects level while it pushes. The load is what the other
 //! bodies (objects, the pusher) press a body down with at the last step; the floor's own
 //! force on it is left out on purpose, so a body bouncing or rocking on the floor is never

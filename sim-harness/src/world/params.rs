@@ -33,8 +33,10 @@ pub struct SimParams {
     /// The pusher's contacts with objects push along the floor only: while it moves level, a
     /// pusher-object contact whose normal is more vertical than 45 degrees takes the pusher's
     /// horizontal direction of motion as its normal (`world::floor`), so a piece reaching
-    /// under the fingertips is pushed along instead of pressed into the floor. Off: rapier's
-    /// normals (VALIDATE.md, "The same pushes in pybullet").
+    /// under the fingertips is pushed along instead of pressed into the floor, as pybullet
+    /// (the paper's simulator) pushes it from the same states. On by default; off: rapier's
+    /// normals, under which the pusher sinks millimetres into such a piece and stalls
+    /// (VALIDATE.md, "The same pushes in pybullet").
     pub pusher_level_normals: bool,
     /// Gravity along -z, m/s^2.
     pub gravity: f32,
@@ -83,7 +85,9 @@ impl Default for SimParams {
             // stiffness and sinking").
             floor_max_stiffening: 30.0,
             pusher_stiffening: 1.0,
-            pusher_level_normals: false,
+            // pybullet's verdict on 94 of 94 replayed pushes, rapier's normals' on 71
+            // (VALIDATE.md, "The same pushes in pybullet").
+            pusher_level_normals: true,
             gravity: 9.81,
             bin_friction: 0.5,
             rest_linear_speed: 1e-2,
