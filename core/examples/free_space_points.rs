@@ -7,7 +7,9 @@
 //! point differs and a summary line.
 use budge::{Config, Scene};
 use budge_corpus::{Corpus, K, MAX_POINTS, P, SCENES_BIN};
-type D2 = [f64; 2];
+#[path = "common/reference.rs"]
+mod reference;
+use reference::{reference_gap, D2};
 fn main() {
     let corpus = Corpus::parse(SCENES_BIN).unwrap();
     let mut buf = [[0.0f32; 3]; MAX_POINTS];
@@ -102,55 +104,7 @@ fn objective(scene: &Scene<K, P>, config: &Config, i: usize, p: [f32; 2]) -> f64
             .iter()
             .map(|v| [f64::from(v[0]), f64::from(v[1])])
             .collect();
-        clear = clear.min(gap(&a, &b));
+        clear = clear.min(reference_gap(&a, &b));
     }
     clear - f64::from(config.free_space_lambda) * (off[0] * off[0] + off[1] * off[1])
-}
-fn sub(a: D2, b: D2) -> D2 {
-    [a[0] - b[0], a[1] - b[1]]
-}
-fn meet(a: &[D2], b: &[D2]) -> bool {
-    let edges = |p: &[D2]| {
-        (0..p.len())
-            .map(|k| sub(p[(k + 1) % p.len()], p[k]))
-            .collect::<Vec<_>>()
-    };
-    for e in edges(a).into_iter().chain(edges(b)) {
-        for n in [[-e[1], e[0]], e] {
-            let span = |p: &[D2]| {
-                p.iter().fold((f64::MAX, f64::MIN), |(lo, hi), v| {
-                    let d = v[0] * n[0] + v[1] * n[1];
-                    (lo.min(d), hi.max(d))
-                })
-            };
-            let ((alo, ahi), (blo, bhi)) = (span(a), span(b));
-            if ahi < blo || bhi < alo {
-                return false;
-            }
-        }
-    }
-    true
-}
-fn point_segment(p: D2, q: D2, r: D2) -> f64 {
-    let (e, w) = (sub(r, q), sub(p, q));
-    let len2 = e[0] * e[0] + e[1] * e[1];
-    let t = if len2 > 0.0 {
-        ((w[0] * e[0] + w[1] * e[1]) / len2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    let d = [w[0] - t * e[0], w[1] - t * e[1]];
-    (d[0] * d[0] + d[1] * d[1]).sqrt()
-}
-fn gap(a: &[D2], b: &[D2]) -> f64 {
-    if meet(a, b) {
-        return 0.0;
-    }
-    let mut best = f64::INFINITY;
-    for (p, poly) in a.iter().map(|p| (p, b)).chain(b.iter().map(|p| (p, a))) {
-        for k in 0..poly.len() {
-            best = best.min(point_segment(*p, poly[k], poly[(k + 1) % poly.len()]));
-        }
-    }
-    best
 }
