@@ -69,14 +69,14 @@ impl Difference {
     /// taking at each step the edge of smaller angle in [0, 2π); parallel edges are taken
     /// together.
     pub(crate) fn set(&mut self, a: &Hull, b: &Hull) {
-        convex(b.vertices(), 1.0, &mut self.p);
-        convex(a.vertices(), -1.0, &mut self.q);
+        convex(b.vertices(), 1.0, &mut self.p, |_, _| {});
+        convex(a.vertices(), -1.0, &mut self.q, |_, _| {});
         self.facing = merge(&self.p, &self.q, &mut self.steps);
     }
 
-    fn view(&self) -> View<'_> {
+    fn view(&self) -> View<'_, [V2]> {
         View {
-            p: &self.p,
+            p: self.p.as_slice(),
             q: &self.q,
             steps: &self.steps,
         }
@@ -228,9 +228,15 @@ impl Difference {
 
 /// The vertices of a hull (times `sign`) counter-clockwise from the lowest (least y, then
 /// least x), without repeated vertices and without those where the boundary turns clockwise:
-/// the vertices of the convex hull they span, when rounding made them not quite convex. One
-/// pass with a stack, each vertex pushed and popped at most once.
-fn convex(vs: &[[f32; 2]], sign: f32, out: &mut heapless::Vec<V2, HULL_CAPACITY>) {
+/// the vertices of the convex hull they span, when rounding made them not quite convex. Each
+/// vertex pushed at `out[k]` is told to `kept(k, its index in vs)`. One pass with a stack,
+/// each vertex pushed and popped at most once.
+fn convex(
+    vs: &[[f32; 2]],
+    sign: f32,
+    out: &mut heapless::Vec<V2, HULL_CAPACITY>,
+    mut kept: impl FnMut(usize, u8),
+) {
     let n = vs.len();
     let at = |k: usize| {
         vs.get(wrap(k, n))
@@ -257,6 +263,7 @@ fn convex(vs: &[[f32; 2]], sign: f32, out: &mut heapless::Vec<V2, HULL_CAPACITY>
         while reflex(out, v) {
             out.pop();
         }
+        kept(out.len(), wrap(k, n) as u8);
         let _ = out.push(v);
     }
     // Closing the loop: drop trailing vertices that turn clockwise into the first, and a last
@@ -268,6 +275,26 @@ fn convex(vs: &[[f32; 2]], sign: f32, out: &mut heapless::Vec<V2, HULL_CAPACITY>
         if out.len() > 1 && out.last() == Some(&first) {
             out.pop();
         }
+    }
+}
+
+/// A convex polygon's vertices by index: a hull made convex (`[V2]`), or a footprint hull's
+/// own vertices (`[[f32; 2]]`), which [`Nearby`] indexes instead of keeping a copy.
+trait Corners {
+    /// Vertex `i`, the origin past the end.
+    fn corner(&self, i: u8) -> V2;
+}
+
+impl Corners for [V2] {
+    fn corner(&self, i: u8) -> V2 {
+        self.get(usize::from(i)).copied().unwrap_or_else(V2::zeros)
+    }
+}
+
+impl Corners for [[f32; 2]] {
+    fn corner(&self, i: u8) -> V2 {
+        self.get(usize::from(i))
+            .map_or_else(V2::zeros, |v| V2::new(v[0], v[1]))
     }
 }
 
@@ -405,32 +432,31 @@ fn merge(p: &[V2], q: &[V2], steps: &mut heapless::Vec<[u8; 2], CAPACITY>) -> u6
 }
 
 /// A Minkowski sum as its two convex polygons and merge steps, borrowed: a [`Difference`]'s,
-/// or one of [`Nearby`]'s, which share one `q`.
-struct View<'a> {
-    p: &'a [V2],
+/// or one of [`Nearby`]'s, which share one `q` and index the other footprint's own hull.
+struct View<'a, P: ?Sized> {
+    p: &'a P,
     q: &'a [V2],
     steps: &'a [[u8; 2]],
 }
 
-impl View<'_> {
+impl<P: Corners + ?Sized> View<'_, P> {
     /// Vertex `k` (cyclically).
     fn vertex(&self, k: usize) -> V2 {
         let [i, j] = self.step(k);
-        let at = |c: &[V2], i: u8| c.get(usize::from(i)).copied().unwrap_or_else(V2::zeros);
-        at(self.p, i) + at(self.q, j)
+        self.p.corner(i) + self.q.corner(j)
     }
 
     /// Edge `k` (cyclically), from vertex `k` to `k + 1`: the edges the merge took, as the
     /// hulls' own vertex differences.
     fn edge(&self, k: usize) -> V2 {
         let ([i, j], [i2, j2]) = (self.step(k), self.step(k + 1));
-        let at = |c: &[V2], i: u8| c.get(usize::from(i)).copied().unwrap_or_else(V2::zeros);
+        let (p, q) = (|i: u8| self.p.corner(i), |j: u8| self.q.corner(j));
         let mut e = V2::zeros();
         if i2 != i {
-            e += at(self.p, i2) - at(self.p, i);
+            e += p(i2) - p(i);
         }
         if j2 != j {
-            e += at(self.q, j2) - at(self.q, j);
+            e += q(j2) - q(j);
         }
         e
     }
@@ -450,9 +476,8 @@ impl View<'_> {
         let Some(&[i0, j0]) = self.steps.first() else {
             return below;
         };
-        let at = |c: &[V2], i: u8| c.get(usize::from(i)).copied().unwrap_or_else(V2::zeros);
-        let (p, q) = (self.p, self.q);
-        let mut v = at(p, i0) + at(q, j0);
+        let (p, q) = (|i: u8| self.p.corner(i), |j: u8| self.q.corner(j));
+        let mut v = p(i0) + q(j0);
         let mut step = [i0, j0];
         let bound = below * below;
         let mut nearest = f32::INFINITY;
@@ -462,10 +487,10 @@ impl View<'_> {
             let [i, j] = step;
             let mut e = V2::zeros();
             if i2 != i {
-                e += at(p, i2) - at(p, i);
+                e += p(i2) - p(i);
             }
             if j2 != j {
-                e += at(q, j2) - at(q, j);
+                e += q(j2) - q(j);
             }
             let w = x - v;
             let side = cross(e, w);
@@ -478,7 +503,7 @@ impl View<'_> {
                     nearest = nearest.min(segment_distance2(w, e));
                 }
             }
-            v = at(p, i2) + at(q, j2);
+            v = p(i2) + q(j2);
             step = [i2, j2];
         }
         if faced {
@@ -510,43 +535,55 @@ const LINE_SLACK: f32 = 1.0 + 1.0e-5;
 pub(crate) const NEARBY: usize = 4;
 
 /// The Minkowski differences `b ⊕ (−a)` of one footprint `a` with the last [`NEARBY`] others
-/// it was measured against, least recently used replaced first: `−a` is made convex once.
-/// 1.9 KB.
+/// it was measured against, least recently used replaced first: `−a` is made convex once, and
+/// each kept difference is its merge steps alone, indexing `b`'s own hull: 840 B on a 32-bit
+/// target, where copies of the hulls took 1.9 KB.
 pub(crate) struct Nearby {
     q: heapless::Vec<V2, HULL_CAPACITY>,
     slots: [Slot; NEARBY],
     clock: u32,
 }
 
+/// One kept difference, with footprint `of`: vertex `k` is `b`'s own vertex `steps[k][0]`
+/// plus `q[steps[k][1]]`.
 struct Slot {
     of: Option<usize>,
     used: u32,
-    p: heapless::Vec<V2, HULL_CAPACITY>,
     steps: heapless::Vec<[u8; 2], CAPACITY>,
 }
 
 impl Nearby {
+    /// No footprint yet; [`set`](Self::set) gives it one. A constant, so that a caller's
+    /// `Nearby` is built in its own frame rather than copied there.
+    pub(crate) const EMPTY: Self = Self {
+        q: heapless::Vec::new(),
+        slots: [Slot::EMPTY; NEARBY],
+        clock: 0,
+    };
+
     /// For footprint hull `a`.
-    pub(crate) fn new(a: &Hull) -> Self {
-        let mut q = heapless::Vec::new();
-        convex(a.vertices(), -1.0, &mut q);
-        let slot = || Slot {
-            of: None,
-            used: 0,
-            p: heapless::Vec::new(),
-            steps: heapless::Vec::new(),
-        };
-        Self {
-            q,
-            slots: core::array::from_fn(|_| slot()),
-            clock: 0,
-        }
+    #[cfg(test)]
+    pub(crate) fn of(a: &Hull) -> Self {
+        let mut near = Self::EMPTY;
+        near.set(a);
+        near
     }
 
-    /// [`Difference::distance`] from `x` to the difference with footprint `j`'s hull `b`,
-    /// made when it is not kept. The same bits as a [`Difference`] of the two.
+    /// Becomes the differences of footprint hull `a`, none kept yet, in place.
+    pub(crate) fn set(&mut self, a: &Hull) {
+        convex(a.vertices(), -1.0, &mut self.q, |_, _| {});
+        for s in &mut self.slots {
+            (s.of, s.used) = (None, 0);
+        }
+        self.clock = 0;
+    }
+
+    /// [`Difference::distance`] from `x` to the difference with footprint `j`'s hull `b`
+    /// (the same hull at every call for `j`), made when it is not kept. The same bits as a
+    /// [`Difference`] of the two.
     pub(crate) fn distance(&mut self, j: usize, b: &Hull, x: V2, below: f32) -> f32 {
         self.clock = self.clock.wrapping_add(1);
+        let vs = b.vertices();
         let k = match self.slots.iter().position(|s| s.of == Some(j)) {
             Some(k) => k,
             None => {
@@ -554,9 +591,7 @@ impl Nearby {
                     .min_by_key(|&k| self.slots.get(k).map_or(0, |s| s.used))
                     .unwrap_or(0);
                 if let Some(s) = self.slots.get_mut(k) {
-                    convex(b.vertices(), 1.0, &mut s.p);
-                    merge(&s.p, &self.q, &mut s.steps);
-                    s.of = Some(j);
+                    s.set(j, vs, &self.q);
                 }
                 k
             }
@@ -566,11 +601,35 @@ impl Nearby {
         };
         s.used = self.clock;
         View {
-            p: &s.p,
+            p: vs,
             q: &self.q,
             steps: &s.steps,
         }
         .distance(x, below)
+    }
+}
+
+impl Slot {
+    const EMPTY: Self = Self {
+        of: None,
+        used: 0,
+        steps: heapless::Vec::new(),
+    };
+
+    /// Becomes the difference with footprint `j`, whose hull has vertices `vs`: the merge of
+    /// the convex polygon of `vs`, then its indices mapped back to those of `vs`.
+    fn set(&mut self, j: usize, vs: &[[f32; 2]], q: &[V2]) {
+        let (mut p, mut keep) = (heapless::Vec::new(), [0u8; HULL_CAPACITY]);
+        convex(vs, 1.0, &mut p, |k, i| {
+            if let Some(slot) = keep.get_mut(k) {
+                *slot = i;
+            }
+        });
+        merge(&p, q, &mut self.steps);
+        for step in &mut self.steps {
+            step[0] = keep.get(usize::from(step[0])).copied().unwrap_or(0);
+        }
+        self.of = Some(j);
     }
 }
 
@@ -872,6 +931,15 @@ pub(crate) mod tests {
     }
 
     #[test]
+    fn nearby_keeps_no_hull_copies() {
+        // Its steps index the other footprint's hull; a copy of that hull per slot (1.9 KB
+        // on the Cortex-M4F) would sit in the frame under every free-space search.
+        let steps = core::mem::size_of::<heapless::Vec<[u8; 2], CAPACITY>>();
+        let hull = core::mem::size_of::<heapless::Vec<V2, HULL_CAPACITY>>();
+        assert!(core::mem::size_of::<Nearby>() < hull + NEARBY * (steps + hull));
+    }
+
+    #[test]
     fn nearby_keeps_the_bits_of_a_difference_and_stops_at_its_bound() {
         // One hull against seven others, visited in an order that keeps some and replaces
         // others (more than NEARBY of them): every gap is the bits of a fresh difference's,
@@ -884,7 +952,7 @@ pub(crate) mod tests {
                 random_hull(&mut next, c)
             })
             .collect();
-        let mut near = Nearby::new(&a);
+        let mut near = Nearby::of(&a);
         let (mut under, mut over) = (0, 0);
         for k in 0..2000 {
             let j = if k % 3 == 0 {
@@ -1070,10 +1138,17 @@ pub(crate) mod tests {
         assert_eq!(forward[8], f32::INFINITY);
     }
 
+    /// The convex polygon of `points`, checking that `keep` names the same vertices.
     fn convex_of(points: &[[f32; 2]]) -> Vec<[f32; 2]> {
-        let mut out = heapless::Vec::new();
-        convex(points, 1.0, &mut out);
-        out.iter().map(|v| [v.x, v.y]).collect()
+        let (mut out, mut keep) = (heapless::Vec::new(), [u8::MAX; HULL_CAPACITY]);
+        convex(points, 1.0, &mut out, |k, i| keep[k] = i);
+        let kept: Vec<_> = keep[..out.len()]
+            .iter()
+            .map(|&k| points[usize::from(k)])
+            .collect();
+        let out: Vec<_> = out.iter().map(|v| [v.x, v.y]).collect();
+        assert_eq!(kept, out, "indices {keep:?}");
+        out
     }
 
     #[test]
@@ -1086,7 +1161,7 @@ pub(crate) mod tests {
         }
         // Negated: (-1, -1) is the lowest-leftmost of -square.
         let mut out = heapless::Vec::new();
-        convex(&square, -1.0, &mut out);
+        convex(&square, -1.0, &mut out, |_, _| {});
         assert_eq!(out[0], V2::new(-1.0, -1.0));
         // A dent (a clockwise turn at (0.5, 0.9)) is dropped; a collinear vertex is kept.
         let dented = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.5, 0.9], [0.0, 1.0]];

@@ -15,8 +15,8 @@ use crate::geometry::{cosine, norm, unit, V2};
 
 /// Work: at most `n²/2` exact gaps (pairs whose bounding circles or boxes keep them apart by
 /// the link gap need none), at most `n - 1` merge rounds of `n²/2` comparisons, at
-/// most `n` free-space searches, `n` candidates and checks. Stack: an `n x n` gap table of
-/// `K² f32`.
+/// most `n` free-space searches, `n` candidates and checks. Stack: a `K x K` gap table of
+/// f32 in [`cluster_labels`]' own frame, gone before the searches.
 pub(super) fn plan<const K: usize, const P: usize>(
     ctx: &Context<'_, K, P>,
 ) -> Result<PushAction, PlanError> {
@@ -91,6 +91,10 @@ const LINK_SLACK: f32 = 1.0e-3;
 /// A gap is the distance between two points of the hulls, so never below the gap of their
 /// bounding circles or axis-aligned boxes: a pair those keep beyond the link gap cannot link
 /// and needs no gap computed (it is left infinite).
+///
+/// Not inlined: its gap table (`4 K²` bytes, 1 KiB at K = 16) would otherwise stay in the
+/// planner's frame under every free-space search that follows.
+#[inline(never)]
 pub(super) fn cluster_labels<const K: usize, const P: usize>(
     ctx: &Context<'_, K, P>,
 ) -> [usize; K] {

@@ -29,7 +29,8 @@ impl<const K: usize, const P: usize> Context<'_, K, P> {
                 bin.min[1] + (f32::from(b) + 0.5) * step_y,
             )
         };
-        let mut near = Nearby::new(&f.hull);
+        let mut near = Nearby::EMPTY;
+        near.set(&f.hull);
         let mut best = (c, self.free_space_score(i, c, f32::NEG_INFINITY, &mut near));
         for a in 0..g {
             for b in 0..g {
@@ -255,7 +256,7 @@ mod tests {
                     i,
                     p,
                     f32::NEG_INFINITY,
-                    &mut Nearby::new(&s.footprints()[i].hull),
+                    &mut Nearby::of(&s.footprints()[i].hull),
                 );
                 let expected = by_hand(&bin, boxes, i, p, config);
                 assert!(
@@ -271,7 +272,7 @@ mod tests {
                     .chain([-3.0, -1.0, 0.0, 0.5, 1.0, 1.54, 1.6, 1.7, 2.0, 3.0])
                 {
                     let s =
-                        ctx.free_space_score(i, p, bar, &mut Nearby::new(&s.footprints()[i].hull));
+                        ctx.free_space_score(i, p, bar, &mut Nearby::of(&s.footprints()[i].hull));
                     if full > bar {
                         assert_eq!(s, full, "{i} at {p:?}, bar {bar}");
                     } else {
