@@ -942,3 +942,126 @@ fn a_neighbour_in_the_band_of_a_two_metre_pusher_is_met_first() {
         Err(Inadmissible::FirstContact { cluster: 1 })
     );
 }
+
+#[test]
+fn a_pusher_within_the_margin_of_a_wall_at_either_end_is_outside_the_bin() {
+    // The pusher (16 mm thick, 20 mm wide) must stay `collision_margin` inside every wall at
+    // both ends of the push: half a margin from a wall refuses the push, two margins do not.
+    let s = scene(&[square(0.25, 0.2, 0.02, 0.04)]);
+    let c = Config::default();
+    let (m, z) = (c.collision_margin, 0.02);
+    let full = Strictness::Full;
+    let outside = |r: Result<Contact, Inadmissible>| {
+        matches!(
+            r,
+            Err(Inadmissible::StartOutsideBin | Inadmissible::EndOutsideBin)
+        )
+    };
+    for (off, refused) in [(0.5 * m, true), (2.0 * m, false)] {
+        // Starts: the back face `off` from the x = 0 wall; a side `off` from y = 0 and from
+        // y = 0.4; the back face `off` from x = 0.5, pushing -x.
+        let starts = [
+            ([0.008 + off, 0.2], [0.25, 0.2]),
+            ([0.15, 0.010 + off], [0.25, 0.010 + off]),
+            ([0.15, 0.39 - off], [0.25, 0.39 - off]),
+            ([0.492 - off, 0.2], [0.25, 0.2]),
+        ];
+        for (s0, e0) in starts {
+            let r = check(&s, &c, 0, [s0[0], s0[1], z], [e0[0], e0[1], z], full);
+            assert_eq!(
+                r == Err(Inadmissible::StartOutsideBin),
+                refused,
+                "{s0:?}: {r:?}"
+            );
+            assert!(refused || !outside(r), "{s0:?}: {r:?}");
+        }
+        // Ends: the front face `off` from the x = 0.5 wall, a side `off` from y = 0.
+        let ends = [
+            ([0.15, 0.2], [0.492 - off, 0.2]),
+            ([0.15, 0.010 + 2.0 * m], [0.3, 0.010 + off]),
+        ];
+        for (s0, e0) in ends {
+            let r = check(&s, &c, 0, [s0[0], s0[1], z], [e0[0], e0[1], z], full);
+            assert_eq!(
+                r == Err(Inadmissible::EndOutsideBin),
+                refused,
+                "{e0:?}: {r:?}"
+            );
+            assert!(refused || !outside(r), "{e0:?}: {r:?}");
+        }
+    }
+}
+
+#[test]
+fn a_direction_within_length_eps_of_a_wall_runs_along_it() {
+    // A direction component of at most `LENGTH_EPS` (1e-6) counts as none: the travel and
+    // the room are the other walls', even from a pusher or footprint already within the
+    // margin of the wall that component points at (which would otherwise give -2,000 m).
+    let p = Pusher::default();
+    let m = 0.003;
+    let close = |t: f32, want: f32| assert!((t - want).abs() < 1e-5, "{t} != {want}");
+    let e = LENGTH_EPS;
+    // The pusher's back face (facing +y, its corners 10 mm across) 1 mm from x = 0 or
+    // x = 0.5; pushed along y: the y walls limit it.
+    let up = max_travel(&BIN, &p, V2::new(0.011, 0.2), V2::new(-e, 1.0), m);
+    close(up, 0.4 - m - 0.208);
+    let down = max_travel(&BIN, &p, V2::new(0.489, 0.2), V2::new(e, -1.0), m);
+    close(down, 0.192 - m);
+    // Facing +x with its sides 1 mm from y = 0 or y = 0.4, pushed along x.
+    let right = max_travel(&BIN, &p, V2::new(0.1, 0.011), V2::new(1.0, -e), m);
+    close(right, 0.5 - m - 0.108);
+    let left = max_travel(&BIN, &p, V2::new(0.4, 0.389), V2::new(-1.0, e), m);
+    close(left, 0.392 - m);
+    // 4 cm squares 1 mm from a wall, moved along it.
+    let room = |x: f32, y: f32, dir: V2| {
+        let s = scene(&[square(x, y, 0.02, 0.04)]);
+        footprint_room(&BIN, &s.footprints()[0], dir, m)
+    };
+    close(room(0.021, 0.2, V2::new(-e, 1.0)), 0.4 - m - 0.22);
+    close(room(0.479, 0.2, V2::new(e, -1.0)), 0.18 - m);
+    close(room(0.25, 0.021, V2::new(1.0, -e)), 0.5 - m - 0.27);
+    close(room(0.25, 0.379, V2::new(-1.0, e)), 0.23 - m);
+}
+
+#[test]
+fn a_footprint_whose_corner_just_reaches_into_the_carried_ones_band_joins_its_chain() {
+    // A diamond 1 cm across its half diagonal carried +x; a 2 cm one ahead, its lowest
+    // corner 4 µm below the target's top corner: the two meet after 3 cm of carry and the
+    // big one, its front corner 4.7 cm short of the x = 0.5 wall's margin, stops the chain
+    // at 7.7 cm (the target alone has 8.7 cm). 4 µm higher, they pass: the bounding circles meet the
+    // band's edge within the slack either way.
+    let (r, big, reach) = (0.01, 0.02, 4.0e-6);
+    let met = scene(&[
+        diamond(0.40, 0.2, r),
+        diamond(0.43, 0.2 + r + big - reach, big),
+    ]);
+    let (room, by) = chain_room(&met, 0, V2::x(), 0.003, 1.0);
+    assert!((room - 0.077).abs() < 1e-4, "{room}");
+    assert_eq!(by, 1);
+    let passes = scene(&[
+        diamond(0.40, 0.2, r),
+        diamond(0.43, 0.2 + r + big + reach, big),
+    ]);
+    let (room, by) = chain_room(&passes, 0, V2::x(), 0.003, 1.0);
+    assert!((room - 0.087).abs() < 1e-4, "{room}");
+    assert_eq!(by, 0);
+}
+
+#[test]
+fn a_chain_carried_metres_in_a_ten_metre_bin_stops_at_its_last_footprint() {
+    // 4 cm boxes at x = 1, 3 and 8 m of a 10 m bin: the target meets box 1 after 1.96 m
+    // and box 1 meets box 2 4.96 m later; box 2's face is then 1.977 m from the wall's
+    // margin, so the chain has 8.897 m (box 1 alone would leave 8.937 m, the target 8.977).
+    let bin = Bin {
+        min: [0.0, 0.0],
+        max: [10.0, 0.4],
+        wall_height: 0.12,
+    };
+    let mut s: Scene<4, 16> = Scene::new(bin, Pusher::default()).unwrap();
+    for x in [1.0, 3.0, 8.0] {
+        s.add_cluster(&square(x, 0.2, 0.02, 0.04)).unwrap();
+    }
+    let (room, by) = chain_room(&s, 0, V2::x(), 0.003, 20.0);
+    assert!((room - 8.897).abs() < 1e-3, "{room}");
+    assert_eq!(by, 2);
+}

@@ -264,7 +264,7 @@ mod tests {
                     "{i} at {p:?}: {full} against {expected}"
                 );
                 let near = [
-                    -0.2, -0.05, -0.01, -1e-3, -1e-4, 0.0, 1e-4, 1e-3, 0.01, 0.05, 0.2,
+                    -0.2, -0.05, -0.01, -1e-3, -1e-4, -1e-6, 0.0, 1e-6, 1e-4, 1e-3, 0.01, 0.05, 0.2,
                 ];
                 let bars = near.map(|d| full + d);
                 for bar in bars
@@ -333,6 +333,40 @@ mod tests {
                 };
                 scores_keep_their_contract(bin, &boxes, &points, &config);
                 scores_keep_their_contract(bin, &plate, &plate_points, &config);
+            }
+        }
+    }
+
+    #[test]
+    fn a_gap_a_few_micrometres_under_a_bound_is_still_measured() {
+        // The bounds that spare a gap keep `PRUNE_SLACK` (10 um) on the safe side: a box 8 cm
+        // from a wall with a neighbour 5 um nearer than that, beside it (the boxes' gap is
+        // their x gap) and corner to corner along the diagonal (the line between the centres
+        // meets both corners); and two plates 4 um thick 10 cm apart, whose gap is 4 um under
+        // their centroid distance.
+        let bin = Bin::TOTE;
+        let gap = 0.08 - 5.0e-6;
+        let beside = [
+            ([0.1, 0.2], [0.02, 0.02]),
+            ([0.14 + gap, 0.2], [0.02, 0.02]),
+        ];
+        let across = 0.02 + gap * core::f32::consts::FRAC_1_SQRT_2;
+        let diagonal = [
+            ([0.1, 0.2], [0.02, 0.02]),
+            ([0.12 + across, 0.22 + across], [0.02, 0.02]),
+        ];
+        let plates = [
+            ([0.25, 0.15], [0.05, 2.0e-6]),
+            ([0.25, 0.25], [0.05, 2.0e-6]),
+        ];
+        for boxes in [beside, diagonal, plates] {
+            let points = boxes.map(|(c, _)| V2::new(c[0], c[1]));
+            for lambda in [0.0, 0.5] {
+                let config = Config {
+                    free_space_lambda: lambda,
+                    ..Config::default()
+                };
+                scores_keep_their_contract(bin, &boxes, &points, &config);
             }
         }
     }

@@ -718,6 +718,21 @@ fn the_closest_pair_is_the_first_of_equally_close_pairs() {
         config: &config,
     };
     assert_eq!(ctx.closest_pair(), Some((0, 1)));
+    // Apart: three boxes in a row 6.25 cm apart, every coordinate dyadic, so both gaps are
+    // exactly 1/16 m: (0, 1), not the later (1, 2).
+    let h = 1.0 / 32.0;
+    let row = scene(&[
+        box_points(0.125, 0.25, h, h, 0.04),
+        box_points(0.25, 0.25, h, h, 0.04),
+        box_points(0.375, 0.25, h, h, 0.04),
+    ]);
+    let ctx = Context {
+        scene: &row,
+        config: &config,
+    };
+    assert_eq!(ctx.distance(0, 1), 0.0625);
+    assert_eq!(ctx.distance(1, 2), 0.0625);
+    assert_eq!(ctx.closest_pair(), Some((0, 1)));
     let one = scene(&[b]);
     let ctx = Context {
         scene: &one,
