@@ -107,14 +107,49 @@ struct Raster<'a> {
     local: Vec<u32>,
 }
 
-impl Raster<'_> {
+impl<'a> Raster<'a> {
+    /// The raster of the clusters `candidate` takes (`pixels` = width x height).
+    #[allow(clippy::cast_possible_truncation)]
+    fn new(
+        points: &'a BinPoints,
+        clusters: &ClusterList,
+        pixels: usize,
+        candidate: impl Fn(&Vec<u32>) -> bool,
+    ) -> Self {
+        let mut raster = Raster {
+            points,
+            at: vec![NONE; pixels],
+            cluster_of: vec![NONE; points.len()],
+            local: vec![NONE; points.len()],
+        };
+        for (c, cluster) in clusters.iter().enumerate().filter(|(_, c)| candidate(c)) {
+            for (k, &i) in cluster.iter().enumerate() {
+                raster.at[points.pixel[i as usize] as usize] = i;
+                raster.cluster_of[i as usize] = c as u32;
+                raster.local[i as usize] = k as u32;
+            }
+        }
+        raster
+    }
+
     /// The point `steps` pixels from point `i` along (du, dv), if it lies in cluster `c`.
-    #[allow(clippy::cast_possible_wrap, clippy::cast_sign_loss)]
     fn along(&self, i: u32, (du, dv): (isize, isize), steps: isize, c: u32) -> Option<u32> {
+        let (u, v) = self.pixel_of(i);
+        self.at_pixel((u + du * steps, v + dv * steps), c)
+    }
+
+    /// Point `i`'s pixel: column, row.
+    #[allow(clippy::cast_possible_wrap)]
+    fn pixel_of(&self, i: u32) -> (isize, isize) {
         let w = self.points.width;
         let pix = self.points.pixel[i as usize] as usize;
-        let u = (pix % w) as isize + du * steps;
-        let v = (pix / w) as isize + dv * steps;
+        ((pix % w) as isize, (pix / w) as isize)
+    }
+
+    /// The point at pixel (u, v), if it lies in cluster `c`.
+    #[allow(clippy::cast_possible_wrap, clippy::cast_sign_loss)]
+    fn at_pixel(&self, (u, v): (isize, isize), c: u32) -> Option<u32> {
+        let w = self.points.width;
         if u < 0 || v < 0 || u >= w as isize || v >= self.points.height as isize {
             return None;
         }
@@ -150,19 +185,7 @@ pub fn split_at_creases(
     if !clusters.iter().any(candidate) || points.pixel.iter().any(|&p| p as usize >= pixels) {
         return clusters;
     }
-    let mut raster = Raster {
-        points,
-        at: vec![NONE; pixels],
-        cluster_of: vec![NONE; points.len()],
-        local: vec![NONE; points.len()],
-    };
-    for (c, cluster) in clusters.iter().enumerate().filter(|(_, c)| candidate(c)) {
-        for (k, &i) in cluster.iter().enumerate() {
-            raster.at[points.pixel[i as usize] as usize] = i;
-            raster.cluster_of[i as usize] = c as u32;
-            raster.local[i as usize] = k as u32;
-        }
-    }
+    let raster = Raster::new(points, &clusters, pixels, candidate);
     let steps = raster_steps(&raster, &clusters, params.reach);
     let tan = if params.angle_deg > 0.0 && params.angle_deg < 90.0 {
         params.angle_deg.to_radians().tan()
@@ -258,20 +281,24 @@ fn jump(raster: &Raster, c: u32, i: u32, j: u32, d: (isize, isize), ratio: f32) 
     gap2 > ratio * ratio * side
 }
 
-/// One side's surface normal at point `i`, up (z >= 0), not normalised: the tangent from
-/// `back` to `i` along the line, and the tangent across it through `i` (centred where both
+/// One side's surface normal at point `p` (at pixel `(u, v)`), up (z >= 0), not normalised:
+/// the tangent `along` the line, and the tangent across it through `p` (centred where both
 /// neighbours are in the cluster, else one-sided); `None` where a side has no points.
+#[inline(always)]
 fn side_normal(
     raster: &Raster,
     c: u32,
-    i: u32,
+    (p, (u, v)): ([f32; 3], (isize, isize)),
     along: [f32; 3],
     e: (isize, isize),
     steps: isize,
 ) -> Option<[f32; 3]> {
-    let p = raster.point(i);
-    let fwd = raster.along(i, e, steps, c).map(|k| raster.point(k));
-    let bwd = raster.along(i, e, -steps, c).map(|k| raster.point(k));
+    let across_point = |n: isize| {
+        raster
+            .at_pixel((u + e.0 * n, v + e.1 * n), c)
+            .map(|k| raster.point(k))
+    };
+    let (fwd, bwd) = (across_point(steps), across_point(-steps));
     let across = match (fwd, bwd) {
         (Some(a), Some(b)) => sub(a, b),
         (Some(a), None) => sub(a, p),
@@ -315,7 +342,13 @@ fn fold(
     cos_max: f32,
     span2: f32,
 ) -> bool {
-    let (Some(a), Some(b)) = (raster.along(i, d, -steps, c), raster.along(j, d, steps, c)) else {
+    // Pixel arithmetic from `i`'s pixel (`j` is the next one along `d`).
+    let (u, v) = raster.pixel_of(i);
+    let ahead = |n: isize| (u + d.0 * n, v + d.1 * n);
+    let (Some(a), Some(b)) = (
+        raster.at_pixel(ahead(-steps), c),
+        raster.at_pixel(ahead(1 + steps), c),
+    ) else {
         return false;
     };
     let (pa, pi, pj, pb) = (
@@ -329,8 +362,8 @@ fn fold(
     }
     let e = (d.1, d.0);
     let (Some(ni), Some(nj)) = (
-        side_normal(raster, c, i, sub(pi, pa), e, steps),
-        side_normal(raster, c, j, sub(pb, pj), e, steps),
+        side_normal(raster, c, (pi, ahead(0)), sub(pi, pa), e, steps),
+        side_normal(raster, c, (pj, ahead(1)), sub(pb, pj), e, steps),
     ) else {
         return false;
     };
@@ -366,6 +399,40 @@ fn any_jump(raster: &Raster, c: u32, cluster: &[u32], ratio: f32) -> bool {
                 && jump(raster, c, i, j, d, ratio)
         })
     })
+}
+
+/// The regions of cluster `c` between cuts: unmarked raster neighbours (right, down) within
+/// `r2` (squared) are joined unless `cut` says the edge between them is cut. `cut` runs only
+/// on edges between points not joined yet: an edge within a region cannot change the
+/// regions, and the fold's normals are most of the stage's cost (a cluster of one smooth
+/// surface tests about one edge a point instead of two).
+#[allow(clippy::cast_possible_truncation)]
+fn regions(
+    raster: &Raster,
+    c: u32,
+    cluster: &[u32],
+    marked: &[bool],
+    r2: f32,
+    cut: impl Fn(u32, u32, (isize, isize)) -> bool,
+) -> Dsu {
+    let mut dsu = Dsu::new(cluster.len());
+    for (k, &i) in cluster.iter().enumerate() {
+        if marked[k] {
+            continue;
+        }
+        for &d in &STEPS[..2] {
+            if let Some(j) = raster.along(i, d, 1, c) {
+                let kj = raster.local[j as usize];
+                if !marked[kj as usize] && dist2(&raster.point(i), &raster.point(j)) <= r2 {
+                    let (ra, rb) = (dsu.find(k as u32), dsu.find(kj));
+                    if ra != rb && !cut(i, j, d) {
+                        dsu.link(ra, rb);
+                    }
+                }
+            }
+        }
+    }
+    dsu
 }
 
 /// One cluster's pieces: the cluster itself when it has fewer than two seeds.
@@ -457,22 +524,7 @@ fn split_one(
         jump(raster, c, i, j, d, params.jump)
             || folds && fold(raster, c, i, j, d, steps, cos_fold, span2)
     };
-    // Unmarked regions: raster neighbours (right, down) within tolerance.
-    let mut dsu = Dsu::new(n);
-    for (k, &i) in cluster.iter().enumerate() {
-        if marked[k] {
-            continue;
-        }
-        for &d in &STEPS[..2] {
-            if let Some(j) = raster.along(i, d, 1, c) {
-                let kj = local(j);
-                if !marked[kj] && dist2(&raster.point(i), &raster.point(j)) <= r2 && !cut(i, j, d) {
-                    let (ra, rb) = (dsu.find(k as u32), dsu.find(kj as u32));
-                    dsu.link(ra, rb);
-                }
-            }
-        }
-    }
+    let mut dsu = regions(raster, c, &cluster, &marked, r2, cut);
     let mut size = vec![0usize; n];
     for k in 0..n {
         if !marked[k] {
@@ -794,6 +846,220 @@ mod tests {
             (0.03f32 * 0.03 - x * x - y * y).sqrt()
         });
         assert_eq!(split_at_creases(&points, clusters.clone(), &FOLD), clusters);
+    }
+
+    /// A raster `w` x `h` of 0.7 mm pixels of random surfaces, for comparing two ways of one
+    /// test: the highest (folds concave where they meet) or the lowest (convex) of three random
+    /// planes up to 80 degrees steep, a 2.5 mm step on some, 0.2 mm noise, 5 % of pixels
+    /// missing; the points split into two clusters at a random column.
+    #[allow(
+        clippy::cast_precision_loss,
+        clippy::cast_possible_truncation,
+        clippy::cast_sign_loss
+    )]
+    fn random_raster(seed: u64, w: usize, h: usize) -> (BinPoints, ClusterList) {
+        use rand_core::{RngCore, SeedableRng};
+        let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(seed);
+        let mut unit = move || (rng.next_u32() >> 8) as f32 / (1u32 << 24) as f32;
+        let planes: Vec<[f32; 3]> = (0..3)
+            .map(|_| {
+                let (slope, heading) = (
+                    (unit() * 80.0).to_radians().tan(),
+                    unit() * core::f32::consts::TAU,
+                );
+                [slope * heading.cos(), slope * heading.sin(), 0.03 * unit()]
+            })
+            .collect();
+        let (highest, step, split) = (
+            unit() < 0.5,
+            unit() < 0.3,
+            1 + (unit() * (w - 2) as f32) as usize,
+        );
+        let mut points = BinPoints {
+            width: w,
+            height: h,
+            points_bin: Vec::new(),
+            pixel: Vec::new(),
+        };
+        let mut clusters = vec![Vec::new(), Vec::new()];
+        for v in 0..h {
+            for u in 0..w {
+                let noise = (unit() - 0.5) * 4e-4;
+                if unit() < 0.05 {
+                    continue;
+                }
+                let (x, y) = (u as f32 * 7e-4, v as f32 * 7e-4);
+                let heights = planes.iter().map(|p| p[0] * x + p[1] * y + p[2]);
+                let z = if highest {
+                    heights.fold(f32::MIN, f32::max)
+                } else {
+                    heights.fold(f32::MAX, f32::min)
+                };
+                let z = z + noise + if step && u >= w / 2 { 0.0025 } else { 0.0 };
+                clusters[usize::from(u >= split)].push(points.len() as u32);
+                points.points_bin.push([x, y, z]);
+                points.pixel.push((v * w + u) as u32);
+            }
+        }
+        (points, clusters)
+    }
+
+    /// The fold test as it was first written, every point by [`Raster::along`] from its
+    /// neighbour (the reference for the pixel arithmetic).
+    #[allow(clippy::too_many_arguments)]
+    fn fold_by_along(
+        raster: &Raster,
+        c: u32,
+        i: u32,
+        j: u32,
+        d: (isize, isize),
+        steps: isize,
+        cos_max: f32,
+        span2: f32,
+    ) -> bool {
+        let normal = |i: u32, along: [f32; 3], e: (isize, isize)| {
+            let p = raster.point(i);
+            let fwd = raster.along(i, e, steps, c).map(|k| raster.point(k));
+            let bwd = raster.along(i, e, -steps, c).map(|k| raster.point(k));
+            let across = match (fwd, bwd) {
+                (Some(a), Some(b)) => sub(a, b),
+                (Some(a), None) => sub(a, p),
+                (None, Some(b)) => sub(p, b),
+                (None, None) => return None,
+            };
+            let n = cross(along, across);
+            Some(if n[2] < 0.0 { [-n[0], -n[1], -n[2]] } else { n })
+        };
+        let (Some(a), Some(b)) = (raster.along(i, d, -steps, c), raster.along(j, d, steps, c))
+        else {
+            return false;
+        };
+        let (pa, pi, pj, pb) = (
+            raster.point(a),
+            raster.point(i),
+            raster.point(j),
+            raster.point(b),
+        );
+        if dist2(&pa, &pi) > span2 || dist2(&pb, &pj) > span2 {
+            return false;
+        }
+        let e = (d.1, d.0);
+        let (Some(ni), Some(nj)) = (normal(i, sub(pi, pa), e), normal(j, sub(pb, pj), e)) else {
+            return false;
+        };
+        let (li, lj) = (dot(ni, ni).sqrt(), dot(nj, nj).sqrt());
+        if li <= 0.0 || lj <= 0.0 {
+            return false;
+        }
+        let (ni, nj) = (
+            [ni[0] / li, ni[1] / li, ni[2] / li],
+            [nj[0] / lj, nj[1] / lj, nj[2] / lj],
+        );
+        dot(ni, nj) < cos_max && dot(sub(ni, nj), sub(pa, pb)) < 0.0
+    }
+
+    #[test]
+    fn the_fold_test_by_pixel_arithmetic_equals_it_by_raster_lookups() {
+        let (mut cuts, mut edges) = (0, 0);
+        for seed in 0..24 {
+            let (points, clusters) = random_raster(seed, 48, 36);
+            let raster = Raster::new(&points, &clusters, 48 * 36, |_| true);
+            for (c, cluster) in clusters.iter().enumerate() {
+                let c = c as u32;
+                for &i in cluster {
+                    for d in STEPS {
+                        let Some(j) = raster.along(i, d, 1, c) else {
+                            continue;
+                        };
+                        for (steps, deg) in [(1, 30f32), (4, 60.0), (7, 80.0)] {
+                            let (cos, span2) = (deg.to_radians().cos(), 0.02 * 0.02);
+                            let fast = fold(&raster, c, i, j, d, steps, cos, span2);
+                            assert_eq!(
+                                fast,
+                                fold_by_along(&raster, c, i, j, d, steps, cos, span2),
+                                "seed {seed}, point {i}, {d:?}, {steps} steps"
+                            );
+                            cuts += usize::from(fast);
+                            edges += 1;
+                        }
+                    }
+                }
+            }
+        }
+        // Both answers are exercised.
+        assert!(cuts > 100 && cuts < edges - 100, "{cuts} of {edges}");
+    }
+
+    #[test]
+    fn regions_test_only_edges_between_regions_and_equal_every_edge_tested() {
+        let mut tested_share = Vec::new();
+        for seed in 0..24 {
+            let (points, clusters) = random_raster(seed, 48, 36);
+            let raster = Raster::new(&points, &clusters, 48 * 36, |_| true);
+            let (steps, cos, span2, r2) = (4, 60f32.to_radians().cos(), 0.02 * 0.02, 0.004 * 0.004);
+            for (c, cluster) in clusters.iter().enumerate() {
+                let c = c as u32;
+                // Some points marked, as the angle test marks them.
+                let marked: Vec<bool> = cluster.iter().map(|&i| i % 17 == 3).collect();
+                let cut = |i: u32, j: u32, d| {
+                    jump(&raster, c, i, j, d, 2.0) || fold(&raster, c, i, j, d, steps, cos, span2)
+                };
+                let tested = core::cell::Cell::new(0usize);
+                let mut fast = regions(&raster, c, cluster, &marked, r2, |i, j, d| {
+                    tested.set(tested.get() + 1);
+                    cut(i, j, d)
+                });
+                // Every edge tested, in another order (down before right).
+                let n = cluster.len();
+                let mut every = Dsu::new(n);
+                let mut edges = 0;
+                for d in [STEPS[1], STEPS[0]] {
+                    for (k, &i) in cluster.iter().enumerate() {
+                        let Some(j) = raster.along(i, d, 1, c) else {
+                            continue;
+                        };
+                        let kj = raster.local[j as usize];
+                        if marked[k]
+                            || marked[kj as usize]
+                            || dist2(
+                                &points.points_bin[i as usize],
+                                &points.points_bin[j as usize],
+                            ) > r2
+                        {
+                            continue;
+                        }
+                        edges += 1;
+                        if !cut(i, j, d) {
+                            let (ra, rb) = (every.find(k as u32), every.find(kj));
+                            every.link(ra, rb);
+                        }
+                    }
+                }
+                // The same partition: each point's region named by its first point.
+                let names = |dsu: &mut Dsu| {
+                    let mut first = vec![u32::MAX; n];
+                    (0..n as u32)
+                        .map(|k| {
+                            let r = dsu.find(k) as usize;
+                            if first[r] == u32::MAX {
+                                first[r] = k;
+                            }
+                            first[r]
+                        })
+                        .collect::<Vec<u32>>()
+                };
+                assert_eq!(
+                    names(&mut fast),
+                    names(&mut every),
+                    "seed {seed}, cluster {c}"
+                );
+                tested_share.push(tested.get() as f64 / edges.max(1) as f64);
+            }
+        }
+        // Most clusters are one surface with a few folds: about one edge in two is tested.
+        tested_share.sort_by(f64::total_cmp);
+        let median = tested_share[tested_share.len() / 2];
+        assert!(median < 0.7, "{median}");
     }
 
     #[test]
