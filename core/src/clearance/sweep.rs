@@ -1048,6 +1048,62 @@ pub(crate) mod tests {
     }
 
     #[test]
+    fn from_a_point_on_a_flat_differences_line_only_a_ray_along_it_meets_it() {
+        // The flat difference of the test above, x in [0.01, 0.05] on y = 0, from points of
+        // its line beyond either end (no edge faces them, so `ray` answers from the segment
+        // alone): along the line toward it, met at the near end; away, never; and no ray of
+        // a fan of 32 across the line meets it.
+        let a = hull(&[[0.0, 0.1], [0.02, 0.1]]);
+        let b = hull(&[[0.03, 0.1], [0.05, 0.1]]);
+        let m = Difference::of(&a, &b);
+        for (x, toward, near_end) in [(-0.02, 1.0, 0.03), (0.08, -1.0, 0.03), (0.11, -1.0, 0.06)] {
+            let (origin, along) = (V2::new(x, 0.0), V2::new(toward, 0.0));
+            let got = m.ray(origin, along);
+            assert!(
+                got.is_some_and(|t| (t - near_end).abs() < 1e-7),
+                "{x}: {got:?}"
+            );
+            assert_eq!(m.ray(origin, -along), None, "{x}");
+            for r in fan(32) {
+                if r.y != 0.0 {
+                    assert_eq!(m.ray(origin, r), None, "{x}, {r:?}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_distance_just_under_its_bound_is_exact_at_centimetres_and_metres() {
+        // The bound skips an edge only when its line is clearly farther than the bound or the
+        // nearest so far: a gap 4e-6 of itself under the bound is still the exact gap, to the
+        // bit, for hulls centimetres across (edges under 1 m) and metres across in a 10 m bin.
+        let mut next = xorshift(0x05ee_db0d);
+        for scale in [1.0f32, 30.0] {
+            for _ in 0..200 {
+                let ca = [0.3 + 0.2 * (next() - 0.5), 0.3 + 0.2 * (next() - 0.5)];
+                let cb = [0.3 + 0.2 * (next() - 0.5), 0.3 + 0.2 * (next() - 0.5)];
+                let grow = |h: &Hull| {
+                    let vs: heapless::Vec<[f32; 2], 64> = h
+                        .vertices()
+                        .iter()
+                        .map(|v| [v[0] * scale, v[1] * scale])
+                        .collect();
+                    hull(&vs)
+                };
+                let a = grow(&random_hull(&mut next, ca));
+                let b = grow(&random_hull(&mut next, cb));
+                let m = Difference::of(&a, &b);
+                let x = V2::new(0.2 * (next() - 0.5), 0.2 * (next() - 0.5)) * scale;
+                let exact = m.distance(x, f32::INFINITY);
+                if exact > 0.0 {
+                    let got = m.distance(x, exact * (1.0 + 4.0e-6));
+                    assert_eq!(got.to_bits(), exact.to_bits(), "{scale}: {got} {exact}");
+                }
+            }
+        }
+    }
+
+    #[test]
     fn the_difference_of_two_squares_is_the_square_of_their_sizes() {
         let a = hull(&[[0.0, 0.0], [0.02, 0.0], [0.02, 0.02], [0.0, 0.02]]);
         let b = hull(&[[0.1, 0.0], [0.13, 0.0], [0.13, 0.03], [0.1, 0.03]]);
