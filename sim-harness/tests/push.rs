@@ -459,6 +459,35 @@ fn backing_off_a_stall_keeps_a_box_upright_under_stiff_contacts() {
     assert!((front - bin.max[0]).abs() < 0.002, "box front at {front} m");
 }
 
+/// `SimParams::pusher_level_normals` turns normals steeper than 37 degrees above level: on
+/// truth heap 4549951449589219776 (max clearance, validate's seen heap 743) the fingers' bottom
+/// edge meets a piece of the target sloping 37-45 degrees; with the old 45-degree bound its
+/// normal was kept, the pusher stalled at 5 N after moving the target 6.4 mm, and pybullet
+/// 3.2.7 carries it 38.7 mm from the same state.
+#[test]
+fn level_pusher_normals_carry_a_piece_sloping_under_45_degrees() {
+    use budge_sim::heap::build_shapes;
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/promises");
+    let state = HeapState::load(&dir.join("heap-4549951449589219776.heap.json")).unwrap();
+    let lib = Library::for_state(None, &state).unwrap();
+    let shapes = build_shapes(&lib, &state).unwrap();
+    let seg = Segment {
+        start: [0.248_233_41, 0.108_475_27, 0.035_020_24],
+        end: [0.225_272_4, 0.163_908_03, 0.035_020_24],
+    };
+    let out = execute_push(
+        &state,
+        &shapes,
+        seg,
+        &budge::Pusher::default(),
+        &PushParams::default(),
+    )
+    .unwrap();
+    assert!(out.stalled_at.is_none(), "stalled at {:?}", out.stalled_at);
+    let along = out.motion_of(6).unwrap().along;
+    assert!(along > 0.02, "the target moved {along} m along the push");
+}
+
 /// `SimParams::pusher_level_normals`: a corpus stall with the force on the pusher mostly up
 /// (truth heap 10063927519047464468, free space: the target moved 6.7 mm, 9.4 N up at the
 /// stall) runs on and carries the target along, as pybullet 3.2.7 carries it (VALIDATE.md,

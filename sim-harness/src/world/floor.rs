@@ -35,9 +35,14 @@
 //! included. Held-out mesh 954 alone on the floor rests up to 3 mm deep at a contact neither
 //! the load nor the lever explains (sim README, "Contact stiffness and sinking").
 
-use core::f32::consts::FRAC_1_SQRT_2;
-
 use rapier3d::prelude::*;
+
+/// A pusher-object normal whose vertical part exceeds this (the sine of its angle above
+/// level) is turned level while the pusher moves level: 37 degrees. At 45 degrees the
+/// hook missed stalls on the fingers' bottom edge over a piece sloping 37-45 degrees, which
+/// pybullet 3.2.7 carries from the same states (seen heaps 674, 722, 743; VALIDATE.md);
+/// 0.6 moves no verdict of the stall reference away from pybullet's, 0.5 moves one.
+const LEVEL_NORMAL_MIN_VERTICAL: f32 = 0.6;
 
 /// The physics hook that stiffens bodies' floor contacts (see the module doc).
 pub(super) struct FloorContacts {
@@ -153,11 +158,12 @@ impl FloorContacts {
 }
 
 impl FloorContacts {
-    /// A pusher-object manifold's normal, when more vertical than 45 degrees while the pusher
-    /// moves level, turned into the pusher's horizontal direction of motion (the normal
-    /// points from the first collider to the second): the fingers' bottom face over a piece
-    /// of the target drives it along, as a rigid finger over a rigid floor does, instead of
-    /// pressing it into the floor (`SimParams::pusher_level_normals`).
+    /// A pusher-object manifold's normal, when steeper than 37 degrees above level
+    /// ([`LEVEL_NORMAL_MIN_VERTICAL`]) while the pusher moves level, turned into the pusher's
+    /// horizontal direction of motion (the normal points from the first collider to the
+    /// second): the fingers' bottom face over a piece of the target drives it along, as a
+    /// rigid finger over a rigid floor does, instead of pressing it into the floor
+    /// (`SimParams::pusher_level_normals`).
     fn level_pusher_normal(&self, context: &mut ContactModificationContext) {
         let pusher_first = Some(context.collider1) == self.pusher;
         let (pusher, other) = if pusher_first {
@@ -181,7 +187,7 @@ impl FloorContacts {
         if !dynamic
             || speed <= 0.0
             || v.z.abs() > 1e-3 * speed
-            || context.normal.z.abs() <= FRAC_1_SQRT_2
+            || context.normal.z.abs() <= LEVEL_NORMAL_MIN_VERTICAL
         {
             return;
         }

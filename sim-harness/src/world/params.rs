@@ -31,9 +31,9 @@ pub struct SimParams {
     /// relative to the touched body's effective mass (`world::floor`); 1 leaves rapier's.
     pub pusher_stiffening: f32,
     /// The pusher's contacts with objects push along the floor only: while it moves level, a
-    /// pusher-object contact whose normal is more vertical than 45 degrees takes the pusher's
-    /// horizontal direction of motion as its normal (`world::floor`), so a piece reaching
-    /// under the fingertips is pushed along instead of pressed into the floor, as pybullet
+    /// pusher-object contact whose normal is steeper than 37 degrees above level takes the
+    /// pusher's horizontal direction of motion as its normal (`world::floor`), so a piece
+    /// reaching under the fingertips is pushed along instead of pressed into the floor, as pybullet
     /// (the paper's simulator) pushes it from the same states. On by default; off: rapier's
     /// normals, under which the pusher sinks millimetres into such a piece and stalls
     /// (VALIDATE.md, "The same pushes in pybullet").
