@@ -82,11 +82,17 @@ if not os.path.exists(units_log):
     sys.exit(f"no {units_log}: run scripts/firmware-run.sh first")
 ulines = open(units_log).read().splitlines()
 unit = next((kv(l.split()) for l in ulines if l.startswith("unit ")), None)
+build = next((kv(l.split()) for l in ulines if l.startswith("unit_build ")), None)
 cfg = next((kv(l.split()) for l in ulines if l.startswith("config ")), None)
-if unit is None or cfg is None:
-    sys.exit(f"{units_log} lacks its 'unit' or 'config' line")
+if unit is None or build is None or cfg is None:
+    sys.exit(f"{units_log} lacks its 'unit', 'unit_build' or 'config' line")
 gap, sweep, fan, check1, search1, pusher = (int(unit[x]) for x in ("gap", "sweep", "fan", "check", "search", "pusher"))
 nk = int(k)
+new, cluster, refusal, records = (int(build[x]) for x in ("new", "cluster", "refusal", "records"))
+# At most `records` cluster records a scene, at most K of them accepted; a refusal costs less
+# than an accepted cluster, so the other records cost a refusal each.
+if refusal > cluster:
+    sys.exit(f"{units_log}: a refusal ({refusal}) costs more than a cluster ({cluster}): the build bound's form is wrong")
 G, R = int(cfg["grid"]), int(cfg["refinements"])
 C, S, A = int(cfg["clearance_directions"]), int(cfg["search_directions"]), int(cfg["attempts"])
 F = G * G + 25 * R + 1                          # free-space evaluations per search
@@ -95,6 +101,7 @@ pairs = nk * (nk - 1) // 2                      # closest pair / cluster gaps
 check = check1 + (nk - 1) * pusher             # a check: the exact pusher tests per other cluster
 search = search1 + F * (nk - 1) * gap           # a search: n - 1 gaps per evaluation
 analytic = {
+    "build": new + nk * cluster + (records - nk) * refusal,
     "quasi_random": A * check,
     "boundary_shear": pairs * gap + 2 * search + 4 * check,
     "free_space": pairs * gap + 2 * search + 2 * S * check,
@@ -102,6 +109,7 @@ analytic = {
     "cluster_diffusion": pairs * gap + nk * search + nk * check,
 }
 formula = {
+    "build": f"new + n records + {records - nk} refused records",
     "quasi_random": "A checks",
     "boundary_shear": "n(n-1)/2 gaps + 2 searches + 4 checks",
     "free_space": "n(n-1)/2 gaps + 2 searches + 2S checks",
@@ -143,8 +151,23 @@ table += ["", "Instructions per call on the Cortex-M4F. *Largest measured*: the 
           f"scene {n(search1)} (so a search is at most {n(search1)} + F (n-1) gap = {n(search)}). "
           "It omits the policies' own bookkeeping between these steps (candidate construction, "
           "cluster diffusion's label merges, the chain's exact sweeps of `TargetAtWall::StopChain`, "
-          f"one {n(sweep)}). Every unit is a fixed number of passes over at most 64 vertices "
-          "(no iteration to convergence), but the bound is a product of measured unit costs, "
+          f"one {n(sweep)}). The scene build's bound counts what the corpus run measures: "
+          f"`Scene::new` {n(new)}, then at most {records} cluster records, each decoded and "
+          f"passed to `add_cluster`, at most n accepted: one record of P = {p} points decoded "
+          f"and accepted {n(cluster)}, whose loops are the decode, the acceptance pass, the "
+          "survey pass, the far-point test, the octagon filter (one pass, stopping at its 65th "
+          "candidate), the gift wrap (at most `HULL_CAPACITY + 1` = 33 passes over the "
+          "filter's at most 64 candidates, or over all P points when the filter gives up), the "
+          "support polygon when the wrap fails (33 lines per point) and the contact part "
+          "(reused, or its own survey, filter, wrap of at most 17 passes and 16 extremes per "
+          "point): the largest over eight clusters taking these loops' longest paths (discs "
+          "whose filter gives up, at their last point or early, whose wrap fails after 33 "
+          "passes over every point, with all, every other, an inner ring of or all but one "
+          "point at the push height, counter-clockwise and clockwise; random points; a grid); "
+          f"and one record decoded and refused {n(refusal)} (the largest over {p} + 1 points, "
+          "a point outside the bin or not finite, all points at one spot, a full scene). "
+          "Every unit is a fixed number of passes over at most 64 vertices, "
+          "the build's over at most P + 1 points (no iteration to convergence), but the bound is a product of measured unit costs, "
           "not a proof.", "",
           "| Call | Largest measured | Where | Mean over the corpus | Analytic bound | Counted as |",
           "| --- | --- | --- | --- | --- | --- |"]

@@ -1,11 +1,13 @@
 //! The unit-cost image (`--features unit-costs`): the largest instruction counts of one GJK
 //! gap, one sweep, one pair of the maximum-clearance fan, one clearance check, the check's
-//! exact pusher tests against one footprint and one free-space search, behind the README's
-//! analytic bounds.
+//! exact pusher tests against one footprint, one free-space search, and the scene build's
+//! `Scene::new`, one cluster record decoded and added, one decoded and refused, behind the
+//! README's analytic bounds.
 
 use budge::Planner;
+use budge_corpus::format::Writer;
 use budge_corpus::record::Line;
-use budge_corpus::P;
+use budge_corpus::{Corpus, Kind, K, MAX_CLUSTERS, MAX_POINTS, P};
 
 use crate::counter::{ticks, INSN_PER_TICK};
 use crate::{exit_failure, Out};
@@ -146,7 +148,18 @@ pub(crate) fn unit_costs(out: &mut Out, planner: &Planner) {
     let search = largest(1, |_| {
         black_box(unit::free_space_point(black_box(&single), config, 0));
     });
+    let (new, cluster, refusal) = build_costs(out);
     let mut l = Line::new();
+    l.str("unit_build new ")
+        .dec(new)
+        .str(" cluster ")
+        .dec(cluster)
+        .str(" refusal ")
+        .dec(refusal)
+        .str(" records ")
+        .dec(MAX_CLUSTERS as u64);
+    out.line(&l);
+    l.clear();
     l.str("unit gap ")
         .dec(gap)
         .str(" sweep ")
@@ -172,4 +185,152 @@ pub(crate) fn unit_costs(out: &mut Out, planner: &Planner) {
         .str(" attempts ")
         .dec(u64::from(config.quasi_random_attempts));
     out.line(&l);
+}
+
+/// Bytes of a one-scene corpus holding one cluster of at most `MAX_POINTS` points.
+const ONE_CLUSTER_BYTES: usize = 64 + 4 + 12 * MAX_POINTS;
+
+/// The scene build's unit costs, as the corpus run measures a build (each cluster record
+/// decoded, then added): `Scene::<K, P>::new`; one record of `P` points decoded and added,
+/// the largest over clusters that take the build's every path (a disc whose filter gives
+/// up, whose wrap fails after `HULL_CAPACITY + 1` passes over all points and whose support
+/// polygon and contact extremes follow, with every point, half or an inner ring reaching
+/// the push height; random points; a grid); one record decoded and refused, the largest
+/// over refusals (`MAX_POINTS` points, a point outside the bin or not finite last, all
+/// points at one spot, a full scene).
+fn build_costs(out: &mut Out) -> (u64, u64, u64) {
+    use budge::{Bin, Pusher, Scene};
+    use core::hint::black_box;
+    let new = largest(4, |_| {
+        black_box(Scene::<K, P>::new(black_box(Bin::TOTE), Pusher::default())).ok();
+    });
+    let (c, r) = ([0.25, 0.2], 0.03);
+    let mut points = [[0.0f32; 3]; MAX_POINTS];
+    let mut seed = 0x2545_f491_u32;
+    let mut uniform = move || {
+        seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+        (seed >> 8) as f32 / (1u32 << 24) as f32
+    };
+    let (mut cluster, mut refusal) = (0, 0);
+    // Accepted clusters (cases 0 to 7), then refused ones.
+    for case in 0..13 {
+        let count = if case == 8 { MAX_POINTS } else { P };
+        let on_circle = |k: usize, radius: f32| {
+            let a = k as f32 * core::f32::consts::TAU / count as f32;
+            [c[0] + radius * libm::cosf(a), c[1] + radius * libm::sinf(a)]
+        };
+        // The filters scan every point before giving up: 191 points well inside, then 65
+        // on the circle.
+        let inside_first = |k: usize| {
+            if k < P - 65 {
+                on_circle(k, 0.5 * r * (k % 7 + 1) as f32 / 7.0)
+            } else {
+                on_circle(4 * (k - (P - 65)), r)
+            }
+        };
+        for (k, p) in points.iter_mut().take(count).enumerate() {
+            let [x, y] = on_circle(k, r);
+            let low = |reach: bool| if reach { 0.04 } else { 0.01 };
+            *p = match case {
+                // Every point reaches the push height.
+                0 | 8 | 9 | 10 | 12 => [x, y, 0.04],
+                // Every other point reaches it: the contact part's own filter gives up too.
+                1 => [x, y, low(k % 2 == 0)],
+                // An inner ring of 43 points reaches it: the contact wrap over its
+                // candidates fails and their extremes are taken.
+                2 if k % 6 == 0 => {
+                    let [x, y] = on_circle(k, 0.7 * r);
+                    [x, y, 0.04]
+                }
+                2 => [x, y, 0.01],
+                // All but one reach it: the contact part passes over 255 points again.
+                3 => [x, y, low(k != 0)],
+                // The same clockwise.
+                4 => {
+                    let [x, y] = on_circle(count - 1 - k, r);
+                    [x, y, low(k != 0)]
+                }
+                5 => {
+                    let [x, y] = inside_first(k);
+                    [x, y, low(k != 0)]
+                }
+                6 => [
+                    0.1 + 0.3 * uniform(),
+                    0.05 + 0.3 * uniform(),
+                    0.05 * uniform(),
+                ],
+                7 => [
+                    0.2 + 0.005 * (k % 16) as f32,
+                    0.15 + 0.005 * (k / 16) as f32,
+                    0.03,
+                ],
+                // All at one spot: degenerate.
+                _ => [c[0], c[1], 0.02],
+            };
+        }
+        match case {
+            9 => points[count - 1][0] = -1.0,
+            10 => points[count - 1][2] = f32::NAN,
+            _ => {}
+        }
+        // The cluster as a corpus record, so that its decode is the corpus run's.
+        let mut bytes = [0u8; ONE_CLUSTER_BYTES];
+        let mut len = 0;
+        {
+            let mut writer = Writer::new(
+                |b: &[u8]| {
+                    if let Some(slot) = bytes.get_mut(len..len + b.len()) {
+                        slot.copy_from_slice(b);
+                    }
+                    len += b.len();
+                },
+                1,
+            );
+            let clusters: [&[[f32; 3]]; 1] = [&points[..count]];
+            writer.scene(
+                Kind::Degenerate,
+                0,
+                &Bin::TOTE,
+                &Pusher::default(),
+                &clusters,
+            );
+        }
+        let record = Corpus::parse(&bytes[..len.min(ONE_CLUSTER_BYTES)])
+            .ok()
+            .and_then(|corpus| corpus.scenes().next())
+            .and_then(|scene| scene.ok())
+            .and_then(|scene| scene.clusters().next());
+        let Some(record) = record else {
+            exit_failure(out, b"unit record unreadable");
+        };
+        let mut scene = match Scene::<K, P>::new(Bin::TOTE, Pusher::default()) {
+            Ok(s) => s,
+            Err(_) => exit_failure(out, b"unit scene refused"),
+        };
+        // The last case: a scene already full.
+        let full = case == 12;
+        if full {
+            let disc = disc(c, r, 0.04);
+            for _ in 0..K {
+                if scene.add_cluster(&disc).is_err() {
+                    exit_failure(out, b"unit cluster refused");
+                }
+            }
+        }
+        let mut buf = [[0.0f32; 3]; MAX_POINTS];
+        let mut added = false;
+        let cost = largest(1, |_| {
+            let decoded = record.decode(black_box(&mut buf));
+            added = black_box(scene.add_cluster(decoded)).is_ok();
+        });
+        if added != (case < 8) {
+            exit_failure(out, b"unit build case took the wrong path");
+        }
+        if added {
+            cluster = cluster.max(cost);
+        } else {
+            refusal = refusal.max(cost);
+        }
+    }
+    (new, cluster, refusal)
 }
