@@ -7,7 +7,10 @@ promise, spread evenly over each run) are rebuilt from identical states by `engi
 journal` (each heap sampled again as validate sampled it, the segment from the run's journal) and
 executed by both engines with the same pusher motion and the same stall rule: the net contact
 force on the pusher, averaged over 33 ms, above 5 N stops the push (lowering included), which is
-then raised. pybullet reads that force from the pusher's contact points (normal and both
+then raised; a push that ran to its end is first held still for 0.4 s, and the pusher rises free
+of the objects (its contacts with them off), as `PushParams::hold_before_raise` and
+`SimParams::pusher_free_raise` release it (`--raise-at-once`: raised at once through its
+contacts, budge-sim's motion before them, for `--rapier` builds that predate them). pybullet reads that force from the pusher's contact points (normal and both
 friction forces), the same quantity rapier sums. pybullet has no kinematic bodies: its pusher
 is a 1 kg box held by a fixed constraint (maxForce 1000 N, the matched-accuracy script's),
 commanded deadbeat (aimed past each step's pose by what the constraint's error reduction leaves,
@@ -63,6 +66,7 @@ FORCE_WINDOW_S = 8 / 240  # 8 steps at 240 Hz
 MIN_TRAVEL = 0.01 - 1e-3  # min_push_travel less validate's TRAVEL_TOLERANCE
 REST_LINEAR, REST_ANGULAR, REST_S, SETTLE_CAP_S = 1e-2, 1e-1, 12 / 240, 6.0
 PUSH_SPEED, VERTICAL_SPEED, CLEARANCE = ma.PUSH_SPEED, ma.VERTICAL_SPEED, ma.CLEARANCE
+HOLD_BEFORE_RAISE_S = 0.4  # PushParams::default().hold_before_raise
 
 RAPIER = [(1 / 240, 10), (1 / 960, 10), (1 / 960, 40)]
 PYBULLET = [(1 / 240, 50), (1 / 960, 200), (1 / 1920, 200)]
@@ -172,7 +176,7 @@ def contacts_at_stall(pusher, target, fingertips_z):
             "points": len(pts)}
 
 
-def pybullet_case(case, bodies_files, dt, iterations, presettle_s):
+def pybullet_case(case, bodies_files, dt, iterations, presettle_s, raise_at_once=False):
     """One case's push in pybullet under the stall rule."""
     p.resetSimulation()
     p.setGravity(0, 0, -9.81)
@@ -282,6 +286,12 @@ def pybullet_case(case, bodies_files, dt, iterations, presettle_s):
                 stall_force = [float(f[0] * d[0] + f[1] * d[1]), float(-f[0] * d[1] + f[1] * d[0]), float(f[2])]
                 stall_contacts = contacts_at_stall(pusher, target, zc_push - half[2])
                 break
+    if not raise_at_once:
+        if stalled_at is None:
+            for _ in range(round(HOLD_BEFORE_RAISE_S / dt)):
+                step_to(list(centre))
+        for b in ids:
+            p.setCollisionFilterPair(pusher, b, -1, -1, 0)
     n = max(1, math.ceil(abs(zc_high - centre[2]) / (VERTICAL_SPEED * dt)))
     c0 = list(centre)
     for k in range(1, n + 1):
@@ -321,10 +331,10 @@ def pybullet_case(case, bodies_files, dt, iterations, presettle_s):
     }
 
 
-def run_pybullet(cases, files, dt, iterations, presettle_s):
+def run_pybullet(cases, files, dt, iterations, presettle_s, raise_at_once=False):
     out = {}
     for k, case in enumerate(cases):
-        out[case["name"]] = pybullet_case(case, files, dt, iterations, presettle_s)
+        out[case["name"]] = pybullet_case(case, files, dt, iterations, presettle_s, raise_at_once)
         r = out[case["name"]]
         print(f"  pybullet 1/{round(1 / dt)} {iterations}: {k + 1}/{len(cases)} {case['name']} "
               f"stalled {r['stalled']} along {r['along']} ({r['cpu']:.1f} s)", file=sys.stderr, flush=True)
@@ -434,6 +444,8 @@ def main():
     ap.add_argument("--drift", type=float, default=2e-3,
                     help="a case whose target drifts more than this in pybullet's presettle is counted apart, metres")
     ap.add_argument("--json", help="also write every case's result here")
+    ap.add_argument("--raise-at-once", action="store_true",
+                    help="pybullet's pusher is raised at once through its contacts (budge-sim before the release)")
     a = ap.parse_args()
     exe = ma.example_binary()
     settings = {
@@ -473,7 +485,7 @@ def main():
                 if e == "budge-sim":
                     results[(e, dt, n)] = run_budge_sim(exe, folder, dt, n)
                 else:
-                    results[(e, dt, n)] = run_pybullet(cases, files, dt, n, a.presettle)
+                    results[(e, dt, n)] = run_pybullet(cases, files, dt, n, a.presettle, a.raise_at_once)
                 print(f"{e} dt 1/{round(1 / dt)} it {n}: {time.time() - t:.0f} s", file=sys.stderr)
 
     report(a, cases, settings, results, files, load_start, os.getloadavg())

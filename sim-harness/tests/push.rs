@@ -411,8 +411,10 @@ fn floor_stiffening_leaves_a_box_alone_on_the_floor_as_it_was() {
 }
 
 /// Stiffer contacts and the back-off: at 120 Hz a 4 cm box stalled against a wall at 1 cm height
-/// is tipped over when the pusher is raised still squeezing it; a pusher that backs off on the
-/// stall first (`PushParams::back_off_on_stall`) leaves it upright at the wall.
+/// is tipped over when the pusher is raised through its contacts still squeezing it
+/// (`SimParams::pusher_free_raise` off); a pusher that backs off on the stall first
+/// (`PushParams::back_off_on_stall`) leaves it upright at the wall, and so does one that rises
+/// free of the objects (the default).
 #[test]
 fn backing_off_a_stall_keeps_a_box_upright_under_stiff_contacts() {
     let lib = Library::bundled().unwrap();
@@ -424,14 +426,14 @@ fn backing_off_a_stall_keeps_a_box_upright_under_stiff_contacts() {
         start: [back - 0.02, 0.2, 0.01],
         end: [back + 0.06, 0.2, 0.01],
     };
-    let sim = SimParams {
-        contact_frequency: 120.0,
-        ..SimParams::default()
-    };
     // The angle of the box's local z axis from the vertical, degrees.
-    let tilt = |back_off_on_stall: bool| {
+    let tilt = |back_off_on_stall: bool, pusher_free_raise: bool| {
         let params = PushParams {
-            sim,
+            sim: SimParams {
+                contact_frequency: 120.0,
+                pusher_free_raise,
+                ..SimParams::default()
+            },
             back_off_on_stall,
             ..PushParams::default()
         };
@@ -452,10 +454,13 @@ fn backing_off_a_stall_keeps_a_box_upright_under_stiff_contacts() {
             front,
         )
     };
-    let (tipped, _) = tilt(false);
+    let (tipped, _) = tilt(false, false);
     assert!(tipped > 45.0, "tilt {tipped} deg without the back-off");
-    let (upright, front) = tilt(true);
+    let (upright, front) = tilt(true, false);
     assert!(upright < 2.0, "tilt {upright} deg with the back-off");
+    assert!((front - bin.max[0]).abs() < 0.002, "box front at {front} m");
+    let (upright, front) = tilt(false, true);
+    assert!(upright < 2.0, "tilt {upright} deg rising free");
     assert!((front - bin.max[0]).abs() < 0.002, "box front at {front} m");
 }
 
@@ -537,4 +542,42 @@ fn level_pusher_normals_push_a_piece_under_the_fingertips_along() {
     assert!(at[2] > 0.01, "stalled at {at:?}");
     let (_, _, stalled) = tile_under_pushed_cube(params(true).sim);
     assert!(stalled.is_some(), "the push should stall at the wall");
+}
+
+/// The release (`PushParams::hold_before_raise`, `SimParams::pusher_free_raise`): on truth
+/// heap 9716139087059297617 (free space, validate's seen heap 804) the pusher carries the
+/// target 45 mm and rests millimetres inside it; raised at once through its contacts it lifts
+/// the target 91 mm, and the target falls 5 mm behind its start. Held still for 0.4 s and
+/// raised free of the objects, the pusher leaves it ahead, past the promised travel.
+#[test]
+fn the_release_leaves_a_carried_target_where_the_pusher_left_it() {
+    use budge_sim::heap::build_shapes;
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/promises");
+    let state = HeapState::load(&dir.join("heap-9716139087059297617.heap.json")).unwrap();
+    let lib = Library::for_state(None, &state).unwrap();
+    let shapes = build_shapes(&lib, &state).unwrap();
+    let seg = Segment {
+        start: [0.174_176_65, 0.187_439_68, 0.028_616_572],
+        end: [0.168_960_06, 0.262_385_37, 0.028_616_572],
+    };
+    let along = |hold_before_raise: f32, pusher_free_raise: bool| {
+        let params = PushParams {
+            hold_before_raise,
+            sim: SimParams {
+                pusher_free_raise,
+                ..SimParams::default()
+            },
+            ..PushParams::default()
+        };
+        let out = execute_push(&state, &shapes, seg, &budge::Pusher::default(), &params).unwrap();
+        assert!(out.stalled_at.is_none(), "stalled at {:?}", out.stalled_at);
+        out.motion_of(3).unwrap().along
+    };
+    let dragged = along(0.0, false);
+    assert!(
+        dragged < 0.0,
+        "raised at once: the target moved {dragged} m"
+    );
+    let released = along(PushParams::default().hold_before_raise, true);
+    assert!(released > 0.02, "released: the target moved {released} m");
 }

@@ -1,6 +1,8 @@
 //! Executing a push: a kinematic box shaped like the closed parallel-jaw gripper is lowered to
-//! the push height at the start point, moved along the segment at a set speed, raised, and then
-//! the heap settles again (paper §III-B: a push is a segment at constant height).
+//! the push height at the start point, moved along the segment at a set speed, held still for
+//! [`PushParams::hold_before_raise`], raised free of the objects
+//! ([`crate::world::SimParams::pusher_free_raise`]), and then the heap settles again (paper
+//! §III-B: a push is a segment at constant height; how the gripper leaves it is ours).
 //!
 //! The push height is the fingertips' height above the floor (bin frame, metres), as the core
 //! plans it; the box spans `z .. z + pusher.height`, `pusher.thickness` along the push and

@@ -1,5 +1,5 @@
 //! The pusher's motion: lowered at the start point, moved along the segment, optionally
-//! backed off after a stall, raised; each under the controller's force limit, with the first
+//! backed off after a stall, held still, raised; each under the controller's force limit, with the first
 //! contact with each body recorded ([`PushContact`]).
 
 use rapier3d::prelude::*;
@@ -24,7 +24,8 @@ pub const STALL_PATH_FORCE: f32 = 1.0;
 pub enum Phase {
     /// Going down at the start point to the push height.
     Lowering,
-    /// Moving along the segment at the push height.
+    /// Moving along the segment at the push height, backing off and held still where it
+    /// stopped.
     Pushing,
     /// Going up from where the push stopped.
     Raising,
@@ -147,7 +148,7 @@ pub(super) struct Motion {
     pub dir: [f32; 2],
     /// The pusher box's half extents: along the push, across it, up.
     pub half: [f32; 3],
-    /// Steps of the motion (lower, push, back off, raise).
+    /// Steps of the motion (lower, push, back off, hold, raise).
     pub steps: usize,
     /// Where the fingertips stopped on a stall ([`super::PushOutcome::stalled_at`]).
     pub stalled_at: Option<[f32; 3]>,
@@ -162,7 +163,7 @@ pub(super) struct Motion {
 }
 
 /// Runs `segment` with `pusher` in `world` (whose walls are `wall_height` tall): the pusher
-/// is added high above the heap, lowered, pushed, raised and removed.
+/// is added high above the heap, lowered, pushed, held, raised and removed.
 pub(super) fn run(
     world: &mut World,
     wall_height: f32,
@@ -268,7 +269,15 @@ pub(super) fn run(
             }
         }
     }
-    // The first raising step's detection sees the pose where the push stopped.
+    // Held still at the segment's end before raising (a stalled pusher is raised at once: the
+    // controller stopped on force); the first raising step's detection sees this pose too.
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+    let hold = (params.hold_before_raise / dt).round() as usize;
+    for _ in 0..if stalled_at.is_none() { hold } else { 0 } {
+        let c = p.centre;
+        p.step_to(world, c, first);
+        motion_steps += 1;
+    }
     motion_steps += p.vertical(world, zc_high, params.vertical_speed, first, Phase::Raising);
     world.remove_body(p.body);
     world.set_dt(params.sim.dt);

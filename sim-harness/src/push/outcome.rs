@@ -15,7 +15,7 @@ use crate::world::Touched;
 pub struct PushOutcome {
     /// The state after the push and settling (escaped or sunk objects removed).
     pub state: HeapState,
-    /// Steps of the pusher's motion (lower, push, raise).
+    /// Steps of the pusher's motion (lower, push, back off, hold, raise).
     pub motion_steps: usize,
     /// Settling after the pusher left: steps, escapes, objects still moving.
     pub report: HeapReport,

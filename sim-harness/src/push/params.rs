@@ -27,6 +27,12 @@ pub struct PushParams {
     /// default 30 Hz contacts it changes no test's outcome, and it is what lets stiffer contacts
     /// stall a box against a wall without tipping it (README, "Contact stiffness and sinking").
     pub back_off_on_stall: bool,
+    /// Seconds the pusher is held still at the segment's end before it is raised: a
+    /// position-controlled arm comes to rest at the end of a move, and the target, carried at
+    /// the push speed, slides on and comes to rest off the fingers instead of being raised
+    /// with them. A stalled push is raised at once (the controller stopped on force). At
+    /// least 0.
+    pub hold_before_raise: f32,
     /// The pusher's motion (lowering, pushing, backing off, raising) is simulated at
     /// `sim.dt` divided by this (at least 1), the force window spanning as many more steps (the
     /// same time); the heap settles afterwards at `sim.dt`.
@@ -55,6 +61,11 @@ impl Default for PushParams {
             // controller filters its signal before it acts on a threshold.
             force_window_steps: 8,
             back_off_on_stall: false,
+            // 0.4 s: with `SimParams::pusher_free_raise`, 26 -> 13 travel breaks on the 4,545
+            // pushes of the seen validate run, where 0.1 s breaks 23 and 0.8 s 21 (raising through
+            // rapier's contacts); a carried object comes to rest in about 0.1 s (VALIDATE.md,
+            // "Released").
+            hold_before_raise: 0.4,
             // 1: the heap's own 1/240 s. At 4 (0.21 mm of travel a step) 93 of the promise
             // corpus' 176 documented travel breaks stall instead of 142, but on 150 fresh heaps
             // of seen meshes it breaks 25 travel promises where 1 breaks 11 (VALIDATE.md, "What
@@ -99,13 +110,16 @@ pub(super) fn check(
         && positive(params.vertical_speed)
         && params.clearance.is_finite()
         && params.clearance >= 0.0
+        && params.hold_before_raise.is_finite()
+        && params.hold_before_raise >= 0.0
         && positive(params.max_force)
         && params.force_window_steps >= 1
         && params.motion_dt_divisor >= 1;
     if !ok {
         return Err(SimError::InvalidParameter(format!(
             "push {segment:?} with pusher {pusher:?} and {params:?}: values must be finite, \
-             pusher sizes, speeds, the force limit, its window and the motion's dt divisor positive"
+             pusher sizes, speeds, the force limit, its window and the motion's dt divisor positive, \
+             the hold before raising at least 0"
         )));
     }
     if segment.start[2] < 0.0 {

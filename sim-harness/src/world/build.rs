@@ -38,6 +38,7 @@ impl World {
                 params.floor_max_stiffening,
                 params.pusher_stiffening,
                 params.pusher_level_normals,
+                params.pusher_free_raise,
             ),
             steps: 0,
         };
@@ -124,7 +125,9 @@ impl World {
             .active_collision_types(
                 ActiveCollisionTypes::default() | ActiveCollisionTypes::KINEMATIC_FIXED,
             );
-        let hooked = self.params.pusher_stiffening > 1.0 || self.params.pusher_level_normals;
+        let hooked = self.params.pusher_stiffening > 1.0
+            || self.params.pusher_level_normals
+            || self.params.pusher_free_raise;
         if hooked {
             c = c.active_hooks(ActiveHooks::MODIFY_SOLVER_CONTACTS);
         }

@@ -26,7 +26,8 @@
 //! same hook scales the pusher's contacts' corrected penetration by
 //! `SimParams::pusher_stiffening` (1, rapier's own, by default), and with
 //! `SimParams::pusher_level_normals` (on by default) turns the pusher's mostly vertical
-//! normals with objects level while it pushes. The load is what the other
+//! normals with objects level while it pushes, and with `SimParams::pusher_free_raise` (on by
+//! default) drops them while it rises. The load is what the other
 //! bodies (objects, the pusher) press a body down with at the last step; the floor's own
 //! force on it is left out on purpose, so a body bouncing or rocking on the floor is never
 //! stiffened by its own impacts (a version that used it kept
@@ -59,6 +60,9 @@ pub(super) struct FloorContacts {
     /// Turn the pusher's mostly vertical contact normals with objects horizontal while it
     /// moves level (`SimParams::pusher_level_normals`).
     pub pusher_level: bool,
+    /// Drop the pusher's contacts with objects while it rises straight up
+    /// (`SimParams::pusher_free_raise`).
+    pub pusher_free_raise: bool,
     /// Each dynamic body touching the floor at the last step: its load factor 1 + load /
     /// weight and how many floor contacts it had (every other body has factor 1 and none).
     bodies: Vec<FloorBody>,
@@ -80,6 +84,7 @@ impl FloorContacts {
         max_factor: f32,
         pusher_factor: f32,
         pusher_level: bool,
+        pusher_free_raise: bool,
     ) -> Self {
         Self {
             floor,
@@ -88,6 +93,7 @@ impl FloorContacts {
             pusher: None,
             pusher_factor,
             pusher_level,
+            pusher_free_raise,
             bodies: Vec::new(),
         }
     }
@@ -158,34 +164,40 @@ impl FloorContacts {
 }
 
 impl FloorContacts {
-    /// A pusher-object manifold's normal, when steeper than 37 degrees above level
-    /// ([`LEVEL_NORMAL_MIN_VERTICAL`]) while the pusher moves level, turned into the pusher's
-    /// horizontal direction of motion (the normal points from the first collider to the
-    /// second): the fingers' bottom face over a piece of the target drives it along, as a
-    /// rigid finger over a rigid floor does, instead of pressing it into the floor
-    /// (`SimParams::pusher_level_normals`).
-    fn level_pusher_normal(&self, context: &mut ContactModificationContext) {
+    /// This step's motion of the pusher in a pusher-object manifold (its kinematic target less
+    /// its pose now) and whether the pusher is the first collider; `None` when the other body
+    /// is not a dynamic object.
+    fn pusher_motion(&self, context: &ContactModificationContext) -> Option<(Vector<Real>, bool)> {
         let pusher_first = Some(context.collider1) == self.pusher;
         let (pusher, other) = if pusher_first {
             (context.rigid_body1, context.rigid_body2)
         } else {
             (context.rigid_body2, context.rigid_body1)
         };
-        // This step's motion: the kinematic target set for it less the pose now.
-        let Some(v) = pusher
-            .and_then(|h| context.bodies.get(h))
-            .map(|b| b.next_position().translation.vector - b.position().translation.vector)
-        else {
-            return;
-        };
         let dynamic = other
             .and_then(|h| context.bodies.get(h))
             .is_some_and(RigidBody::is_dynamic);
+        let v = pusher
+            .and_then(|h| context.bodies.get(h))
+            .map(|b| b.next_position().translation.vector - b.position().translation.vector)?;
+        dynamic.then_some((v, pusher_first))
+    }
+
+    /// A pusher-object manifold's normal, when steeper than 37 degrees above level
+    /// ([`LEVEL_NORMAL_MIN_VERTICAL`]) while the pusher moves level (`v`), turned into the
+    /// pusher's horizontal direction of motion (the normal points from the first collider to
+    /// the second): the fingers' bottom face over a piece of the target drives it along, as a
+    /// rigid finger over a rigid floor does, instead of pressing it into the floor
+    /// (`SimParams::pusher_level_normals`).
+    fn level_pusher_normal(
+        context: &mut ContactModificationContext,
+        v: Vector<Real>,
+        pusher_first: bool,
+    ) {
         let level = vector![v.x, v.y, 0.0];
         let speed = level.norm();
         // Lowering and raising keep rapier's normals (the guarded descent stops on them).
-        if !dynamic
-            || speed <= 0.0
+        if speed <= 0.0
             || v.z.abs() > 1e-3 * speed
             || context.normal.z.abs() <= LEVEL_NORMAL_MIN_VERTICAL
         {
@@ -193,6 +205,12 @@ impl FloorContacts {
         }
         let along = level / speed;
         *context.normal = if pusher_first { along } else { -along };
+    }
+
+    /// Whether the pusher's step `v` is straight up (raising): any horizontal part under a
+    /// thousandth of the vertical one.
+    fn rises(v: Vector<Real>) -> bool {
+        v.z > 0.0 && vector![v.x, v.y, 0.0].norm() <= 1e-3 * v.z
     }
 }
 
@@ -207,8 +225,13 @@ impl PhysicsHooks for FloorContacts {
                     contact.dist = self.pusher_factor * excess - self.allowed_error;
                 }
             }
-            if self.pusher_level {
-                self.level_pusher_normal(context);
+            let Some((v, pusher_first)) = self.pusher_motion(context) else {
+                return;
+            };
+            if self.pusher_free_raise && Self::rises(v) {
+                context.solver_contacts.clear();
+            } else if self.pusher_level {
+                Self::level_pusher_normal(context, v, pusher_first);
             }
             return;
         }

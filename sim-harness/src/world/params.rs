@@ -38,6 +38,14 @@ pub struct SimParams {
     /// normals, under which the pusher sinks millimetres into such a piece and stalls
     /// (VALIDATE.md, "The same pushes in pybullet").
     pub pusher_level_normals: bool,
+    /// The pusher rises free of the objects: while it moves straight up, its contacts with
+    /// objects are dropped (`world::floor`). After a push rapier's kinematic pusher rests
+    /// millimetres inside the target (soft contacts, and pieces under the fingertips driven
+    /// along by the level normals), and rising from there lifts or tips the target by that
+    /// overlap, which a rigid finger at rest against a part does not have: targets carried
+    /// past the promised travel were lifted off the floor by up to 104 mm, or tipped back behind
+    /// their start (VALIDATE.md, "Released"). On by default; off: rapier's contacts while rising.
+    pub pusher_free_raise: bool,
     /// Gravity along -z, m/s^2.
     pub gravity: f32,
     /// Friction of floor and walls (combined with an object's by averaging).
@@ -88,6 +96,9 @@ impl Default for SimParams {
             // pybullet's verdict on 94 of 94 replayed pushes, rapier's normals' on 71
             // (VALIDATE.md, "The same pushes in pybullet").
             pusher_level_normals: true,
+            // With `PushParams::hold_before_raise`: 26 -> 13 travel breaks on 4,545 seen
+            // validate pushes, 15 -> 5 on 4,551 fresh ones (VALIDATE.md, "Released").
+            pusher_free_raise: true,
             gravity: 9.81,
             bin_friction: 0.5,
             rest_linear_speed: 1e-2,
