@@ -7,6 +7,15 @@ use budge_sim::world::{SimParams, World};
 
 const HALF: f32 = 0.02;
 
+/// A heap of the promise corpus (`tests/promises/heap-SEED.heap.json`) and its built shapes.
+fn corpus_heap(seed: &str) -> (HeapState, Vec<budge_sim::objects::ObjectShape>) {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/promises");
+    let state = HeapState::load(&dir.join(format!("heap-{seed}.heap.json"))).unwrap();
+    let lib = Library::for_state(None, &state).unwrap();
+    let shapes = budge_sim::heap::build_shapes(&lib, &state).unwrap();
+    (state, shapes)
+}
+
 /// A settled 4 cm cube at (x, 0.2) in the default bin.
 fn cube_at(lib: &Library, x: f32) -> (HeapState, Vec<budge_sim::objects::ObjectShape>) {
     let spec = ShapeSpec::Cuboid {
@@ -471,11 +480,7 @@ fn backing_off_a_stall_keeps_a_box_upright_under_stiff_contacts() {
 /// 3.2.7 carries it 38.7 mm from the same state.
 #[test]
 fn level_pusher_normals_carry_a_piece_sloping_under_45_degrees() {
-    use budge_sim::heap::build_shapes;
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/promises");
-    let state = HeapState::load(&dir.join("heap-4549951449589219776.heap.json")).unwrap();
-    let lib = Library::for_state(None, &state).unwrap();
-    let shapes = build_shapes(&lib, &state).unwrap();
+    let (state, shapes) = corpus_heap("4549951449589219776");
     let seg = Segment {
         start: [0.248_233_41, 0.108_475_27, 0.035_020_24],
         end: [0.225_272_4, 0.163_908_03, 0.035_020_24],
@@ -500,11 +505,7 @@ fn level_pusher_normals_carry_a_piece_sloping_under_45_degrees() {
 /// push height, and a cube pushed into a wall still stalls there.
 #[test]
 fn level_pusher_normals_push_a_piece_under_the_fingertips_along() {
-    use budge_sim::heap::build_shapes;
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/promises");
-    let state = HeapState::load(&dir.join("heap-10063927519047464468.heap.json")).unwrap();
-    let lib = Library::for_state(None, &state).unwrap();
-    let shapes = build_shapes(&lib, &state).unwrap();
+    let (state, shapes) = corpus_heap("10063927519047464468");
     let pusher = budge::Pusher::default();
     let seg = Segment {
         start: [0.356_388_45, 0.198_198_81, 0.01],
@@ -551,11 +552,7 @@ fn level_pusher_normals_push_a_piece_under_the_fingertips_along() {
 /// raised free of the objects, the pusher leaves it ahead, past the promised travel.
 #[test]
 fn the_release_leaves_a_carried_target_where_the_pusher_left_it() {
-    use budge_sim::heap::build_shapes;
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/promises");
-    let state = HeapState::load(&dir.join("heap-9716139087059297617.heap.json")).unwrap();
-    let lib = Library::for_state(None, &state).unwrap();
-    let shapes = build_shapes(&lib, &state).unwrap();
+    let (state, shapes) = corpus_heap("9716139087059297617");
     let seg = Segment {
         start: [0.174_176_65, 0.187_439_68, 0.028_616_572],
         end: [0.168_960_06, 0.262_385_37, 0.028_616_572],
